@@ -1,0 +1,27 @@
+#!/usr/bin/env bash
+# Installs the Debian packages the demo and the tests need, when missing:
+#   mesa-vulkan-drivers  lavapipe, Mesa's Vulkan driver on the CPU
+#   xvfb, xdotool, x11-apps  a virtual X server, input injection and xwd,
+#                        for the window tests (only with --tests)
+set -euo pipefail
+
+packages=()
+if ! ls /usr/share/vulkan/icd.d/lvp_icd*.json >/dev/null 2>&1; then
+  packages+=(mesa-vulkan-drivers)
+fi
+if [ "${1:-}" = "--tests" ]; then
+  command -v Xvfb >/dev/null 2>&1 || packages+=(xvfb)
+  command -v xdotool >/dev/null 2>&1 || packages+=(xdotool)
+  command -v xwd >/dev/null 2>&1 || packages+=(x11-apps)
+fi
+[ ${#packages[@]} -eq 0 ] && exit 0
+
+echo "installing: ${packages[*]}" >&2
+sudo=""
+if [ "$(id -u)" -ne 0 ]; then
+  command -v sudo >/dev/null 2>&1 || { echo "need root (or sudo) to install ${packages[*]}" >&2; exit 1; }
+  sudo="sudo"
+fi
+export DEBIAN_FRONTEND=noninteractive
+$sudo apt-get update -qq
+$sudo apt-get install -y -qq --no-install-recommends "${packages[@]}" >/dev/null

@@ -1,0 +1,9 @@
+#!/usr/bin/env bash
+# The test command: installs what the tests need when it is missing
+# (lavapipe, Xvfb, xdotool, xwd), then runs every test on lavapipe.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+scripts/install-deps.sh --tests
+# Mesa warns on every start without it.
+export XDG_RUNTIME_DIR="${XDG_RUNTIME_DIR:-/tmp}"
+cargo test --locked "$@"

@@ -1,0 +1,315 @@
+//! The bouncing-spheres raytracer as one full-screen fragment pass.
+//!
+//! A port of the Shadertoy shader documented in the seed document
+//! ("Springende Sphären"); the chapter and formula numbers below are the
+//! document's. Everything the host changes per frame arrives in `frame`
+//! (resolution, time, mouse); everything that changes rarely is a pipeline
+//! constant (`override`), so the compiled shader holds only what the
+//! configuration needs. The expressions follow the original shader's order of
+//! operations where that order changes f32 rounding, so that frames match the
+//! original pixel for pixel away from object edges.
+
+// ---------------------------------------------------------------------------
+// Options: the original's top block, set by the host as pipeline constants.
+// ---------------------------------------------------------------------------
+
+/// 9 samples per pixel on a 3×3 grid instead of 1 (chapter 9).
+override ANTIALIASING_ENABLED: bool = true;
+/// Rays per sample: the primary ray plus up to DEPTH − 1 reflections (chapter 8).
+override DEPTH: u32 = 3u;
+/// Field of view in degrees, centre of its oscillation (chapter 3.3).
+override START_FOV: f32 = 90.0;
+/// Amplitude of the field-of-view oscillation, degrees.
+override VARIANCE_FOV: f32 = 20.0;
+/// Camera y.
+override CAMERA_HEIGHT: f32 = 2.0;
+/// Radius of the camera's orbit around the y axis (chapter 3.5).
+override RADIUS_OF_CAMERA_ORBIT: f32 = 5.0;
+/// Bounce amplitude of the four spheres (chapter 10).
+override JUMP_HEIGHT: f32 = 2.0;
+
+// ---------------------------------------------------------------------------
+// Per-frame input, laid out in 16-byte groups (see src/uniforms.rs).
+// ---------------------------------------------------------------------------
+
+struct FrameUniforms {
+    /// iResolution.xy: the target's size in pixels.
+    resolution: vec2<f32>,
+    /// iTime in seconds.
+    time: f32,
+    /// Keeps `mouse` on a 16-byte boundary, as WGSL lays it out anyway.
+    padding: f32,
+    /// iMouse: xy the drag position, zw where it began (Shadertoy's semantics).
+    mouse: vec4<f32>,
+}
+
+@group(0) @binding(0) var<uniform> frame: FrameUniforms;
+
+// ---------------------------------------------------------------------------
+// The scene (chapter 2): only spheres and one point light.
+// ---------------------------------------------------------------------------
+
+struct Sphere {
+    centre: vec3<f32>,
+    radius: f32,
+    colour: vec3<f32>,
+    ambient_strength: f32,
+    specular_strength: f32,
+    shininess: f32,
+    reflectiveness: f32,
+}
+
+const SPHERE_COUNT: u32 = 10u;
+const WALL_RADIUS: f32 = 9000.0;
+const BACKGROUND_COLOUR: vec3<f32> = vec3<f32>(0.2, 0.2, 0.2);
+const LIGHT_POSITION: vec3<f32> = vec3<f32>(3.0, 3.0, 3.0);
+const LIGHT_COLOUR: vec3<f32> = vec3<f32>(1.0, 1.0, 1.0);
+/// What `sphere_intersect` returns for a miss (the document's −1).
+const NO_HIT: f32 = -1.0;
+
+/// Height of a bouncing sphere's centre: Formel 24 plus the radius, so that
+/// the sphere rests on the floor instead of sinking to its middle.
+fn bounce_height(time: f32, frequency: f32, radius: f32) -> f32 {
+    return abs(JUMP_HEIGHT * sin(time * frequency)) + radius;
+}
+
+/// The ten spheres at time `time`: four bouncing ones, then the six huge
+/// spheres whose surfaces form the room's floor, ceiling and walls.
+fn build_scene(time: f32) -> array<Sphere, SPHERE_COUNT> {
+    let wall = WALL_RADIUS;
+    return array<Sphere, SPHERE_COUNT>(
+        // Big, blue, slightly matt.
+        Sphere(vec3<f32>(-1.0, bounce_height(time, 3.0, 1.0), 0.0), 1.0,
+               vec3<f32>(0.1, 0.3, 0.7), 0.1, 0.7, 128.0, 0.3),
+        // Small, purple.
+        Sphere(vec3<f32>(1.0, bounce_height(time, 1.0, 0.3), 0.0), 0.3,
+               vec3<f32>(0.5, 0.1, 0.4), 0.1, 0.7, 32.0, 0.3),
+        // Medium-small, green.
+        Sphere(vec3<f32>(-4.0, bounce_height(time, 2.0, 0.4), 2.0), 0.4,
+               vec3<f32>(0.2, 0.8, 0.2), 0.2, 0.7, 32.0, 0.3),
+        // Medium-big, an almost perfect mirror.
+        Sphere(vec3<f32>(0.5, bounce_height(time, 1.5, 0.7), 4.3), 0.7,
+               vec3<f32>(0.1, 0.1, 0.1), 0.5, 0.7, 32.0, 1.0),
+        // Floor (surface at y = 0) and ceiling (y = 5).
+        Sphere(vec3<f32>(0.0, -wall, 0.0), wall, vec3<f32>(0.9, 0.9, 0.9), 0.1, 0.8, 128.0, 0.1),
+        Sphere(vec3<f32>(0.0, wall + 5.0, 0.0), wall, vec3<f32>(0.9, 0.9, 0.9), 0.1, 0.8, 128.0, 0.1),
+        // Left wall, red (x = −5), and right wall, blue (x = 5).
+        Sphere(vec3<f32>(-(wall + 5.0), 0.0, 0.0), wall, vec3<f32>(1.0, 0.0, 0.0), 0.1, 0.8, 128.0, 0.3),
+        Sphere(vec3<f32>(wall + 5.0, 0.0, 0.0), wall, vec3<f32>(0.0, 0.0, 1.0), 0.1, 0.8, 128.0, 0.3),
+        // Front wall (z = −5) and back wall (z = 15).
+        Sphere(vec3<f32>(0.0, 0.0, -(wall + 5.0)), wall, vec3<f32>(0.9, 0.9, 0.9), 0.1, 0.8, 128.0, 0.3),
+        Sphere(vec3<f32>(0.0, 0.0, wall + 15.0), wall, vec3<f32>(0.9, 0.9, 0.9), 0.1, 0.8, 128.0, 0.5),
+    );
+}
+
+// ---------------------------------------------------------------------------
+// The camera (chapter 3).
+// ---------------------------------------------------------------------------
+
+struct Camera {
+    position: vec3<f32>,
+    /// Rotates a point of the projection plane into the world, applied as
+    /// `point * rotation` (a row vector from the left, as the original does).
+    rotation: mat3x3<f32>,
+    /// Distance from the camera to the projection plane (Formel 3).
+    distance_to_plane: f32,
+}
+
+/// The rotation of Formeln 5–7. Each matrix is listed column by column exactly
+/// as the original writes it, which makes it the transpose of the document's;
+/// multiplying the row vector from the left undoes the transposition, so the
+/// result is the document's Rz(roll) · Ry(yaw) · Rx(pitch) · p.
+fn rotation_matrix(pitch: f32, yaw: f32, roll: f32) -> mat3x3<f32> {
+    let around_x = mat3x3<f32>(
+        vec3<f32>(1.0, 0.0, 0.0),
+        vec3<f32>(0.0, cos(pitch), -sin(pitch)),
+        vec3<f32>(0.0, sin(pitch), cos(pitch)),
+    );
+    let around_y = mat3x3<f32>(
+        vec3<f32>(cos(yaw), 0.0, sin(yaw)),
+        vec3<f32>(0.0, 1.0, 0.0),
+        vec3<f32>(-sin(yaw), 0.0, cos(yaw)),
+    );
+    let around_z = mat3x3<f32>(
+        vec3<f32>(cos(roll), -sin(roll), 0.0),
+        vec3<f32>(sin(roll), cos(roll), 0.0),
+        vec3<f32>(0.0, 0.0, 1.0),
+    );
+    return around_x * around_y * around_z;
+}
+
+/// The orbiting, swaying camera of chapter 3.5 with its breathing field of
+/// view. Only the mouse's x steers: it shifts the orbit angle.
+fn build_camera(time: f32, mouse_x: f32, resolution: vec2<f32>) -> Camera {
+    let mouse_input = mouse_x / 100.0;
+    let angle = time - mouse_input;
+    let fov = START_FOV + sin(angle) * VARIANCE_FOV;
+    // The original's "window ratio" is height / width (the document's
+    // Formel 4); the plane's width is its inverse, its height 1. Formel 3:
+    // half the width over the tangent of half the field of view.
+    let window_ratio = resolution.y / resolution.x;
+    let plane_width = 1.0 / window_ratio;
+    let distance = abs((plane_width / 2.0) / tan(radians(fov / 2.0)));
+    let position = vec3<f32>(
+        sin(angle) * RADIUS_OF_CAMERA_ORBIT,
+        CAMERA_HEIGHT + 0.01 * cos(time),
+        cos(angle) * RADIUS_OF_CAMERA_ORBIT,
+    );
+    let rotation = rotation_matrix(0.1 * sin(angle), angle, 0.2 * sin(angle));
+    return Camera(position, rotation, distance);
+}
+
+/// Unit direction of the primary ray through `frag_coord` (GL convention:
+/// origin bottom-left, pixel centres at +0.5): Formeln 1 and 2.
+fn primary_ray_direction(frag_coord: vec2<f32>, resolution: vec2<f32>, camera: Camera) -> vec3<f32> {
+    let point_on_plane = vec3<f32>(
+        ((frag_coord.x / resolution.x) - 0.5) * resolution.x / resolution.y,
+        (frag_coord.y / resolution.y) - 0.5,
+        -camera.distance_to_plane,
+    );
+    return normalize(point_on_plane * camera.rotation);
+}
+
+// ---------------------------------------------------------------------------
+// Intersection (chapters 4 and 5).
+// ---------------------------------------------------------------------------
+
+/// Distance along the unit direction `direction` from `origin` to the nearer
+/// intersection with `sphere`, or NO_HIT. Formeln 10 and 11 with ‖D‖ = 1:
+/// only the nearer root t₁ counts, and only when it lies ahead (t₁ > 0), so a
+/// ray that starts on a sphere's outside surface and leaves it never hits it.
+fn sphere_intersect(sphere: Sphere, origin: vec3<f32>, direction: vec3<f32>) -> f32 {
+    let to_origin = origin - sphere.centre;
+    let b = 2.0 * dot(direction, to_origin);
+    // |K − A|² as the original computes it: the length, squared.
+    let distance_to_centre = length(to_origin);
+    let c = distance_to_centre * distance_to_centre - sphere.radius * sphere.radius;
+    let discriminant = b * b - 4.0 * c;
+    if discriminant > 0.0 {
+        let nearer = (-b - sqrt(discriminant)) / 2.0;
+        if nearer > 0.0 {
+            return nearer;
+        }
+    }
+    return NO_HIT;
+}
+
+struct Hit {
+    /// Index into the scene, or −1 for a ray that hits nothing.
+    sphere_index: i32,
+    distance: f32,
+}
+
+/// The nearest sphere along the ray (chapter 5): every sphere is tried and the
+/// smallest positive distance wins.
+fn closest_hit(scene: ptr<function, array<Sphere, SPHERE_COUNT>>, origin: vec3<f32>, direction: vec3<f32>) -> Hit {
+    var hit = Hit(-1, NO_HIT);
+    for (var index = 0u; index < SPHERE_COUNT; index++) {
+        let distance = sphere_intersect((*scene)[index], origin, direction);
+        if distance != NO_HIT && (distance < hit.distance || hit.distance == NO_HIT) {
+            hit = Hit(i32(index), distance);
+        }
+    }
+    return hit;
+}
+
+// ---------------------------------------------------------------------------
+// Light, shadow and reflection (chapters 6, 7 and 8).
+// ---------------------------------------------------------------------------
+
+/// Whether `point` is in a cast shadow (chapter 7): the ray towards the light
+/// hits a sphere nearer than the light itself.
+fn in_shadow(scene: ptr<function, array<Sphere, SPHERE_COUNT>>, point: vec3<f32>, to_light: vec3<f32>) -> bool {
+    let hit = closest_hit(scene, point, to_light);
+    return hit.sphere_index >= 0 && hit.distance < length(LIGHT_POSITION - point);
+}
+
+/// Colour of `point` on `sphere` under the Phong model (Formeln 12–19).
+/// In shadow only the ambient term remains (Formel 19): the port follows the
+/// document here, not the original's comma-expression slip that let a shadowed
+/// reflection keep the previous bounce's diffuse term.
+fn shade(scene: ptr<function, array<Sphere, SPHERE_COUNT>>, sphere: Sphere, point: vec3<f32>,
+         normal: vec3<f32>, camera_position: vec3<f32>) -> vec3<f32> {
+    let to_light = normalize(LIGHT_POSITION - point);
+    var intensity = sphere.ambient_strength;
+    if !in_shadow(scene, point, to_light) {
+        let diffuse = max(0.0, dot(to_light, normal));
+        // Formeln 15–18. The camera position serves every bounce, also for
+        // reflected rays, as in the original.
+        let to_camera = normalize(camera_position - point);
+        let reflected_light = normalize(reflect(-to_light, normal));
+        let specular = pow(max(0.0, dot(reflected_light, to_camera)), sphere.shininess);
+        intensity += diffuse + sphere.specular_strength * specular;
+    }
+    return sphere.colour * LIGHT_COLOUR * intensity;
+}
+
+/// Colour seen along one primary ray, with up to DEPTH − 1 reflections
+/// (chapter 8, Formel 22), iteratively since WGSL has no recursion: the first
+/// hit gives c₀ and the weight f₀; each later hit adds weight · cₖ and then
+/// scales the weight by its own reflectiveness. A ray that escapes adds nothing
+/// more, so the loop ends there.
+fn trace(scene: ptr<function, array<Sphere, SPHERE_COUNT>>, camera_position: vec3<f32>, primary_direction: vec3<f32>) -> vec3<f32> {
+    var colour = BACKGROUND_COLOUR;
+    var weight = 1.0;
+    var origin = camera_position;
+    var direction = primary_direction;
+    for (var bounce = 0u; bounce < DEPTH; bounce++) {
+        let hit = closest_hit(scene, origin, direction);
+        if hit.sphere_index < 0 {
+            break;
+        }
+        let sphere = (*scene)[hit.sphere_index];
+        let point = origin + direction * hit.distance;
+        let normal = normalize(point - sphere.centre);
+        let hit_colour = shade(scene, sphere, point, normal, camera_position);
+        if bounce == 0u {
+            colour = hit_colour;
+        } else {
+            colour += weight * hit_colour;
+        }
+        weight *= sphere.reflectiveness;
+        origin = point;
+        direction = reflect(direction, normal);
+    }
+    return colour;
+}
+
+// ---------------------------------------------------------------------------
+// Entry points.
+// ---------------------------------------------------------------------------
+
+/// One triangle that covers the whole target, generated from the vertex
+/// index: no vertex buffer.
+@vertex
+fn vs_main(@builtin(vertex_index) vertex_index: u32) -> @builtin(position) vec4<f32> {
+    let corner = vec2<f32>(f32((vertex_index << 1u) & 2u), f32(vertex_index & 2u));
+    return vec4<f32>(corner * 2.0 - 1.0, 0.0, 1.0);
+}
+
+@fragment
+fn fs_main(@builtin(position) position: vec4<f32>) -> @location(0) vec4<f32> {
+    let resolution = frame.resolution;
+    // WGSL's position has its origin top-left; Shadertoy's fragCoord bottom-left.
+    let frag_coord = vec2<f32>(position.x, resolution.y - position.y);
+    var scene = build_scene(frame.time);
+    let camera = build_camera(frame.time, frame.mouse.x, resolution);
+
+    var colour = vec3<f32>(0.0);
+    if ANTIALIASING_ENABLED {
+        // Chapter 9: nine samples 0.3 px apart, averaged with equal weight.
+        for (var i = -1; i <= 1; i++) {
+            for (var j = -1; j <= 1; j++) {
+                let offset = vec2<f32>(f32(i) * 0.3, f32(j) * 0.3);
+                let direction = primary_ray_direction(frag_coord + offset, resolution, camera);
+                colour += trace(&scene, camera.position, direction);
+            }
+        }
+        colour /= 9.0;
+    } else {
+        let direction = primary_ray_direction(frag_coord, resolution, camera);
+        colour = trace(&scene, camera.position, direction);
+    }
+    // Linear values straight into the 8-bit target, as the original does.
+    return vec4<f32>(colour, 1.0);
+}

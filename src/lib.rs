@@ -1,0 +1,19 @@
+//! Bouncing spheres ("Springende Sphären"): a WGSL port of a documented
+//! Shadertoy raytracer, with a renderer that draws into any texture view.
+//!
+//! - [`config`]: the options (the original's names and defaults) and the TOML file.
+//! - [`renderer`]: one frame into a texture view, the heart of it all.
+//! - [`offscreen`]: a frame into an image, for `spheres render` and the tests.
+//! - [`window`]: the demo window, a thin caller of the renderer.
+
+pub mod config;
+pub mod gpu;
+pub mod image_compare;
+pub mod mouse;
+pub mod offscreen;
+pub mod provenance;
+pub mod reference;
+pub mod renderer;
+pub mod shader;
+pub mod uniforms;
+pub mod window;

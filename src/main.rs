@@ -1,0 +1,180 @@
+//! The `spheres` command line: the demo window, offscreen renders and the
+//! example config. Parsing and error reporting only; the work is in the library.
+
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+use anyhow::Context as _;
+use clap::{Args, Parser, Subcommand};
+
+use spheres::config::{self, OPTION_SPECS};
+use spheres::gpu::Gpu;
+use spheres::offscreen;
+use spheres::provenance::{self, Provenance};
+use spheres::window;
+
+#[derive(Parser)]
+#[command(
+    name = "spheres",
+    version,
+    about = "Bouncing spheres: a raytraced room of spheres, ported from a Shadertoy shader to WGSL",
+    long_about = "Bouncing spheres (\"Springende Sphären\"): a raytraced room built only of spheres, \
+                  with four bouncing spheres, one point light, Phong shading, hard shadows and \
+                  reflections, while the camera orbits.\n\n\
+                  Without a command, opens the demo window.",
+    after_help = config_help(),
+    args_conflicts_with_subcommands = true
+)]
+struct Cli {
+    #[command(subcommand)]
+    command: Option<Command>,
+    #[command(flatten)]
+    window: WindowArgs,
+}
+
+#[derive(Subcommand)]
+enum Command {
+    /// Open the demo window (the default): drag with the left mouse button to steer the camera, Esc quits.
+    #[command(after_help = config_help())]
+    Window(WindowArgs),
+    /// Render one frame offscreen and write it as a PNG.
+    #[command(after_help = config_help())]
+    Render(RenderArgs),
+    /// Print the commented example config (all keys with their defaults and ranges).
+    ExampleConfig,
+}
+
+/// Where the options come from; shared by every command that renders.
+#[derive(Args, Clone, Default)]
+struct OptionArgs {
+    /// Read options from this TOML file (default: spheres.toml in the working directory, when present).
+    #[arg(long, value_name = "FILE")]
+    config: Option<PathBuf>,
+    /// Set one option, overriding the config file; repeatable, e.g. --set ANTIALIASING_ENABLED=false.
+    #[arg(long = "set", value_name = "KEY=VALUE")]
+    set: Vec<String>,
+}
+
+#[derive(Args, Clone, Default)]
+struct WindowArgs {
+    /// Initial window size in logical pixels.
+    #[arg(long, value_name = "WxH", value_parser = parse_size)]
+    size: Option<(u32, u32)>,
+    #[command(flatten)]
+    options: OptionArgs,
+}
+
+#[derive(Args)]
+struct RenderArgs {
+    /// Shadertoy's iTime in seconds.
+    #[arg(long, default_value_t = 0.0, value_parser = parse_time, allow_negative_numbers = true)]
+    time: f64,
+    /// Shadertoy's iMouse in pixels, origin bottom-left: X,Y (or X,Y,Z,W). Only X steers the camera.
+    #[arg(long, default_value = "0,0", value_parser = parse_mouse, allow_negative_numbers = true)]
+    mouse: [f32; 4],
+    /// Frame size in pixels.
+    #[arg(long, default_value = "1000x563", value_name = "WxH", value_parser = parse_size)]
+    size: (u32, u32),
+    /// Where to write the PNG.
+    #[arg(long, value_name = "FILE.png")]
+    out: PathBuf,
+    #[command(flatten)]
+    options: OptionArgs,
+}
+
+/// The config keys, for the help text of every command.
+fn config_help() -> String {
+    let mut text = String::from("Config keys (for --set and the config file):\n");
+    for spec in OPTION_SPECS {
+        text.push_str(&format!(
+            "  {:<24} default {:<6} {}; {}\n",
+            spec.key,
+            spec.default,
+            config::describe_kind(spec.kind),
+            spec.help
+        ));
+    }
+    text.push_str("\nIn the window: drag with the left mouse button to steer the camera; Esc quits.");
+    text
+}
+
+fn parse_size(text: &str) -> Result<(u32, u32), String> {
+    let bad = || format!("`{text}` is not a size: write WIDTHxHEIGHT in pixels, for example 1000x563");
+    let (width, height) = text.split_once(['x', 'X', '×']).ok_or_else(bad)?;
+    let width: u32 = width.trim().parse().map_err(|_| bad())?;
+    let height: u32 = height.trim().parse().map_err(|_| bad())?;
+    if width == 0 || height == 0 {
+        return Err(format!("`{text}` has no area: width and height must each be at least 1"));
+    }
+    Ok((width, height))
+}
+
+fn parse_mouse(text: &str) -> Result<[f32; 4], String> {
+    let bad = || format!("`{text}` is not a mouse position: write X,Y (or X,Y,Z,W) in pixels, for example 300,200");
+    let values: Vec<f32> = text
+        .split(',')
+        .map(|part| part.trim().parse::<f32>().map_err(|_| bad()))
+        .collect::<Result<_, _>>()?;
+    if values.iter().any(|value| !value.is_finite()) {
+        return Err(bad());
+    }
+    match values[..] {
+        [x, y] => Ok([x, y, 0.0, 0.0]),
+        [x, y, z, w] => Ok([x, y, z, w]),
+        _ => Err(bad()),
+    }
+}
+
+fn parse_time(text: &str) -> Result<f64, String> {
+    match text.trim().parse::<f64>() {
+        Ok(time) if time.is_finite() => Ok(time),
+        _ => Err(format!("`{text}` is not a time: write seconds as a number, for example 12.5")),
+    }
+}
+
+fn main() -> ExitCode {
+    env_logger::Builder::from_env(env_logger::Env::default().default_filter_or("warn")).init();
+    let cli = Cli::parse();
+    let result = match cli.command {
+        None => run_window(&cli.window),
+        Some(Command::Window(args)) => run_window(&args),
+        Some(Command::Render(args)) => run_render(&args),
+        Some(Command::ExampleConfig) => {
+            print!("{}", config::example_config());
+            Ok(())
+        }
+    };
+    match result {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(error) => {
+            eprintln!("error: {error:#}");
+            ExitCode::FAILURE
+        }
+    }
+}
+
+fn load_options(args: &OptionArgs) -> anyhow::Result<config::Options> {
+    Ok(config::load(args.config.as_deref(), &args.set)?)
+}
+
+fn run_window(args: &WindowArgs) -> anyhow::Result<()> {
+    let options = load_options(&args.options)?;
+    window::run(options, args.size.unwrap_or(window::DEFAULT_WINDOW_SIZE))
+}
+
+fn run_render(args: &RenderArgs) -> anyhow::Result<()> {
+    let options = load_options(&args.options)?;
+    let gpu = Gpu::new()?;
+    let image = offscreen::render_frame(&gpu, &options, args.size, args.time, args.mouse)?;
+    let provenance = Provenance {
+        time: args.time,
+        mouse: args.mouse,
+        size: args.size,
+        options,
+        adapter: gpu.adapter_description(),
+    };
+    provenance::write_png(&args.out, &image, &provenance)
+        .with_context(|| format!("cannot write the frame to {}", args.out.display()))?;
+    eprintln!("wrote {} ({}×{}, time {}, {})", args.out.display(), args.size.0, args.size.1, args.time, gpu.adapter_description());
+    Ok(())
+}

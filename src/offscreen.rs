@@ -1,0 +1,135 @@
+//! Headless rendering: one frame into a texture, read back as an image.
+//!
+//! Used by `spheres render`, the golden tests and the benchmarks alike.
+
+use crate::config::Options;
+use crate::gpu::Gpu;
+use crate::renderer::{FrameInputs, Renderer};
+
+/// The offscreen target format: linear 8-bit RGBA, like the original's
+/// WebGL framebuffer, so the shader's values land in the PNG unchanged.
+pub const OFFSCREEN_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba8Unorm;
+
+/// Copies from a texture to a buffer need rows padded to this many bytes.
+const ROW_ALIGNMENT: u32 = wgpu::COPY_BYTES_PER_ROW_ALIGNMENT;
+
+/// Why a frame could not be rendered offscreen.
+#[derive(Debug, thiserror::Error)]
+pub enum OffscreenError {
+    #[error("a frame of {width}×{height} pixels is not possible: width and height must each be from 1 to {max} on this adapter")]
+    BadSize { width: u32, height: u32, max: u32 },
+    #[error("reading the frame back from the GPU failed: {0}")]
+    Readback(String),
+    #[error("wgpu reported an error while rendering: {0}")]
+    Validation(String),
+}
+
+/// A renderer with a target texture of one size, reusable across frames.
+pub struct OffscreenRenderer {
+    pub renderer: Renderer,
+    texture: wgpu::Texture,
+    view: wgpu::TextureView,
+    readback: wgpu::Buffer,
+    size: (u32, u32),
+    padded_row_bytes: u32,
+}
+
+impl OffscreenRenderer {
+    pub fn new(gpu: &Gpu, options: &Options, size: (u32, u32)) -> Result<Self, OffscreenError> {
+        let (width, height) = size;
+        let max = gpu.max_texture_size();
+        if width == 0 || height == 0 || width > max || height > max {
+            return Err(OffscreenError::BadSize { width, height, max });
+        }
+        let renderer = Renderer::new(&gpu.device, OFFSCREEN_FORMAT, options);
+        let texture = gpu.device.create_texture(&wgpu::TextureDescriptor {
+            label: Some("offscreen frame"),
+            size: wgpu::Extent3d { width, height, depth_or_array_layers: 1 },
+            mip_level_count: 1,
+            sample_count: 1,
+            dimension: wgpu::TextureDimension::D2,
+            format: OFFSCREEN_FORMAT,
+            usage: wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::COPY_SRC,
+            view_formats: &[],
+        });
+        let view = texture.create_view(&wgpu::TextureViewDescriptor::default());
+        let padded_row_bytes = (width * 4).div_ceil(ROW_ALIGNMENT) * ROW_ALIGNMENT;
+        let readback = gpu.device.create_buffer(&wgpu::BufferDescriptor {
+            label: Some("offscreen readback"),
+            size: u64::from(padded_row_bytes) * u64::from(height),
+            usage: wgpu::BufferUsages::COPY_DST | wgpu::BufferUsages::MAP_READ,
+            mapped_at_creation: false,
+        });
+        Ok(Self { renderer, texture, view, readback, size, padded_row_bytes })
+    }
+
+    pub fn size(&self) -> (u32, u32) {
+        self.size
+    }
+
+    /// The target texture's view, for callers that draw without reading back.
+    pub fn view(&self) -> &wgpu::TextureView {
+        &self.view
+    }
+
+    /// Renders one frame at `time` with `mouse` and returns its pixels.
+    pub fn render(&self, gpu: &Gpu, time: f64, mouse: [f32; 4]) -> Result<image::RgbaImage, OffscreenError> {
+        let (width, height) = self.size;
+        let inputs = FrameInputs { time, size: self.size, mouse };
+        let mut encoder = gpu.device.create_command_encoder(&wgpu::CommandEncoderDescriptor {
+            label: Some("offscreen frame"),
+        });
+        self.renderer.render(&gpu.queue, &mut encoder, &self.view, &inputs, None);
+        encoder.copy_texture_to_buffer(
+            self.texture.as_image_copy(),
+            wgpu::TexelCopyBufferInfo {
+                buffer: &self.readback,
+                layout: wgpu::TexelCopyBufferLayout {
+                    offset: 0,
+                    bytes_per_row: Some(self.padded_row_bytes),
+                    rows_per_image: Some(height),
+                },
+            },
+            wgpu::Extent3d { width, height, depth_or_array_layers: 1 },
+        );
+        gpu.queue.submit([encoder.finish()]);
+
+        let slice = self.readback.slice(..);
+        let (sender, receiver) = std::sync::mpsc::channel();
+        slice.map_async(wgpu::MapMode::Read, move |result| {
+            // The receiver only disappears if this function has returned early.
+            let _ = sender.send(result);
+        });
+        gpu.device
+            .poll(wgpu::PollType::wait_indefinitely())
+            .map_err(|error| OffscreenError::Readback(error.to_string()))?;
+        receiver
+            .recv()
+            .map_err(|error| OffscreenError::Readback(error.to_string()))?
+            .map_err(|error| OffscreenError::Readback(error.to_string()))?;
+        let mut pixels = Vec::with_capacity((width * height * 4) as usize);
+        {
+            let mapped = slice.get_mapped_range().map_err(|error| OffscreenError::Readback(error.to_string()))?;
+            for row in mapped.chunks_exact(self.padded_row_bytes as usize) {
+                pixels.extend_from_slice(&row[..(width * 4) as usize]);
+            }
+        }
+        self.readback.unmap();
+        let errors = gpu.take_errors();
+        if !errors.is_empty() {
+            return Err(OffscreenError::Validation(errors.join("; ")));
+        }
+        Ok(image::RgbaImage::from_raw(width, height, pixels).expect("the readback holds exactly width × height pixels"))
+    }
+}
+
+/// Renders a single frame: the convenience path for `spheres render`.
+pub fn render_frame(
+    gpu: &Gpu,
+    options: &Options,
+    size: (u32, u32),
+    time: f64,
+    mouse: [f32; 4],
+) -> Result<image::RgbaImage, OffscreenError> {
+    OffscreenRenderer::new(gpu, options, size)?.render(gpu, time, mouse)
+}

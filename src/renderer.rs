@@ -1,0 +1,175 @@
+//! The renderer: draws one frame of the raytracer into any texture view.
+//!
+//! The window and the offscreen path are thin callers of [`Renderer`]. The
+//! options reach the shader as pipeline constants, so changing one rebuilds
+//! the pipeline (milliseconds) while each frame only uploads 32 bytes of
+//! uniforms and draws one triangle.
+
+use crate::config::Options;
+use crate::shader;
+use crate::uniforms::FrameUniforms;
+
+/// What changes from frame to frame.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct FrameInputs {
+    /// Shadertoy's `iTime`, in seconds.
+    pub time: f64,
+    /// Width and height of the target in pixels.
+    pub size: (u32, u32),
+    /// Shadertoy's `iMouse` in pixels, origin bottom-left.
+    pub mouse: [f32; 4],
+}
+
+impl FrameInputs {
+    /// The uniform block the shader reads for these inputs.
+    pub fn uniforms(&self) -> FrameUniforms {
+        FrameUniforms {
+            resolution: [self.size.0 as f32, self.size.1 as f32],
+            time: self.time as f32,
+            padding: 0.0,
+            mouse: self.mouse,
+        }
+    }
+}
+
+/// The compiled raytracer for one target format and one set of options.
+pub struct Renderer {
+    shader_module: wgpu::ShaderModule,
+    pipeline_layout: wgpu::PipelineLayout,
+    pipeline: wgpu::RenderPipeline,
+    uniform_buffer: wgpu::Buffer,
+    bind_group: wgpu::BindGroup,
+    target_format: wgpu::TextureFormat,
+    options: Options,
+}
+
+impl Renderer {
+    /// Builds the pipeline for `target_format`. The format must not be an
+    /// sRGB one: the original writes linear values straight into 8 bits.
+    pub fn new(device: &wgpu::Device, target_format: wgpu::TextureFormat, options: &Options) -> Self {
+        debug_assert!(!target_format.is_srgb(), "an sRGB target would encode the colours a second time");
+        let shader_module = device.create_shader_module(wgpu::ShaderModuleDescriptor {
+            label: Some(shader::RAYTRACER_PATH),
+            source: wgpu::ShaderSource::Wgsl(shader::RAYTRACER_WGSL.into()),
+        });
+        let bind_group_layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
+            label: Some("frame uniforms layout"),
+            entries: &[wgpu::BindGroupLayoutEntry {
+                binding: 0,
+                visibility: wgpu::ShaderStages::FRAGMENT,
+                ty: wgpu::BindingType::Buffer {
+                    ty: wgpu::BufferBindingType::Uniform,
+                    has_dynamic_offset: false,
+                    min_binding_size: wgpu::BufferSize::new(std::mem::size_of::<FrameUniforms>() as u64),
+                },
+                count: None,
+            }],
+        });
+        let pipeline_layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
+            label: Some("raytracer pipeline layout"),
+            bind_group_layouts: &[Some(&bind_group_layout)],
+            immediate_size: 0,
+        });
+        let uniform_buffer = device.create_buffer(&wgpu::BufferDescriptor {
+            label: Some("frame uniforms"),
+            size: std::mem::size_of::<FrameUniforms>() as u64,
+            usage: wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
+            mapped_at_creation: false,
+        });
+        let bind_group = device.create_bind_group(&wgpu::BindGroupDescriptor {
+            label: Some("frame uniforms"),
+            layout: &bind_group_layout,
+            entries: &[wgpu::BindGroupEntry { binding: 0, resource: uniform_buffer.as_entire_binding() }],
+        });
+        let pipeline = create_pipeline(device, &shader_module, &pipeline_layout, target_format, options);
+        Self {
+            shader_module,
+            pipeline_layout,
+            pipeline,
+            uniform_buffer,
+            bind_group,
+            target_format,
+            options: *options,
+        }
+    }
+
+    /// The options the current pipeline was built with.
+    pub fn options(&self) -> &Options {
+        &self.options
+    }
+
+    /// Rebuilds the pipeline when the options changed.
+    pub fn set_options(&mut self, device: &wgpu::Device, options: &Options) {
+        if *options != self.options {
+            self.pipeline =
+                create_pipeline(device, &self.shader_module, &self.pipeline_layout, self.target_format, options);
+            self.options = *options;
+        }
+    }
+
+    /// Records one frame into `encoder`, drawing over all of `target`.
+    /// The uniforms are written through `queue`, so submit `encoder` before
+    /// the next call.
+    pub fn render(
+        &self,
+        queue: &wgpu::Queue,
+        encoder: &mut wgpu::CommandEncoder,
+        target: &wgpu::TextureView,
+        inputs: &FrameInputs,
+        timestamp_writes: Option<wgpu::RenderPassTimestampWrites<'_>>,
+    ) {
+        queue.write_buffer(&self.uniform_buffer, 0, bytemuck::bytes_of(&inputs.uniforms()));
+        let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
+            label: Some("raytracer pass"),
+            color_attachments: &[Some(wgpu::RenderPassColorAttachment {
+                view: target,
+                depth_slice: None,
+                resolve_target: None,
+                // Every pixel is written, so the old contents need not be loaded.
+                ops: wgpu::Operations { load: wgpu::LoadOp::Clear(wgpu::Color::BLACK), store: wgpu::StoreOp::Store },
+            })],
+            depth_stencil_attachment: None,
+            timestamp_writes,
+            occlusion_query_set: None,
+            multiview_mask: None,
+        });
+        pass.set_pipeline(&self.pipeline);
+        pass.set_bind_group(0, &self.bind_group, &[]);
+        pass.draw(0..3, 0..1);
+    }
+}
+
+fn create_pipeline(
+    device: &wgpu::Device,
+    module: &wgpu::ShaderModule,
+    layout: &wgpu::PipelineLayout,
+    target_format: wgpu::TextureFormat,
+    options: &Options,
+) -> wgpu::RenderPipeline {
+    let constants = options.pipeline_constants();
+    device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
+        label: Some("raytracer pipeline"),
+        layout: Some(layout),
+        vertex: wgpu::VertexState {
+            module,
+            entry_point: Some(shader::VERTEX_ENTRY),
+            compilation_options: wgpu::PipelineCompilationOptions::default(),
+            buffers: &[],
+        },
+        primitive: wgpu::PrimitiveState::default(),
+        depth_stencil: None,
+        multisample: wgpu::MultisampleState::default(),
+        fragment: Some(wgpu::FragmentState {
+            module,
+            entry_point: Some(shader::FRAGMENT_ENTRY),
+            compilation_options: wgpu::PipelineCompilationOptions { constants: &constants, ..Default::default() },
+            targets: &[Some(wgpu::ColorTargetState {
+                format: target_format,
+                blend: None,
+                write_mask: wgpu::ColorWrites::ALL,
+            })],
+        }),
+        multiview_mask: None,
+        cache: None,
+    })
+}

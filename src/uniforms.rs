@@ -1,0 +1,23 @@
+//! The per-frame uniform block: what the host changes every frame.
+//!
+//! WGSL lays out a uniform struct by its own rules (a `vec4<f32>` is aligned
+//! to 16 bytes, a `vec2<f32>` to 8), and a `#[repr(C)]` Rust struct by C's. The
+//! two agree only when the fields are arranged in 16-byte groups with explicit
+//! padding, as below; `tests/shader_validation.rs` checks the size and every
+//! offset against naga's reflection of the shader so that they cannot drift.
+
+use bytemuck::{Pod, Zeroable};
+
+/// Mirrors `FrameUniforms` in `shaders/raytracer.wgsl`, field for field.
+#[repr(C)]
+#[derive(Debug, Clone, Copy, PartialEq, Pod, Zeroable)]
+pub struct FrameUniforms {
+    /// Shadertoy's `iResolution.xy`: the target's size in pixels.
+    pub resolution: [f32; 2],
+    /// Shadertoy's `iTime`, in seconds.
+    pub time: f32,
+    /// Keeps `mouse` on a 16-byte boundary.
+    pub padding: f32,
+    /// Shadertoy's `iMouse`, in pixels with the origin bottom-left.
+    pub mouse: [f32; 4],
+}

@@ -1,0 +1,330 @@
+//! The demo window: winit and a wgpu surface around the [`Renderer`].
+//!
+//! The window animates continuously, feeds the shader Shadertoy's `iTime`,
+//! `iResolution` and `iMouse`, and treats a 0×0 (minimized) window, an
+//! occluded one and an outdated or lost surface as normal events: it skips
+//! frames instead of failing, and stops redrawing while nothing is visible so
+//! that a minimized window does not spin the CPU.
+
+use std::sync::Arc;
+use std::time::{Duration, Instant};
+
+use anyhow::{anyhow, Context as _};
+use winit::application::ApplicationHandler;
+use winit::dpi::LogicalSize;
+use winit::event::{ElementState, MouseButton, WindowEvent};
+use winit::event_loop::{ActiveEventLoop, ControlFlow, EventLoop};
+use winit::keyboard::{Key, NamedKey};
+use winit::window::{Window, WindowId};
+
+use crate::config::Options;
+use crate::gpu::{self, Gpu};
+use crate::mouse::ShadertoyMouse;
+use crate::renderer::{FrameInputs, Renderer};
+
+/// The original page's canvas size.
+pub const DEFAULT_WINDOW_SIZE: (u32, u32) = (1000, 563);
+
+/// How often the title bar's frame time is refreshed.
+const TITLE_REFRESH: Duration = Duration::from_millis(500);
+
+/// Opens the window and runs until it is closed or Esc is pressed.
+pub fn run(options: Options, size: (u32, u32)) -> anyhow::Result<()> {
+    check_display()?;
+    let event_loop = EventLoop::new().map_err(|error| {
+        anyhow!("cannot open a window ({error}); to render without a display use `spheres render`")
+    })?;
+    event_loop.set_control_flow(ControlFlow::Poll);
+    let mut app = App { options, size, state: None, failure: None };
+    event_loop.run_app(&mut app).context("the window's event loop failed")?;
+    match app.failure {
+        Some(error) => Err(error),
+        None => Ok(()),
+    }
+}
+
+/// Fails early, with advice, when there is no display server to talk to.
+fn check_display() -> anyhow::Result<()> {
+    #[cfg(all(unix, not(target_os = "macos")))]
+    {
+        let has = |name: &str| std::env::var_os(name).is_some_and(|value| !value.is_empty());
+        if !has("DISPLAY") && !has("WAYLAND_DISPLAY") {
+            return Err(anyhow!(
+                "no display: neither DISPLAY nor WAYLAND_DISPLAY is set. \
+                 To render a frame without a window use `spheres render --out frame.png`"
+            ));
+        }
+    }
+    Ok(())
+}
+
+struct App {
+    options: Options,
+    size: (u32, u32),
+    state: Option<WindowState>,
+    /// The error that ended the event loop, reported after it returns.
+    failure: Option<anyhow::Error>,
+}
+
+/// Everything that exists while the window is open.
+struct WindowState {
+    window: Arc<Window>,
+    surface: wgpu::Surface<'static>,
+    surface_config: wgpu::SurfaceConfiguration,
+    /// The non-sRGB view format the pipeline renders into.
+    view_format: wgpu::TextureFormat,
+    gpu: Gpu,
+    renderer: Renderer,
+    mouse: ShadertoyMouse,
+    start: Instant,
+    /// False while the window is minimized or fully covered.
+    visible: bool,
+    frame_times: FrameTimes,
+}
+
+/// Frame times since the title bar was last refreshed.
+struct FrameTimes {
+    last_frame: Option<Instant>,
+    last_title: Instant,
+    milliseconds: Vec<f64>,
+}
+
+impl ApplicationHandler for App {
+    fn resumed(&mut self, event_loop: &ActiveEventLoop) {
+        if self.state.is_some() {
+            return;
+        }
+        match WindowState::new(event_loop, &self.options, self.size) {
+            Ok(state) => {
+                state.window.request_redraw();
+                self.state = Some(state);
+            }
+            Err(error) => {
+                self.failure = Some(error);
+                event_loop.exit();
+            }
+        }
+    }
+
+    fn window_event(&mut self, event_loop: &ActiveEventLoop, _id: WindowId, event: WindowEvent) {
+        let Some(state) = self.state.as_mut() else { return };
+        match event {
+            WindowEvent::CloseRequested => event_loop.exit(),
+            WindowEvent::KeyboardInput { event, .. }
+                if event.state == ElementState::Pressed && event.logical_key == Key::Named(NamedKey::Escape) =>
+            {
+                event_loop.exit();
+            }
+            WindowEvent::Resized(size) => state.resize(size.width, size.height),
+            WindowEvent::ScaleFactorChanged { .. } => {
+                let size = state.window.inner_size();
+                state.resize(size.width, size.height);
+            }
+            WindowEvent::Occluded(occluded) => {
+                state.visible = !occluded && state.surface_config.width > 0;
+                if state.visible {
+                    state.window.request_redraw();
+                }
+            }
+            WindowEvent::CursorMoved { position, .. } => {
+                let height = state.window.inner_size().height;
+                state.mouse.cursor_moved(ShadertoyMouse::to_shadertoy(position.x, position.y, height));
+            }
+            WindowEvent::CursorLeft { .. } => state.mouse.cursor_left(),
+            WindowEvent::MouseInput { state: button_state, button: MouseButton::Left, .. } => match button_state {
+                ElementState::Pressed => state.mouse.button_pressed(),
+                ElementState::Released => state.mouse.button_released(),
+            },
+            WindowEvent::RedrawRequested => {
+                if let Err(error) = state.draw() {
+                    self.failure = Some(error);
+                    event_loop.exit();
+                }
+            }
+            _ => {}
+        }
+    }
+
+    fn about_to_wait(&mut self, event_loop: &ActiveEventLoop) {
+        // Animate while visible; otherwise sleep until an event arrives.
+        match self.state.as_ref() {
+            Some(state) if state.visible => {
+                event_loop.set_control_flow(ControlFlow::Poll);
+                state.window.request_redraw();
+            }
+            _ => event_loop.set_control_flow(ControlFlow::Wait),
+        }
+    }
+}
+
+impl WindowState {
+    fn new(event_loop: &ActiveEventLoop, options: &Options, size: (u32, u32)) -> anyhow::Result<Self> {
+        let attributes = Window::default_attributes()
+            .with_title("Bouncing spheres")
+            .with_inner_size(LogicalSize::new(size.0, size.1));
+        let window = Arc::new(event_loop.create_window(attributes).context("cannot create the window")?);
+        let instance = gpu::new_instance();
+        let surface = instance
+            .create_surface(Arc::clone(&window))
+            .context("cannot create a drawing surface for the window")?;
+        let gpu = Gpu::with_instance(instance, Some(&surface))?;
+        let capabilities = surface.get_capabilities(&gpu.adapter);
+        let (format, view_format) = choose_formats(&capabilities.formats)
+            .ok_or_else(|| anyhow!("the window's surface offers no 8-bit RGBA or BGRA format: {:?}", capabilities.formats))?;
+        let physical = window.inner_size();
+        let surface_config = wgpu::SurfaceConfiguration {
+            usage: wgpu::TextureUsages::RENDER_ATTACHMENT,
+            format,
+            width: physical.width,
+            height: physical.height,
+            present_mode: wgpu::PresentMode::AutoVsync,
+            desired_maximum_frame_latency: 2,
+            alpha_mode: capabilities.alpha_modes.first().copied().unwrap_or(wgpu::CompositeAlphaMode::Auto),
+            view_formats: if view_format == format { vec![] } else { vec![view_format] },
+            ..surface
+                .get_default_config(&gpu.adapter, physical.width.max(1), physical.height.max(1))
+                .ok_or_else(|| anyhow!("the adapter cannot present to this window"))?
+        };
+        let renderer = Renderer::new(&gpu.device, view_format, options);
+        let mut state = Self {
+            window,
+            surface,
+            surface_config,
+            view_format,
+            gpu,
+            renderer,
+            mouse: ShadertoyMouse::default(),
+            start: Instant::now(),
+            visible: true,
+            frame_times: FrameTimes { last_frame: None, last_title: Instant::now(), milliseconds: Vec::new() },
+        };
+        state.resize(physical.width, physical.height);
+        Ok(state)
+    }
+
+    /// Reconfigures the surface; a 0×0 size (minimized) stops drawing until
+    /// the window has an area again, since wgpu cannot configure 0×0.
+    fn resize(&mut self, width: u32, height: u32) {
+        if width == 0 || height == 0 {
+            self.visible = false;
+            return;
+        }
+        self.surface_config.width = width;
+        self.surface_config.height = height;
+        self.surface.configure(&self.gpu.device, &self.surface_config);
+        self.visible = true;
+        self.window.request_redraw();
+    }
+
+    fn draw(&mut self) -> anyhow::Result<()> {
+        if !self.visible {
+            return Ok(());
+        }
+        let frame = match self.surface.get_current_texture() {
+            wgpu::CurrentSurfaceTexture::Success(frame) => frame,
+            wgpu::CurrentSurfaceTexture::Suboptimal(frame) => {
+                // Draw this one, then match the surface again.
+                self.present(frame);
+                let size = self.window.inner_size();
+                self.resize(size.width, size.height);
+                return Ok(());
+            }
+            wgpu::CurrentSurfaceTexture::Timeout | wgpu::CurrentSurfaceTexture::Occluded => return Ok(()),
+            wgpu::CurrentSurfaceTexture::Outdated | wgpu::CurrentSurfaceTexture::Lost => {
+                let size = self.window.inner_size();
+                self.resize(size.width, size.height);
+                return Ok(());
+            }
+            wgpu::CurrentSurfaceTexture::Validation => {
+                let errors = self.gpu.take_errors();
+                return Err(anyhow!("the surface refused a frame: {}", errors.join("; ")));
+            }
+        };
+        self.present(frame);
+        Ok(())
+    }
+
+    fn present(&mut self, frame: wgpu::SurfaceTexture) {
+        let view = frame.texture.create_view(&wgpu::TextureViewDescriptor {
+            label: Some("window frame"),
+            format: Some(self.view_format),
+            ..Default::default()
+        });
+        let inputs = FrameInputs {
+            time: self.start.elapsed().as_secs_f64(),
+            size: (self.surface_config.width, self.surface_config.height),
+            mouse: self.mouse.uniform(),
+        };
+        let mut encoder = self
+            .gpu
+            .device
+            .create_command_encoder(&wgpu::CommandEncoderDescriptor { label: Some("window frame") });
+        self.renderer.render(&self.gpu.queue, &mut encoder, &view, &inputs, None);
+        self.gpu.queue.submit([encoder.finish()]);
+        self.window.pre_present_notify();
+        self.gpu.queue.present(frame);
+        self.mouse.frame_drawn();
+        for error in self.gpu.take_errors() {
+            log::error!("{error}");
+        }
+        self.update_title();
+    }
+
+    fn update_title(&mut self) {
+        let now = Instant::now();
+        if let Some(last) = self.frame_times.last_frame.replace(now) {
+            self.frame_times.milliseconds.push((now - last).as_secs_f64() * 1000.0);
+        }
+        if now - self.frame_times.last_title < TITLE_REFRESH || self.frame_times.milliseconds.is_empty() {
+            return;
+        }
+        let times = &mut self.frame_times.milliseconds;
+        times.sort_by(f64::total_cmp);
+        let median = times[times.len() / 2];
+        times.clear();
+        self.frame_times.last_title = now;
+        let options = self.renderer.options();
+        self.window.set_title(&format!(
+            "Bouncing spheres · {median:.1} ms ({:.0} fps) · {}×{} · AA {} · DEPTH {} · drag to steer, Esc quits",
+            1000.0 / median,
+            self.surface_config.width,
+            self.surface_config.height,
+            if options.antialiasing_enabled { "on" } else { "off" },
+            options.depth,
+        ));
+    }
+}
+
+/// The surface format and the view format to render through. The original's
+/// colours need a non-sRGB view; when the surface offers only sRGB formats,
+/// the non-sRGB view of the same texture is used instead.
+fn choose_formats(formats: &[wgpu::TextureFormat]) -> Option<(wgpu::TextureFormat, wgpu::TextureFormat)> {
+    use wgpu::TextureFormat::{Bgra8Unorm, Bgra8UnormSrgb, Rgba8Unorm, Rgba8UnormSrgb};
+    let linear = formats.iter().copied().find(|format| matches!(format, Bgra8Unorm | Rgba8Unorm));
+    if let Some(format) = linear {
+        return Some((format, format));
+    }
+    formats
+        .iter()
+        .copied()
+        .find(|format| matches!(format, Bgra8UnormSrgb | Rgba8UnormSrgb))
+        .map(|format| (format, format.remove_srgb_suffix()))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn prefers_a_linear_surface_format() {
+        use wgpu::TextureFormat::{Bgra8Unorm, Bgra8UnormSrgb};
+        assert_eq!(choose_formats(&[Bgra8UnormSrgb, Bgra8Unorm]), Some((Bgra8Unorm, Bgra8Unorm)));
+    }
+
+    #[test]
+    fn renders_through_a_linear_view_of_an_srgb_surface() {
+        use wgpu::TextureFormat::{Bgra8Unorm, Bgra8UnormSrgb, Rgba16Float};
+        assert_eq!(choose_formats(&[Rgba16Float, Bgra8UnormSrgb]), Some((Bgra8UnormSrgb, Bgra8Unorm)));
+        assert_eq!(choose_formats(&[Rgba16Float]), None);
+    }
+}

@@ -1,0 +1,132 @@
+//! The `spheres` binary as a user runs it: help, offscreen renders with
+//! provenance, and clear refusals of bad input.
+
+use std::path::PathBuf;
+use std::process::{Command, Output};
+
+fn spheres(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_spheres"))
+        .args(args)
+        .env("XDG_RUNTIME_DIR", std::env::var("XDG_RUNTIME_DIR").unwrap_or_else(|_| "/tmp".into()))
+        .env_remove("DISPLAY")
+        .env_remove("WAYLAND_DISPLAY")
+        .current_dir(std::env::temp_dir())
+        .output()
+        .expect("the spheres binary runs")
+}
+
+fn stderr(output: &Output) -> String {
+    String::from_utf8_lossy(&output.stderr).into_owned()
+}
+
+fn scratch_dir(name: &str) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("spheres-cli-test-{name}-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    dir
+}
+
+#[test]
+fn every_command_has_help() {
+    for args in [&["--help"][..], &["render", "--help"], &["window", "--help"], &["example-config", "--help"]] {
+        let output = spheres(args);
+        assert!(output.status.success(), "{args:?}: {}", stderr(&output));
+        let text = String::from_utf8_lossy(&output.stdout);
+        assert!(text.contains("Usage:"), "{args:?}: {text}");
+    }
+    let text = String::from_utf8_lossy(&spheres(&["render", "--help"]).stdout).into_owned();
+    assert!(text.contains("ANTIALIASING_ENABLED") && text.contains("--set"), "{text}");
+}
+
+#[test]
+fn render_writes_a_png_that_says_how_to_render_it_again() {
+    let dir = scratch_dir("render");
+    let first = dir.join("first.png");
+    let output = spheres(&[
+        "render", "--time", "2.5", "--mouse", "120,40", "--size", "64x36", "--set", "DEPTH=2",
+        "--out", first.to_str().unwrap(),
+    ]);
+    assert!(output.status.success(), "{}", stderr(&output));
+    let image = image::open(&first).unwrap().to_rgba8();
+    assert_eq!(image.dimensions(), (64, 36));
+
+    let chunks = spheres::provenance::read_png_text(&first).unwrap();
+    let get = |key: &str| chunks.iter().find(|(k, _)| k == key).map(|(_, v)| v.clone()).unwrap_or_default();
+    assert_eq!(get("spheres.time"), "2.5");
+    assert_eq!(get("spheres.mouse"), "120,40,0,0");
+    assert_eq!(get("spheres.size"), "64x36");
+    assert_eq!(get("spheres.DEPTH"), "2");
+    assert!(get("spheres.adapter").contains("Vulkan"), "adapter: {}", get("spheres.adapter"));
+    assert!(get("Software").starts_with("spheres "));
+
+    // The recorded command, run again, gives the same pixels.
+    let command = get("spheres.command");
+    let second = dir.join("second.png");
+    let mut args: Vec<String> = command.split_whitespace().skip(1).map(str::to_string).collect();
+    args.extend(["--out".to_string(), second.to_str().unwrap().to_string()]);
+    let args: Vec<&str> = args.iter().map(String::as_str).collect();
+    let output = spheres(&args);
+    assert!(output.status.success(), "{command}: {}", stderr(&output));
+    assert_eq!(image::open(&second).unwrap().to_rgba8(), image, "re-rendering from the provenance chunk");
+    std::fs::remove_dir_all(dir).ok();
+}
+
+#[test]
+fn a_bad_config_is_refused_with_its_location_and_no_panic() {
+    let dir = scratch_dir("config");
+    let config = dir.join("bad.toml");
+    for (text, expected) in [
+        ("DEPTH = 0\n", "bad.toml:1:1: DEPTH = 0 is out of range"),
+        ("\nSTART_FOV = 200\n", "bad.toml:2:1: START_FOV = 200 is out of range"),
+        ("DEPTH = [\n", "not valid TOML"),
+        ("COLOUR = 1\n", "unknown key `COLOUR`"),
+        ("DEPTH = \"3\"\n", "wrong type"),
+    ] {
+        std::fs::write(&config, text).unwrap();
+        for command in ["render", "window"] {
+            let mut args = vec![command, "--config", config.to_str().unwrap()];
+            if command == "render" {
+                args.extend(["--out", "unused.png"]);
+            }
+            let output = spheres(&args);
+            let message = stderr(&output);
+            assert_eq!(output.status.code(), Some(1), "{command} with {text:?}: {message}");
+            assert!(message.contains(expected), "{command} with {text:?}: {message}");
+            assert!(!message.contains("panicked"), "{message}");
+        }
+    }
+    std::fs::remove_dir_all(dir).ok();
+}
+
+#[test]
+fn bad_arguments_are_refused_with_advice() {
+    for (args, expected) in [
+        (&["render", "--size", "0x10", "--out", "x.png"][..], "has no area"),
+        (&["render", "--size", "big", "--out", "x.png"], "WIDTHxHEIGHT"),
+        (&["render", "--mouse", "1", "--out", "x.png"], "X,Y"),
+        (&["render", "--time", "nan", "--out", "x.png"], "not a time"),
+        (&["render", "--set", "DEPTH=99", "--out", "x.png"], "--set DEPTH=99: DEPTH = 99 is out of range"),
+        (&["render", "--size", "100000x10", "--out", "x.png"], "width and height must each be from 1 to"),
+    ] {
+        let output = spheres(args);
+        let message = stderr(&output);
+        assert!(!output.status.success(), "{args:?} should fail");
+        assert!(message.contains(expected), "{args:?}: {message}");
+        assert!(!message.contains("panicked"), "{message}");
+    }
+}
+
+#[test]
+fn a_write_that_fails_is_reported() {
+    let output = spheres(&["render", "--size", "8x8", "--out", "/nonexistent-dir/frame.png"]);
+    let message = stderr(&output);
+    assert_eq!(output.status.code(), Some(1), "{message}");
+    assert!(message.contains("/nonexistent-dir/frame.png"), "{message}");
+}
+
+#[test]
+fn the_window_without_a_display_points_to_render() {
+    let output = spheres(&[]);
+    let message = stderr(&output);
+    assert_eq!(output.status.code(), Some(1), "{message}");
+    assert!(message.contains("no display") && message.contains("spheres render"), "{message}");
+}

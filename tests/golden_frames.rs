@@ -1,0 +1,60 @@
+//! Golden frames: the renderer's output on lavapipe at fixed times and
+//! mouse positions, with antialiasing on and off and several depths.
+//!
+//! Each golden was checked by eye when it was blessed and agrees with the
+//! f64 reference renderer (tests/reference_match.rs), so a golden cannot
+//! quietly enshrine a bug of the GPU port.
+
+mod common;
+
+use common::{check_golden, gpu, render, Thresholds};
+use spheres::config::Options;
+
+/// Measured on lavapipe (Mesa 22.3.6, LLVM 15, Vulkan 1.3, x86-64, 2 cores):
+/// a frame matches its golden exactly on the machine that blessed it. The
+/// bound allows for llvmpipe's approximate sin/pow/sqrt, which differ by a
+/// level or two between CPU models, and for the few edge pixels that such a
+/// difference flips from one object to the other.
+const LAVAPIPE: Thresholds = Thresholds { flip_mean: 0.01, differing_fraction: 0.005, tolerance: 2 };
+
+const SIZE: (u32, u32) = (320, 180);
+
+fn options(antialiasing: bool, depth: u32) -> Options {
+    Options { antialiasing_enabled: antialiasing, depth, ..Options::default() }
+}
+
+fn golden(name: &str, options: Options, time: f64, mouse_x: f32) {
+    let frame = render(&gpu(), &options, SIZE, time, mouse_x);
+    let difference = check_golden(name, &frame, LAVAPIPE);
+    eprintln!("{name}: {difference}");
+}
+
+#[test]
+fn resting_spheres_at_time_zero() {
+    golden("t0_aa_depth3", options(true, 3), 0.0, 0.0);
+}
+
+#[test]
+fn one_second_without_antialiasing() {
+    golden("t1_noaa_depth3", options(false, 3), 1.0, 0.0);
+}
+
+#[test]
+fn one_second_with_antialiasing() {
+    golden("t1_aa_depth3", options(true, 3), 1.0, 0.0);
+}
+
+#[test]
+fn mouse_steered_single_bounce() {
+    golden("t7.3_m250_aa_depth1", options(true, 1), 7.3, 250.0);
+}
+
+#[test]
+fn deep_reflections_without_antialiasing() {
+    golden("t42_m640_noaa_depth8", options(false, 8), 42.0, 640.0);
+}
+
+#[test]
+fn mirror_sphere_in_view() {
+    golden("t3.9_m0_aa_depth3", options(true, 3), 3.9, 0.0);
+}
