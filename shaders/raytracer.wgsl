@@ -27,6 +27,13 @@ override CAMERA_HEIGHT: f32 = 2.0;
 override RADIUS_OF_CAMERA_ORBIT: f32 = 5.0;
 /// Bounce amplitude of the four spheres (chapter 10).
 override JUMP_HEIGHT: f32 = 2.0;
+/// Radius of the six spheres that form the room. Their surfaces stay where the
+/// seed puts them (y = 0 and 5, x = ±5, z = −5 and 15) at any radius: each
+/// centre lies WALL_RADIUS behind its surface.
+override WALL_RADIUS: f32 = 9000.0;
+/// true: the cancellation-free intersection (`sphere_intersect_robust`);
+/// false: the original's textbook quadratic (`sphere_intersect_textbook`).
+override ROBUST_INTERSECTION: bool = true;
 
 // ---------------------------------------------------------------------------
 // Per-frame input, laid out in 16-byte groups (see src/uniforms.rs).
@@ -52,6 +59,12 @@ struct FrameUniforms {
 struct Sphere {
     centre: vec3<f32>,
     radius: f32,
+    /// The point of the surface that faces the room, and the surface's unit
+    /// normal there (pointing away from the centre): centre = anchor −
+    /// radius · facing. The robust intersection works relative to the anchor,
+    /// so that a huge sphere's large coordinates never cancel.
+    anchor: vec3<f32>,
+    facing: vec3<f32>,
     colour: vec3<f32>,
     ambient_strength: f32,
     specular_strength: f32,
@@ -60,7 +73,6 @@ struct Sphere {
 }
 
 const SPHERE_COUNT: u32 = 10u;
-const WALL_RADIUS: f32 = 9000.0;
 const BACKGROUND_COLOUR: vec3<f32> = vec3<f32>(0.2, 0.2, 0.2);
 const LIGHT_POSITION: vec3<f32> = vec3<f32>(3.0, 3.0, 3.0);
 const LIGHT_COLOUR: vec3<f32> = vec3<f32>(1.0, 1.0, 1.0);
@@ -73,32 +85,44 @@ fn bounce_height(time: f32, frequency: f32, radius: f32) -> f32 {
     return abs(JUMP_HEIGHT * sin(time * frequency)) + radius;
 }
 
+/// A bouncing sphere resting on its centre; its anchor is its top.
+fn bouncing_sphere(centre: vec3<f32>, radius: f32, colour: vec3<f32>, ambient_strength: f32,
+                   shininess: f32, reflectiveness: f32) -> Sphere {
+    let up = vec3<f32>(0.0, 1.0, 0.0);
+    return Sphere(centre, radius, centre + radius * up, up, colour, ambient_strength, 0.7, shininess, reflectiveness);
+}
+
+/// A room sphere of radius WALL_RADIUS whose surface passes through `anchor`
+/// with normal `facing` (pointing into the room).
+fn wall_sphere(anchor: vec3<f32>, facing: vec3<f32>, colour: vec3<f32>, reflectiveness: f32) -> Sphere {
+    // With the seed's radius and anchors every coordinate is a whole number,
+    // so the centre is exact (for example −5 − 9000 = −9005).
+    let centre = anchor - WALL_RADIUS * facing;
+    return Sphere(centre, WALL_RADIUS, anchor, facing, colour, 0.1, 0.8, 128.0, reflectiveness);
+}
+
 /// The ten spheres at time `time`: four bouncing ones, then the six huge
 /// spheres whose surfaces form the room's floor, ceiling and walls.
 fn build_scene(time: f32) -> array<Sphere, SPHERE_COUNT> {
-    let wall = WALL_RADIUS;
+    let white = vec3<f32>(0.9, 0.9, 0.9);
     return array<Sphere, SPHERE_COUNT>(
         // Big, blue, slightly matt.
-        Sphere(vec3<f32>(-1.0, bounce_height(time, 3.0, 1.0), 0.0), 1.0,
-               vec3<f32>(0.1, 0.3, 0.7), 0.1, 0.7, 128.0, 0.3),
+        bouncing_sphere(vec3<f32>(-1.0, bounce_height(time, 3.0, 1.0), 0.0), 1.0, vec3<f32>(0.1, 0.3, 0.7), 0.1, 128.0, 0.3),
         // Small, purple.
-        Sphere(vec3<f32>(1.0, bounce_height(time, 1.0, 0.3), 0.0), 0.3,
-               vec3<f32>(0.5, 0.1, 0.4), 0.1, 0.7, 32.0, 0.3),
+        bouncing_sphere(vec3<f32>(1.0, bounce_height(time, 1.0, 0.3), 0.0), 0.3, vec3<f32>(0.5, 0.1, 0.4), 0.1, 32.0, 0.3),
         // Medium-small, green.
-        Sphere(vec3<f32>(-4.0, bounce_height(time, 2.0, 0.4), 2.0), 0.4,
-               vec3<f32>(0.2, 0.8, 0.2), 0.2, 0.7, 32.0, 0.3),
+        bouncing_sphere(vec3<f32>(-4.0, bounce_height(time, 2.0, 0.4), 2.0), 0.4, vec3<f32>(0.2, 0.8, 0.2), 0.2, 32.0, 0.3),
         // Medium-big, an almost perfect mirror.
-        Sphere(vec3<f32>(0.5, bounce_height(time, 1.5, 0.7), 4.3), 0.7,
-               vec3<f32>(0.1, 0.1, 0.1), 0.5, 0.7, 32.0, 1.0),
+        bouncing_sphere(vec3<f32>(0.5, bounce_height(time, 1.5, 0.7), 4.3), 0.7, vec3<f32>(0.1, 0.1, 0.1), 0.5, 32.0, 1.0),
         // Floor (surface at y = 0) and ceiling (y = 5).
-        Sphere(vec3<f32>(0.0, -wall, 0.0), wall, vec3<f32>(0.9, 0.9, 0.9), 0.1, 0.8, 128.0, 0.1),
-        Sphere(vec3<f32>(0.0, wall + 5.0, 0.0), wall, vec3<f32>(0.9, 0.9, 0.9), 0.1, 0.8, 128.0, 0.1),
+        wall_sphere(vec3<f32>(0.0, 0.0, 0.0), vec3<f32>(0.0, 1.0, 0.0), white, 0.1),
+        wall_sphere(vec3<f32>(0.0, 5.0, 0.0), vec3<f32>(0.0, -1.0, 0.0), white, 0.1),
         // Left wall, red (x = −5), and right wall, blue (x = 5).
-        Sphere(vec3<f32>(-(wall + 5.0), 0.0, 0.0), wall, vec3<f32>(1.0, 0.0, 0.0), 0.1, 0.8, 128.0, 0.3),
-        Sphere(vec3<f32>(wall + 5.0, 0.0, 0.0), wall, vec3<f32>(0.0, 0.0, 1.0), 0.1, 0.8, 128.0, 0.3),
+        wall_sphere(vec3<f32>(-5.0, 0.0, 0.0), vec3<f32>(1.0, 0.0, 0.0), vec3<f32>(1.0, 0.0, 0.0), 0.3),
+        wall_sphere(vec3<f32>(5.0, 0.0, 0.0), vec3<f32>(-1.0, 0.0, 0.0), vec3<f32>(0.0, 0.0, 1.0), 0.3),
         // Front wall (z = −5) and back wall (z = 15).
-        Sphere(vec3<f32>(0.0, 0.0, -(wall + 5.0)), wall, vec3<f32>(0.9, 0.9, 0.9), 0.1, 0.8, 128.0, 0.3),
-        Sphere(vec3<f32>(0.0, 0.0, wall + 15.0), wall, vec3<f32>(0.9, 0.9, 0.9), 0.1, 0.8, 128.0, 0.5),
+        wall_sphere(vec3<f32>(0.0, 0.0, -5.0), vec3<f32>(0.0, 0.0, 1.0), white, 0.3),
+        wall_sphere(vec3<f32>(0.0, 0.0, 15.0), vec3<f32>(0.0, 0.0, -1.0), white, 0.5),
     );
 }
 
@@ -179,6 +203,36 @@ fn primary_ray_direction(frag_coord: vec2<f32>, resolution: vec2<f32>, camera: C
 /// only the nearer root t₁ counts, and only when it lies ahead (t₁ > 0), so a
 /// ray that starts on a sphere's outside surface and leaves it never hits it.
 fn sphere_intersect(sphere: Sphere, origin: vec3<f32>, direction: vec3<f32>) -> f32 {
+    if ROBUST_INTERSECTION {
+        return sphere_intersect_robust(sphere, origin, direction);
+    }
+    return sphere_intersect_textbook(sphere, origin, direction);
+}
+
+/// The same root without cancellation, for any radius in f32.
+///
+/// With q = origin − anchor and centre = anchor − r·n, the quadratic's terms
+/// become b' = D·q + r (D·n) and c = |K − A|² − r² = q·q + 2r (q·n): the two
+/// r² that the textbook form subtracts never appear. The nearer root is then
+/// taken as t₁ = c / (√(b'² − c) − b'), which adds two positive numbers where
+/// (−b' − √(b'² − c)) would subtract two nearly equal ones. A ray heading away
+/// from the centre (b' ≥ 0) or starting inside or on the sphere (c ≤ 0) has
+/// no positive nearer root, exactly as in the textbook form.
+fn sphere_intersect_robust(sphere: Sphere, origin: vec3<f32>, direction: vec3<f32>) -> f32 {
+    let from_anchor = origin - sphere.anchor;
+    let half_b = dot(direction, from_anchor) + sphere.radius * dot(direction, sphere.facing);
+    let c = dot(from_anchor, from_anchor) + 2.0 * sphere.radius * dot(from_anchor, sphere.facing);
+    let discriminant = half_b * half_b - c;
+    if half_b >= 0.0 || c <= 0.0 || discriminant <= 0.0 {
+        return NO_HIT;
+    }
+    return c / (sqrt(discriminant) - half_b);
+}
+
+/// The original's form: the quadratic with the full centre, as Formel 11
+/// writes it. Exact enough for the seed's radius; for radii of 10⁶ and more
+/// its |K − A|² − r² loses most digits in f32.
+fn sphere_intersect_textbook(sphere: Sphere, origin: vec3<f32>, direction: vec3<f32>) -> f32 {
     let to_origin = origin - sphere.centre;
     let b = 2.0 * dot(direction, to_origin);
     // |K − A|² as the original computes it: the length, squared.
@@ -211,6 +265,16 @@ fn closest_hit(scene: ptr<function, array<Sphere, SPHERE_COUNT>>, origin: vec3<f
         }
     }
     return hit;
+}
+
+/// Unit normal at `point` on `sphere` (Formel 12). The robust form adds the
+/// small offset from the anchor to the large r·n instead of subtracting the
+/// large centre from the point.
+fn surface_normal(sphere: Sphere, point: vec3<f32>) -> vec3<f32> {
+    if ROBUST_INTERSECTION {
+        return normalize((point - sphere.anchor) + sphere.radius * sphere.facing);
+    }
+    return normalize(point - sphere.centre);
 }
 
 // ---------------------------------------------------------------------------
@@ -261,7 +325,7 @@ fn trace(scene: ptr<function, array<Sphere, SPHERE_COUNT>>, camera_position: vec
         }
         let sphere = (*scene)[hit.sphere_index];
         let point = origin + direction * hit.distance;
-        let normal = normalize(point - sphere.centre);
+        let normal = surface_normal(sphere, point);
         let hit_colour = shade(scene, sphere, point, normal, camera_position);
         if bounce == 0u {
             colour = hit_colour;

@@ -23,6 +23,8 @@ pub enum ValueKind {
     Integer { min: i64, max: i64 },
     /// A number (integer or float) in `min..=max`.
     Number { min: f64, max: f64 },
+    /// One of a few strings.
+    Choice(&'static [&'static str]),
 }
 
 /// One option: its key, kind, default and the line of help the example
@@ -36,8 +38,8 @@ pub struct OptionSpec {
     pub help: &'static str,
 }
 
-/// Every option, in the order of the original shader's top block.
-pub const OPTION_SPECS: [OptionSpec; 7] = [
+/// Every option: the original shader's top block, then the port's own.
+pub const OPTION_SPECS: [OptionSpec; 9] = [
     OptionSpec {
         key: "ANTIALIASING_ENABLED",
         kind: ValueKind::Boolean,
@@ -80,7 +82,37 @@ pub const OPTION_SPECS: [OptionSpec; 7] = [
         default: "2.0",
         help: "Bounce amplitude of the four spheres; above 3 the big sphere would rise into the ceiling",
     },
+    OptionSpec {
+        key: "WALL_RADIUS",
+        kind: ValueKind::Number { min: 100.0, max: 1e8 },
+        default: "9000.0",
+        help: "Radius of the six spheres that form the room; their surfaces stay where the seed puts them at any radius",
+    },
+    OptionSpec {
+        key: "INTERSECTION",
+        kind: ValueKind::Choice(&["robust", "textbook"]),
+        default: "\"robust\"",
+        help: "Ray-sphere intersection: \"robust\" stays exact in f32 at any WALL_RADIUS, \"textbook\" is the original's quadratic",
+    },
 ];
+
+/// How the shader intersects rays with spheres.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Intersection {
+    /// Relative to the surface point facing the room, with the stable root.
+    Robust,
+    /// The original's quadratic with the full centre.
+    Textbook,
+}
+
+impl Intersection {
+    pub fn name(self) -> &'static str {
+        match self {
+            Intersection::Robust => "robust",
+            Intersection::Textbook => "textbook",
+        }
+    }
+}
 
 /// Smallest and largest field of view the oscillation may reach, in degrees.
 /// At 0° the projection plane moves to infinity, at 180° onto the camera.
@@ -96,6 +128,8 @@ pub struct Options {
     pub camera_height: f64,
     pub radius_of_camera_orbit: f64,
     pub jump_height: f64,
+    pub wall_radius: f64,
+    pub intersection: Intersection,
 }
 
 impl Default for Options {
@@ -109,6 +143,8 @@ impl Default for Options {
             camera_height: 2.0,
             radius_of_camera_orbit: 5.0,
             jump_height: 2.0,
+            wall_radius: 9000.0,
+            intersection: Intersection::Robust,
         }
     }
 }
@@ -119,6 +155,7 @@ enum CheckedValue {
     Boolean(bool),
     Integer(i64),
     Number(f64),
+    Choice(&'static str),
 }
 
 impl Options {
@@ -132,6 +169,8 @@ impl Options {
             ("CAMERA_HEIGHT", self.camera_height),
             ("RADIUS_OF_CAMERA_ORBIT", self.radius_of_camera_orbit),
             ("JUMP_HEIGHT", self.jump_height),
+            ("WALL_RADIUS", self.wall_radius),
+            ("ROBUST_INTERSECTION", if self.intersection == Intersection::Robust { 1.0 } else { 0.0 }),
         ]
     }
 
@@ -146,6 +185,8 @@ impl Options {
             ("CAMERA_HEIGHT", format_number(self.camera_height)),
             ("RADIUS_OF_CAMERA_ORBIT", format_number(self.radius_of_camera_orbit)),
             ("JUMP_HEIGHT", format_number(self.jump_height)),
+            ("WALL_RADIUS", format_number(self.wall_radius)),
+            ("INTERSECTION", format!("\"{}\"", self.intersection.name())),
         ]
     }
 
@@ -159,6 +200,9 @@ impl Options {
             ("CAMERA_HEIGHT", CheckedValue::Number(v)) => self.camera_height = v,
             ("RADIUS_OF_CAMERA_ORBIT", CheckedValue::Number(v)) => self.radius_of_camera_orbit = v,
             ("JUMP_HEIGHT", CheckedValue::Number(v)) => self.jump_height = v,
+            ("WALL_RADIUS", CheckedValue::Number(v)) => self.wall_radius = v,
+            ("INTERSECTION", CheckedValue::Choice("robust")) => self.intersection = Intersection::Robust,
+            ("INTERSECTION", CheckedValue::Choice(_)) => self.intersection = Intersection::Textbook,
             _ => unreachable!("OPTION_SPECS and Options::store disagree about {key}"),
         }
     }
@@ -295,9 +339,14 @@ impl ConfigBuilder {
         let key = key.trim();
         let value_text = value_text.trim();
         let document = format!("value = {value_text}");
+        // A bare word (INTERSECTION=textbook) is taken as the string it names.
+        let bare_word = !value_text.is_empty()
+            && value_text.chars().all(|c| c.is_ascii_alphabetic() || c == '_')
+            && !matches!(value_text, "true" | "false" | "inf" | "nan");
         let value = toml::from_str::<toml::Table>(&document)
             .ok()
             .and_then(|mut table| table.remove("value"))
+            .or_else(|| bare_word.then(|| toml::Value::String(value_text.to_string())))
             .ok_or_else(|| {
                 fail(
                     Some(key.to_string()),
@@ -406,6 +455,10 @@ fn check_value(spec: &OptionSpec, value: &toml::Value) -> Result<CheckedValue, S
                 Err(format!("{key} = {shown} is out of range: allowed is {range}"))
             }
         }
+        (ValueKind::Choice(choices), toml::Value::String(text)) => match choices.iter().find(|choice| **choice == text) {
+            Some(choice) => Ok(CheckedValue::Choice(choice)),
+            None => Err(format!("{key} = {shown} is not one of the choices: allowed is {range}")),
+        },
         _ => Err(format!(
             "{key} = {shown} has the wrong type ({}): {key} takes {range}",
             value.type_str()
@@ -420,6 +473,10 @@ pub fn describe_kind(kind: ValueKind) -> String {
         ValueKind::Integer { min, max } => format!("a whole number from {min} to {max}"),
         ValueKind::Number { min, max } => {
             format!("a number from {} to {}", format_number(min), format_number(max))
+        }
+        ValueKind::Choice(choices) => {
+            let quoted: Vec<String> = choices.iter().map(|choice| format!("\"{choice}\"")).collect();
+            format!("one of {}", quoted.join(", "))
         }
     }
 }

@@ -10,6 +10,9 @@ use crate::renderer::{FrameInputs, Renderer};
 /// WebGL framebuffer, so the shader's values land in the PNG unchanged.
 pub const OFFSCREEN_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba8Unorm;
 
+/// A float target that keeps the shader's values unclamped, NaN included.
+pub const LINEAR_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba32Float;
+
 /// Copies from a texture to a buffer need rows padded to this many bytes.
 const ROW_ALIGNMENT: u32 = wgpu::COPY_BYTES_PER_ROW_ALIGNMENT;
 
@@ -31,36 +34,49 @@ pub struct OffscreenRenderer {
     view: wgpu::TextureView,
     readback: wgpu::Buffer,
     size: (u32, u32),
+    format: wgpu::TextureFormat,
     padded_row_bytes: u32,
 }
 
 impl OffscreenRenderer {
+    /// An 8-bit target, as the window and the PNGs see the frame.
     pub fn new(gpu: &Gpu, options: &Options, size: (u32, u32)) -> Result<Self, OffscreenError> {
+        Self::with_format(gpu, options, size, OFFSCREEN_FORMAT)
+    }
+
+    /// A target of `format`: [`OFFSCREEN_FORMAT`] or [`LINEAR_FORMAT`].
+    pub fn with_format(
+        gpu: &Gpu,
+        options: &Options,
+        size: (u32, u32),
+        format: wgpu::TextureFormat,
+    ) -> Result<Self, OffscreenError> {
         let (width, height) = size;
         let max = gpu.max_texture_size();
         if width == 0 || height == 0 || width > max || height > max {
             return Err(OffscreenError::BadSize { width, height, max });
         }
-        let renderer = Renderer::new(&gpu.device, OFFSCREEN_FORMAT, options);
+        let renderer = Renderer::new(&gpu.device, format, options);
         let texture = gpu.device.create_texture(&wgpu::TextureDescriptor {
             label: Some("offscreen frame"),
             size: wgpu::Extent3d { width, height, depth_or_array_layers: 1 },
             mip_level_count: 1,
             sample_count: 1,
             dimension: wgpu::TextureDimension::D2,
-            format: OFFSCREEN_FORMAT,
+            format,
             usage: wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::COPY_SRC,
             view_formats: &[],
         });
         let view = texture.create_view(&wgpu::TextureViewDescriptor::default());
-        let padded_row_bytes = (width * 4).div_ceil(ROW_ALIGNMENT) * ROW_ALIGNMENT;
+        let pixel_bytes = format.block_copy_size(None).expect("a colour format");
+        let padded_row_bytes = (width * pixel_bytes).div_ceil(ROW_ALIGNMENT) * ROW_ALIGNMENT;
         let readback = gpu.device.create_buffer(&wgpu::BufferDescriptor {
             label: Some("offscreen readback"),
             size: u64::from(padded_row_bytes) * u64::from(height),
             usage: wgpu::BufferUsages::COPY_DST | wgpu::BufferUsages::MAP_READ,
             mapped_at_creation: false,
         });
-        Ok(Self { renderer, texture, view, readback, size, padded_row_bytes })
+        Ok(Self { renderer, texture, view, readback, size, format, padded_row_bytes })
     }
 
     pub fn size(&self) -> (u32, u32) {
@@ -72,9 +88,28 @@ impl OffscreenRenderer {
         &self.view
     }
 
-    /// Renders one frame at `time` with `mouse` and returns its pixels.
+    /// Renders one frame at `time` with `mouse` into the 8-bit target and
+    /// returns its pixels.
     pub fn render(&self, gpu: &Gpu, time: f64, mouse: [f32; 4]) -> Result<image::RgbaImage, OffscreenError> {
+        assert_eq!(self.format, OFFSCREEN_FORMAT, "render() reads an 8-bit target");
         let (width, height) = self.size;
+        let pixels = self.render_bytes(gpu, time, mouse)?;
+        Ok(image::RgbaImage::from_raw(width, height, pixels).expect("the readback holds exactly width × height pixels"))
+    }
+
+    /// Renders one frame into the float target and returns RGBA values,
+    /// top row first, exactly as the shader wrote them.
+    pub fn render_linear(&self, gpu: &Gpu, time: f64, mouse: [f32; 4]) -> Result<Vec<[f32; 4]>, OffscreenError> {
+        assert_eq!(self.format, LINEAR_FORMAT, "render_linear() reads a float target");
+        let bytes = self.render_bytes(gpu, time, mouse)?;
+        // The byte vector is not aligned for f32, so copy rather than cast.
+        Ok(bytemuck::pod_collect_to_vec::<u8, [f32; 4]>(&bytes))
+    }
+
+    /// Renders and reads back the target's bytes without row padding.
+    fn render_bytes(&self, gpu: &Gpu, time: f64, mouse: [f32; 4]) -> Result<Vec<u8>, OffscreenError> {
+        let (width, height) = self.size;
+        let row_bytes = (width * self.format.block_copy_size(None).expect("a colour format")) as usize;
         let inputs = FrameInputs { time, size: self.size, mouse };
         let mut encoder = gpu.device.create_command_encoder(&wgpu::CommandEncoderDescriptor {
             label: Some("offscreen frame"),
@@ -107,11 +142,11 @@ impl OffscreenRenderer {
             .recv()
             .map_err(|error| OffscreenError::Readback(error.to_string()))?
             .map_err(|error| OffscreenError::Readback(error.to_string()))?;
-        let mut pixels = Vec::with_capacity((width * height * 4) as usize);
+        let mut pixels = Vec::with_capacity(row_bytes * height as usize);
         {
             let mapped = slice.get_mapped_range().map_err(|error| OffscreenError::Readback(error.to_string()))?;
             for row in mapped.chunks_exact(self.padded_row_bytes as usize) {
-                pixels.extend_from_slice(&row[..(width * 4) as usize]);
+                pixels.extend_from_slice(&row[..row_bytes]);
             }
         }
         self.readback.unmap();
@@ -119,7 +154,7 @@ impl OffscreenRenderer {
         if !errors.is_empty() {
             return Err(OffscreenError::Validation(errors.join("; ")));
         }
-        Ok(image::RgbaImage::from_raw(width, height, pixels).expect("the readback holds exactly width × height pixels"))
+        Ok(pixels)
     }
 }
 

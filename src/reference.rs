@@ -13,8 +13,7 @@ use glam::{DMat3, DVec2, DVec3};
 
 use crate::config::Options;
 
-/// Room geometry and light of the seed scene (chapter 2).
-pub const WALL_RADIUS: f64 = 9000.0;
+/// Light and background of the seed scene (chapter 2).
 pub const LIGHT_POSITION: DVec3 = DVec3::new(3.0, 3.0, 3.0);
 pub const LIGHT_COLOUR: DVec3 = DVec3::ONE;
 pub const BACKGROUND: DVec3 = DVec3::splat(0.2);
@@ -74,28 +73,30 @@ impl Frame {
             shininess,
             reflectiveness,
         };
-        let wall = |centre: DVec3, colour: DVec3, reflectiveness: f64| Sphere {
-            centre,
-            radius: WALL_RADIUS,
+        // A room sphere whose surface passes through `anchor` with normal
+        // `facing`: its centre lies the wall radius behind the surface.
+        let r = options.wall_radius;
+        let wall = |anchor: DVec3, facing: DVec3, colour: DVec3, reflectiveness: f64| Sphere {
+            centre: anchor - r * facing,
+            radius: r,
             colour,
             ambient: 0.1,
             specular: 0.8,
             shininess: 128.0,
             reflectiveness,
         };
-        let r = WALL_RADIUS;
         let white = DVec3::splat(0.9);
         let spheres = vec![
             small(DVec3::new(-1.0, bounce(3.0, 1.0), 0.0), 1.0, DVec3::new(0.1, 0.3, 0.7), 0.1, 128.0, 0.3),
             small(DVec3::new(1.0, bounce(1.0, 0.3), 0.0), 0.3, DVec3::new(0.5, 0.1, 0.4), 0.1, 32.0, 0.3),
             small(DVec3::new(-4.0, bounce(2.0, 0.4), 2.0), 0.4, DVec3::new(0.2, 0.8, 0.2), 0.2, 32.0, 0.3),
             small(DVec3::new(0.5, bounce(1.5, 0.7), 4.3), 0.7, DVec3::splat(0.1), 0.5, 32.0, 1.0),
-            wall(DVec3::new(0.0, -r, 0.0), white, 0.1),
-            wall(DVec3::new(0.0, 5.0 + r, 0.0), white, 0.1),
-            wall(DVec3::new(-5.0 - r, 0.0, 0.0), DVec3::new(1.0, 0.0, 0.0), 0.3),
-            wall(DVec3::new(5.0 + r, 0.0, 0.0), DVec3::new(0.0, 0.0, 1.0), 0.3),
-            wall(DVec3::new(0.0, 0.0, -5.0 - r), white, 0.3),
-            wall(DVec3::new(0.0, 0.0, 15.0 + r), white, 0.5),
+            wall(DVec3::ZERO, DVec3::Y, white, 0.1),
+            wall(DVec3::new(0.0, 5.0, 0.0), DVec3::NEG_Y, white, 0.1),
+            wall(DVec3::new(-5.0, 0.0, 0.0), DVec3::X, DVec3::new(1.0, 0.0, 0.0), 0.3),
+            wall(DVec3::new(5.0, 0.0, 0.0), DVec3::NEG_X, DVec3::new(0.0, 0.0, 1.0), 0.3),
+            wall(DVec3::new(0.0, 0.0, -5.0), DVec3::Z, white, 0.3),
+            wall(DVec3::new(0.0, 0.0, 15.0), DVec3::NEG_Z, white, 0.5),
         ];
         let angle = time - mouse_x / 100.0;
         let fov = (options.start_fov + angle.sin() * options.variance_fov).to_radians();

@@ -20,12 +20,30 @@ pub struct FrameInputs {
     pub mouse: [f32; 4],
 }
 
+/// Every frame repeats after this many seconds of `iTime`, exactly.
+///
+/// Time enters the shader only through sin and cos: the orbit, sway and field
+/// of view through sin/cos(iTime − iMouse.x / 100) (period 2π), the camera's
+/// bob through cos(iTime) (2π), and the bounces through |sin(k · iTime)| for
+/// k = 3, 1, 2 and 1.5, whose periods π/3, π, π/2 and 2π/3 all divide 2π.
+pub const ANIMATION_PERIOD: f64 = std::f64::consts::TAU;
+
 impl FrameInputs {
+    /// The time handed to the shader: `time` reduced into [0, 2π) in f64.
+    /// The frame is the same (see [`ANIMATION_PERIOD`]), but an f32 of at
+    /// most 2π keeps 7 significant digits after the point where an f32 of
+    /// 10⁷ seconds keeps none, and the shader's sin and cos are exact only
+    /// for small arguments. So a demo left running for months, or
+    /// `--time 10000001`, renders as precisely as second 1.
+    pub fn shader_time(&self) -> f32 {
+        self.time.rem_euclid(ANIMATION_PERIOD) as f32
+    }
+
     /// The uniform block the shader reads for these inputs.
     pub fn uniforms(&self) -> FrameUniforms {
         FrameUniforms {
             resolution: [self.size.0 as f32, self.size.1 as f32],
-            time: self.time as f32,
+            time: self.shader_time(),
             padding: 0.0,
             mouse: self.mouse,
         }

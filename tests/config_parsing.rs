@@ -46,7 +46,8 @@ fn the_shipped_example_is_current_and_gives_the_defaults() {
 fn the_file_sets_every_key() {
     let options = from_toml(
         "ANTIALIASING_ENABLED = false\nDEPTH = 8\nSTART_FOV = 70\nVARIANCE_FOV = 5.5\n\
-         CAMERA_HEIGHT = 1.5\nRADIUS_OF_CAMERA_ORBIT = 3\nJUMP_HEIGHT = 0.5\n",
+         CAMERA_HEIGHT = 1.5\nRADIUS_OF_CAMERA_ORBIT = 3\nJUMP_HEIGHT = 0.5\n\
+         WALL_RADIUS = 1e6\nINTERSECTION = \"textbook\"\n",
     )
     .unwrap();
     assert_eq!(
@@ -59,6 +60,8 @@ fn the_file_sets_every_key() {
             camera_height: 1.5,
             radius_of_camera_orbit: 3.0,
             jump_height: 0.5,
+            wall_radius: 1e6,
+            intersection: config::Intersection::Textbook,
         }
     );
 }
@@ -121,6 +124,7 @@ fn out_of_range_values_name_key_value_and_range() {
         ("JUMP_HEIGHT = 4", "from 0.0 to 3.0"),
         ("START_FOV = nan", "from 1.0 to 179.0"),
         ("JUMP_HEIGHT = inf", "from 0.0 to 3.0"),
+        ("WALL_RADIUS = 10", "from 100.0 to 100000000.0"),
     ] {
         let error = error_of(&format!("# comment\n{text}\n"));
         let key = text.split(' ').next().unwrap();
@@ -129,6 +133,18 @@ fn out_of_range_values_name_key_value_and_range() {
         assert!(error.message.contains(text), "names key and value: {error}");
         assert!(error.message.contains("out of range") && error.message.contains(range), "{error}");
     }
+}
+
+#[test]
+fn intersection_takes_one_of_two_names() {
+    let error = error_of("INTERSECTION = \"exact\"\n");
+    assert!(error.message.contains("INTERSECTION = \"exact\" is not one of the choices"), "{error}");
+    assert!(error.message.contains("\"robust\", \"textbook\""), "{error}");
+    let error = error_of("INTERSECTION = 1\n");
+    assert!(error.message.contains("wrong type"), "{error}");
+    let mut builder = ConfigBuilder::new();
+    builder.apply_override("INTERSECTION=textbook").unwrap();
+    assert_eq!(builder.finish().unwrap().intersection, config::Intersection::Textbook);
 }
 
 #[test]
@@ -148,7 +164,9 @@ fn bad_overrides_are_refused_with_the_argument_quoted() {
     assert!(error.message.contains("KEY=VALUE"), "{error}");
     let error = builder.apply_override("DEPTH=abc").unwrap_err();
     assert_eq!(error.location, "--set DEPTH=abc");
-    assert!(error.message.contains("`abc`"), "{error}");
+    assert!(error.message.contains("DEPTH = \"abc\" has the wrong type"), "{error}");
+    let error = builder.apply_override("DEPTH=3..4").unwrap_err();
+    assert!(error.message.contains("cannot read `3..4`"), "{error}");
     let error = builder.apply_override("DEPTH=0").unwrap_err();
     assert!(error.message.contains("DEPTH = 0 is out of range"), "{error}");
     let error = builder.apply_override("FOV=90").unwrap_err();

@@ -8,7 +8,7 @@
 mod common;
 
 use common::{check_golden, gpu, render, Thresholds};
-use spheres::config::Options;
+use spheres::config::{Intersection, Options};
 
 /// Measured on lavapipe (Mesa 22.3.6, LLVM 15, Vulkan 1.3, x86-64, 2 cores):
 /// a frame matches its golden exactly on the machine that blessed it. The
@@ -57,4 +57,16 @@ fn deep_reflections_without_antialiasing() {
 #[test]
 fn mirror_sphere_in_view() {
     golden("t3.9_m0_aa_depth3", options(true, 3), 3.9, 0.0);
+}
+
+#[test]
+fn the_original_textbook_intersection() {
+    let textbook = Options { intersection: Intersection::Textbook, ..options(true, 3) };
+    golden("t1_aa_depth3_textbook", textbook, 1.0, 0.0);
+}
+
+#[test]
+fn walls_of_radius_1e7() {
+    let huge = Options { wall_radius: 1e7, ..options(false, 3) };
+    golden("t1_noaa_depth3_radius1e7", huge, 1.0, 0.0);
 }

@@ -9,11 +9,13 @@ use spheres::config::Options;
 use spheres::image_compare;
 use spheres::reference::Frame;
 
-/// Measured on lavapipe (Mesa 22.3.6) at 320×180: 0.05 % to 0.30 % of pixels
-/// off by more than 2 levels, FLIP mean 0.0013 to 0.0029, over the cases
-/// below (the most at time 0, where every sphere touches the floor and the
-/// shadow boundary runs through the contact points). The bounds leave room
-/// for llvmpipe's maths on other CPUs.
+/// Measured on lavapipe (Mesa 22.3.6) at 320×180 over the cases below:
+/// with the default robust intersection 0.002 % to 0.06 % of pixels off by
+/// more than 2 levels, FLIP mean 0.00002 to 0.00024; with the original's
+/// textbook intersection 0.05 % to 0.30 %, FLIP mean 0.0013 to 0.0029 (the
+/// most at time 0, where every sphere touches the floor and the shadow
+/// boundary runs through the contact points). The bounds hold both, and
+/// leave room for llvmpipe's maths on other CPUs.
 const MAX_DIFFERING_FRACTION: f64 = 0.005;
 const MAX_FLIP_MEAN: f32 = 0.006;
 const TOLERANCE: u8 = 2;
