@@ -34,6 +34,10 @@ override WALL_RADIUS: f32 = 9000.0;
 /// true: the cancellation-free intersection (`sphere_intersect_robust`);
 /// false: the original's textbook quadratic (`sphere_intersect_textbook`).
 override ROBUST_INTERSECTION: bool = true;
+/// Whether shadow rays also test the six room spheres. They cannot occlude
+/// the light (see `in_shadow`) once the walls are flat enough, so the host
+/// leaves this off; the tests turn it on to prove the frame unchanged.
+override SHADOW_RAYS_TEST_WALLS: bool = false;
 
 // ---------------------------------------------------------------------------
 // Per-frame input, laid out in 16-byte groups (see src/uniforms.rs).
@@ -73,9 +77,17 @@ struct Sphere {
 }
 
 const SPHERE_COUNT: u32 = 10u;
+/// The bouncing spheres come first in the scene array.
+const BOUNCING_SPHERE_COUNT: u32 = 4u;
 const BACKGROUND_COLOUR: vec3<f32> = vec3<f32>(0.2, 0.2, 0.2);
 const LIGHT_POSITION: vec3<f32> = vec3<f32>(3.0, 3.0, 3.0);
 const LIGHT_COLOUR: vec3<f32> = vec3<f32>(1.0, 1.0, 1.0);
+/// The brightest colour one hit can add, per channel: colour 1.0 (the red
+/// and blue walls) times ambient 0.1 + diffuse 1 + specular 0.8.
+const BRIGHTEST_HIT: f32 = 1.9;
+/// Half an 8-bit level: light below this cannot change the stored value by
+/// more than one level.
+const HALF_LEVEL: f32 = 0.5 / 255.0;
 /// What `sphere_intersect` returns for a miss (the document's −1).
 const NO_HIT: f32 = -1.0;
 
@@ -282,10 +294,26 @@ fn surface_normal(sphere: Sphere, point: vec3<f32>) -> vec3<f32> {
 // ---------------------------------------------------------------------------
 
 /// Whether `point` is in a cast shadow (chapter 7): the ray towards the light
-/// hits a sphere nearer than the light itself.
+/// hits a sphere nearer than the light itself. Which sphere is nearest does
+/// not matter here, only whether any hit lies before the light, so the loop
+/// keeps one flag and no index (and no early exit, which costs more than it
+/// saves on 8-wide CPU SIMD).
+///
+/// The room spheres are skipped: the light (3, 3, 3) lies inside the room,
+/// each wall sphere lies entirely behind its anchor plane, and a shaded point
+/// lies on the room side of every plane or, on a curved wall, less than the
+/// wall's sagitta (at most 20² / (8 · WALL_RADIUS), 0.05 at radius 1000) behind
+/// one, from where its ray to the light leaves the wall. Below radius 1000
+/// the walls are tested after all.
 fn in_shadow(scene: ptr<function, array<Sphere, SPHERE_COUNT>>, point: vec3<f32>, to_light: vec3<f32>) -> bool {
-    let hit = closest_hit(scene, point, to_light);
-    return hit.sphere_index >= 0 && hit.distance < length(LIGHT_POSITION - point);
+    let light_distance = length(LIGHT_POSITION - point);
+    let occluders = select(BOUNCING_SPHERE_COUNT, SPHERE_COUNT, SHADOW_RAYS_TEST_WALLS || WALL_RADIUS < 1000.0);
+    var occluded = false;
+    for (var index = 0u; index < occluders; index++) {
+        let distance = sphere_intersect((*scene)[index], point, to_light);
+        occluded = occluded | (distance != NO_HIT && distance < light_distance);
+    }
+    return occluded;
 }
 
 /// Colour of `point` on `sphere` under the Phong model (Formeln 12–19).
@@ -333,6 +361,12 @@ fn trace(scene: ptr<function, array<Sphere, SPHERE_COUNT>>, camera_position: vec
             colour += weight * hit_colour;
         }
         weight *= sphere.reflectiveness;
+        // All later bounces together add at most weight · BRIGHTEST_HIT per
+        // bounce left; once that is under half a level the frame cannot
+        // change by more than one level, so the ray stops.
+        if weight * BRIGHTEST_HIT * f32(DEPTH - 1u - bounce) < HALF_LEVEL {
+            break;
+        }
         origin = point;
         direction = reflect(direction, normal);
     }
@@ -351,14 +385,12 @@ fn vs_main(@builtin(vertex_index) vertex_index: u32) -> @builtin(position) vec4<
     return vec4<f32>(corner * 2.0 - 1.0, 0.0, 1.0);
 }
 
-@fragment
-fn fs_main(@builtin(position) position: vec4<f32>) -> @location(0) vec4<f32> {
+/// Colour of the pixel whose centre is at `frag_coord` (Shadertoy's
+/// convention: origin bottom-left), shared by both entry points.
+fn pixel_colour(frag_coord: vec2<f32>) -> vec3<f32> {
     let resolution = frame.resolution;
-    // WGSL's position has its origin top-left; Shadertoy's fragCoord bottom-left.
-    let frag_coord = vec2<f32>(position.x, resolution.y - position.y);
     var scene = build_scene(frame.time);
     let camera = build_camera(frame.time, frame.mouse.x, resolution);
-
     var colour = vec3<f32>(0.0);
     if ANTIALIASING_ENABLED {
         // Chapter 9: nine samples 0.3 px apart, averaged with equal weight.
@@ -374,6 +406,30 @@ fn fs_main(@builtin(position) position: vec4<f32>) -> @location(0) vec4<f32> {
         let direction = primary_ray_direction(frag_coord, resolution, camera);
         colour = trace(&scene, camera.position, direction);
     }
+    return colour;
+}
+
+/// The product's pass: one fragment per pixel of the full-screen triangle.
+@fragment
+fn fs_main(@builtin(position) position: vec4<f32>) -> @location(0) vec4<f32> {
+    // WGSL's position has its origin top-left; Shadertoy's fragCoord bottom-left.
+    let frag_coord = vec2<f32>(position.x, frame.resolution.y - position.y);
     // Linear values straight into the 8-bit target, as the original does.
-    return vec4<f32>(colour, 1.0);
+    return vec4<f32>(pixel_colour(frag_coord), 1.0);
+}
+
+/// The target of the compute entry point (unused by the fragment pass).
+@group(0) @binding(1) var compute_target: texture_storage_2d<rgba8unorm, write>;
+
+/// The same tracing from a compute entry point, one invocation per pixel in
+/// 8×8 tiles: offered by `spheres bench --entry compute` because fragment
+/// shaders were seen running far slower than compute on some GPUs.
+@compute @workgroup_size(8, 8)
+fn cs_main(@builtin(global_invocation_id) id: vec3<u32>) {
+    let size = vec2<u32>(frame.resolution);
+    if id.x >= size.x || id.y >= size.y {
+        return;
+    }
+    let frag_coord = vec2<f32>(f32(id.x) + 0.5, frame.resolution.y - (f32(id.y) + 0.5));
+    textureStore(compute_target, id.xy, vec4<f32>(pixel_colour(frag_coord), 1.0));
 }

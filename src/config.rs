@@ -130,6 +130,9 @@ pub struct Options {
     pub jump_height: f64,
     pub wall_radius: f64,
     pub intersection: Intersection,
+    /// Not a config key: makes shadow rays test the room spheres too, which
+    /// cannot change the frame; the tests use it to prove exactly that.
+    pub shadow_rays_test_walls: bool,
 }
 
 impl Default for Options {
@@ -145,6 +148,7 @@ impl Default for Options {
             jump_height: 2.0,
             wall_radius: 9000.0,
             intersection: Intersection::Robust,
+            shadow_rays_test_walls: false,
         }
     }
 }
@@ -171,6 +175,7 @@ impl Options {
             ("JUMP_HEIGHT", self.jump_height),
             ("WALL_RADIUS", self.wall_radius),
             ("ROBUST_INTERSECTION", if self.intersection == Intersection::Robust { 1.0 } else { 0.0 }),
+            ("SHADOW_RAYS_TEST_WALLS", if self.shadow_rays_test_walls { 1.0 } else { 0.0 }),
         ]
     }
 

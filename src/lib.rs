@@ -6,6 +6,8 @@
 //! - [`offscreen`]: a frame into an image, for `spheres render` and the tests.
 //! - [`window`]: the demo window, a thin caller of the renderer.
 
+pub mod bench;
+pub mod compute;
 pub mod config;
 pub mod gpu;
 pub mod image_compare;

@@ -7,6 +7,7 @@ use std::process::ExitCode;
 use anyhow::Context as _;
 use clap::{Args, Parser, Subcommand};
 
+use spheres::bench;
 use spheres::config::{self, OPTION_SPECS};
 use spheres::gpu::Gpu;
 use spheres::offscreen;
@@ -40,6 +41,9 @@ enum Command {
     /// Render one frame offscreen and write it as a PNG.
     #[command(after_help = config_help())]
     Render(RenderArgs),
+    /// Time frames of one configuration on the GPU; the last line is `median_ms_per_frame: X`.
+    #[command(after_help = config_help())]
+    Bench(BenchArgs),
     /// Print the commented example config (all keys with their defaults and ranges).
     ExampleConfig,
 }
@@ -78,6 +82,21 @@ struct RenderArgs {
     /// Where to write the PNG.
     #[arg(long, value_name = "FILE.png")]
     out: PathBuf,
+    #[command(flatten)]
+    options: OptionArgs,
+}
+
+#[derive(Args)]
+struct BenchArgs {
+    /// Frame size in pixels.
+    #[arg(long, default_value = "640x360", value_name = "WxH", value_parser = parse_size)]
+    size: (u32, u32),
+    /// Frames to time after the warm-up; the median of their times is reported.
+    #[arg(long, default_value_t = 30, value_parser = clap::value_parser!(u32).range(1..=100_000))]
+    frames: u32,
+    /// Which entry point traces the frame: the product's fragment pass, or the same functions from compute.
+    #[arg(long, value_enum, default_value_t = bench::Entry::Fragment)]
+    entry: bench::Entry,
     #[command(flatten)]
     options: OptionArgs,
 }
@@ -139,6 +158,7 @@ fn main() -> ExitCode {
         None => run_window(&cli.window),
         Some(Command::Window(args)) => run_window(&args),
         Some(Command::Render(args)) => run_render(&args),
+        Some(Command::Bench(args)) => run_bench(&args),
         Some(Command::ExampleConfig) => {
             print!("{}", config::example_config());
             Ok(())
@@ -176,5 +196,22 @@ fn run_render(args: &RenderArgs) -> anyhow::Result<()> {
     provenance::write_png(&args.out, &image, &provenance)
         .with_context(|| format!("cannot write the frame to {}", args.out.display()))?;
     eprintln!("wrote {} ({}×{}, time {}, {})", args.out.display(), args.size.0, args.size.1, args.time, gpu.adapter_description());
+    Ok(())
+}
+
+fn run_bench(args: &BenchArgs) -> anyhow::Result<()> {
+    let options = load_options(&args.options)?;
+    let gpu = Gpu::new()?;
+    let measurement = bench::measure(&gpu, &options, args.size, args.frames as usize, args.entry)?;
+    let settings: Vec<String> = options.key_values().iter().map(|(key, value)| format!("{key}={value}")).collect();
+    println!("device: {}", gpu.adapter_description());
+    println!("size: {}x{}, entry: {:?}, {}", args.size.0, args.size.1, args.entry, settings.join(" "));
+    let source = match measurement.source {
+        bench::TimingSource::GpuTimestamps => "GPU timestamps around the pass",
+        bench::TimingSource::WallClock => "wall time from submit to idle (no timestamp queries on this adapter)",
+    };
+    println!("frames: {} after {} warm-up, timed by {source}", measurement.frames, bench::WARM_UP_FRAMES);
+    println!("min_ms: {:.3}, max_ms: {:.3}", measurement.min_ms, measurement.max_ms);
+    println!("median_ms_per_frame: {:.3}", measurement.median_ms);
     Ok(())
 }

@@ -12,3 +12,9 @@ pub const RAYTRACER_WGSL: &str = include_str!("../shaders/raytracer.wgsl");
 /// Vertex and fragment entry points of the full-screen pass.
 pub const VERTEX_ENTRY: &str = "vs_main";
 pub const FRAGMENT_ENTRY: &str = "fs_main";
+
+/// The compute entry point that traces the same pixels, for benchmarks.
+pub const COMPUTE_ENTRY: &str = "cs_main";
+
+/// Side of the compute entry point's square workgroup, as in `@workgroup_size`.
+pub const COMPUTE_WORKGROUP_SIDE: u32 = 8;

@@ -130,3 +130,19 @@ fn the_window_without_a_display_points_to_render() {
     assert_eq!(output.status.code(), Some(1), "{message}");
     assert!(message.contains("no display") && message.contains("spheres render"), "{message}");
 }
+
+#[test]
+fn bench_times_one_configuration_through_either_entry_point() {
+    for entry in ["fragment", "compute"] {
+        let output = spheres(&["bench", "--size", "32x18", "--frames", "3", "--entry", entry, "--set", "DEPTH=2"]);
+        assert!(output.status.success(), "{entry}: {}", stderr(&output));
+        let text = String::from_utf8_lossy(&output.stdout).into_owned();
+        let last = text.lines().last().unwrap_or_default();
+        let value: f64 = last
+            .strip_prefix("median_ms_per_frame: ")
+            .and_then(|number| number.parse().ok())
+            .unwrap_or_else(|| panic!("{entry}: last line is not median_ms_per_frame: {text}"));
+        assert!(value > 0.0 && value.is_finite(), "{entry}: {text}");
+        assert!(text.contains("DEPTH=2") && text.contains(&format!("entry: {}", if entry == "fragment" { "Fragment" } else { "Compute" })), "{text}");
+    }
+}

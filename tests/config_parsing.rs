@@ -62,6 +62,7 @@ fn the_file_sets_every_key() {
             jump_height: 0.5,
             wall_radius: 1e6,
             intersection: config::Intersection::Textbook,
+            shadow_rays_test_walls: false,
         }
     );
 }
@@ -187,5 +188,6 @@ fn pipeline_constants_carry_every_value() {
     assert!(constants.contains(&("ANTIALIASING_ENABLED", 0.0)));
     assert!(constants.contains(&("DEPTH", 6.0)));
     assert!(constants.contains(&("JUMP_HEIGHT", 1.25)));
-    assert_eq!(constants.len(), OPTION_SPECS.len());
+    // Every config key, plus the test-only SHADOW_RAYS_TEST_WALLS.
+    assert_eq!(constants.len(), OPTION_SPECS.len() + 1);
 }

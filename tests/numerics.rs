@@ -136,3 +136,18 @@ fn grazing_rays_and_rays_from_huge_walls() {
         assert_matches_reference(&options, (320, 180), quarter_orbit, 0.0, &format!("camera on the right wall, radius {radius:e}"));
     }
 }
+
+#[test]
+fn skipping_the_walls_in_shadow_rays_leaves_the_frame_unchanged() {
+    // The shader tests only the bouncing spheres for shadows; testing all ten
+    // must give the same frame, at most one level apart, at every radius.
+    let gpu = gpu();
+    for radius in [1e3, 9e3, 1e7] {
+        for (time, antialiasing) in [(0.0, true), (1.0, false), (3.9, false)] {
+            let fast = Options { antialiasing_enabled: antialiasing, wall_radius: radius, ..Options::default() };
+            let full = Options { shadow_rays_test_walls: true, ..fast };
+            let difference = image_compare::compare(&render(&gpu, &full, (320, 180), time, 0.0), &render(&gpu, &fast, (320, 180), time, 0.0), 1);
+            assert!(difference.max_level_difference <= 1, "radius {radius:e}, time {time}: {difference}");
+        }
+    }
+}
