@@ -68,12 +68,7 @@ impl ComputeTracer {
             compilation_options: wgpu::PipelineCompilationOptions { constants: &constants, ..Default::default() },
             cache: None,
         });
-        let uniform_buffer = device.create_buffer(&wgpu::BufferDescriptor {
-            label: Some("compute frame uniforms"),
-            size: std::mem::size_of::<FrameUniforms>() as u64,
-            usage: wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
-            mapped_at_creation: false,
-        });
+        let uniform_buffer = FrameUniforms::create_buffer(device, "compute frame uniforms");
         let bind_group = device.create_bind_group(&wgpu::BindGroupDescriptor {
             label: Some("compute tracer"),
             layout: &layout,

@@ -21,3 +21,15 @@ pub struct FrameUniforms {
     /// Shadertoy's `iMouse`, in pixels with the origin bottom-left.
     pub mouse: [f32; 4],
 }
+
+impl FrameUniforms {
+    /// A uniform buffer sized for one block, written each frame.
+    pub fn create_buffer(device: &wgpu::Device, label: &str) -> wgpu::Buffer {
+        device.create_buffer(&wgpu::BufferDescriptor {
+            label: Some(label),
+            size: std::mem::size_of::<Self>() as u64,
+            usage: wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
+            mapped_at_creation: false,
+        })
+    }
+}
