@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Installs the Debian packages the demo and the tests need, when missing:
 #   mesa-vulkan-drivers  lavapipe, Mesa's Vulkan driver on the CPU
+#   fonts-dejavu-core    the font of `spheres bench --sweep`'s chart
 #   xvfb, xdotool, x11-apps  a virtual X server, input injection and xwd,
 #                        for the window tests (only with --tests)
 set -euo pipefail
@@ -9,6 +10,7 @@ packages=()
 if ! ls /usr/share/vulkan/icd.d/lvp_icd*.json >/dev/null 2>&1; then
   packages+=(mesa-vulkan-drivers)
 fi
+[ -e /usr/share/fonts/truetype/dejavu/DejaVuSans.ttf ] || packages+=(fonts-dejavu-core)
 if [ "${1:-}" = "--tests" ]; then
   command -v Xvfb >/dev/null 2>&1 || packages+=(xvfb)
   command -v xdotool >/dev/null 2>&1 || packages+=(xdotool)

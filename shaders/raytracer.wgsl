@@ -15,6 +15,10 @@
 
 /// 9 samples per pixel on a 3×3 grid instead of 1 (chapter 9).
 override ANTIALIASING_ENABLED: bool = true;
+/// 0: the seed's sampling, as ANTIALIASING_ENABLED says. n ≥ 1: n × n samples
+/// spread evenly over the whole pixel instead (the port's own, for trading
+/// speed against accuracy beyond the seed's two settings).
+override SAMPLE_GRID: u32 = 0u;
 /// Rays per sample: the primary ray plus up to DEPTH − 1 reflections (chapter 8).
 override DEPTH: u32 = 3u;
 /// Field of view in degrees, centre of its oscillation (chapter 3.3).
@@ -52,6 +56,11 @@ struct FrameUniforms {
     padding: f32,
     /// iMouse: xy the drag position, zw where it began (Shadertoy's semantics).
     mouse: vec4<f32>,
+    /// Offset in pixels added to every sample of the frame: (0, 0) except
+    /// when frames are accumulated, which jitter it over the pixel.
+    jitter: vec2<f32>,
+    /// Rounds the block up to a multiple of 16 bytes.
+    padding_end: vec2<f32>,
 }
 
 @group(0) @binding(0) var<uniform> frame: FrameUniforms;
@@ -387,12 +396,24 @@ fn vs_main(@builtin(vertex_index) vertex_index: u32) -> @builtin(position) vec4<
 
 /// Colour of the pixel whose centre is at `frag_coord` (Shadertoy's
 /// convention: origin bottom-left), shared by both entry points.
-fn pixel_colour(frag_coord: vec2<f32>) -> vec3<f32> {
+fn pixel_colour(pixel_centre: vec2<f32>) -> vec3<f32> {
     let resolution = frame.resolution;
+    let frag_coord = pixel_centre + frame.jitter;
     var scene = build_scene(frame.time);
     let camera = build_camera(frame.time, frame.mouse.x, resolution);
     var colour = vec3<f32>(0.0);
-    if ANTIALIASING_ENABLED {
+    if SAMPLE_GRID > 0u {
+        // n × n samples at the centres of an n × n split of the pixel.
+        let cells = f32(SAMPLE_GRID);
+        for (var i = 0u; i < SAMPLE_GRID; i++) {
+            for (var j = 0u; j < SAMPLE_GRID; j++) {
+                let offset = (vec2<f32>(f32(i), f32(j)) + 0.5) / cells - 0.5;
+                let direction = primary_ray_direction(frag_coord + offset, resolution, camera);
+                colour += trace(&scene, camera.position, direction);
+            }
+        }
+        colour /= cells * cells;
+    } else if ANTIALIASING_ENABLED {
         // Chapter 9: nine samples 0.3 px apart, averaged with equal weight.
         for (var i = -1; i <= 1; i++) {
             for (var j = -1; j <= 1; j++) {

@@ -78,7 +78,7 @@ pub fn measure(gpu: &Gpu, options: &Options, size: (u32, u32), frames: usize, en
     let timestamps = device.features().contains(wgpu::Features::TIMESTAMP_QUERY).then(|| Timestamps::new(device));
     let mut times = Vec::with_capacity(frames);
     for index in 0..WARM_UP_FRAMES + frames {
-        let inputs = FrameInputs { time: START_TIME + index as f64 * TIME_STEP, size, mouse: [0.0; 4] };
+        let inputs = FrameInputs { time: START_TIME + index as f64 * TIME_STEP, size, mouse: [0.0; 4], jitter: [0.0; 2] };
         let mut encoder = device.create_command_encoder(&wgpu::CommandEncoderDescriptor { label: Some("bench frame") });
         match &tracer {
             Tracer::Fragment(renderer) => renderer.render(

@@ -39,7 +39,7 @@ pub struct OptionSpec {
 }
 
 /// Every option: the original shader's top block, then the port's own.
-pub const OPTION_SPECS: [OptionSpec; 9] = [
+pub const OPTION_SPECS: [OptionSpec; 10] = [
     OptionSpec {
         key: "ANTIALIASING_ENABLED",
         kind: ValueKind::Boolean,
@@ -89,6 +89,12 @@ pub const OPTION_SPECS: [OptionSpec; 9] = [
         help: "Radius of the six spheres that form the room; their surfaces stay where the seed puts them at any radius",
     },
     OptionSpec {
+        key: "SAMPLE_GRID",
+        kind: ValueKind::Integer { min: 0, max: 16 },
+        default: "0",
+        help: "Samples per pixel: 0 keeps the seed's (1, or 9 with ANTIALIASING_ENABLED); n from 1 to 16 takes n × n spread evenly over the pixel",
+    },
+    OptionSpec {
         key: "INTERSECTION",
         kind: ValueKind::Choice(&["robust", "textbook"]),
         default: "\"robust\"",
@@ -129,6 +135,8 @@ pub struct Options {
     pub radius_of_camera_orbit: f64,
     pub jump_height: f64,
     pub wall_radius: f64,
+    /// 0: the seed's samples; n ≥ 1: an n × n grid over the pixel.
+    pub sample_grid: u32,
     pub intersection: Intersection,
     /// Not a config key: makes shadow rays test the room spheres too, which
     /// cannot change the frame; the tests use it to prove exactly that.
@@ -147,6 +155,7 @@ impl Default for Options {
             radius_of_camera_orbit: 5.0,
             jump_height: 2.0,
             wall_radius: 9000.0,
+            sample_grid: 0,
             intersection: Intersection::Robust,
             shadow_rays_test_walls: false,
         }
@@ -174,6 +183,7 @@ impl Options {
             ("RADIUS_OF_CAMERA_ORBIT", self.radius_of_camera_orbit),
             ("JUMP_HEIGHT", self.jump_height),
             ("WALL_RADIUS", self.wall_radius),
+            ("SAMPLE_GRID", f64::from(self.sample_grid)),
             ("ROBUST_INTERSECTION", if self.intersection == Intersection::Robust { 1.0 } else { 0.0 }),
             ("SHADOW_RAYS_TEST_WALLS", if self.shadow_rays_test_walls { 1.0 } else { 0.0 }),
         ]
@@ -191,6 +201,7 @@ impl Options {
             ("RADIUS_OF_CAMERA_ORBIT", format_number(self.radius_of_camera_orbit)),
             ("JUMP_HEIGHT", format_number(self.jump_height)),
             ("WALL_RADIUS", format_number(self.wall_radius)),
+            ("SAMPLE_GRID", self.sample_grid.to_string()),
             ("INTERSECTION", format!("\"{}\"", self.intersection.name())),
         ]
     }
@@ -206,6 +217,8 @@ impl Options {
             ("RADIUS_OF_CAMERA_ORBIT", CheckedValue::Number(v)) => self.radius_of_camera_orbit = v,
             ("JUMP_HEIGHT", CheckedValue::Number(v)) => self.jump_height = v,
             ("WALL_RADIUS", CheckedValue::Number(v)) => self.wall_radius = v,
+            // The range check has already bounded the integer to 0..=16.
+            ("SAMPLE_GRID", CheckedValue::Integer(v)) => self.sample_grid = v as u32,
             ("INTERSECTION", CheckedValue::Choice("robust")) => self.intersection = Intersection::Robust,
             ("INTERSECTION", CheckedValue::Choice(_)) => self.intersection = Intersection::Textbook,
             _ => unreachable!("OPTION_SPECS and Options::store disagree about {key}"),

@@ -6,6 +6,7 @@
 //! - [`offscreen`]: a frame into an image, for `spheres render` and the tests.
 //! - [`window`]: the demo window, a thin caller of the renderer.
 
+pub mod accumulate;
 pub mod bench;
 pub mod compute;
 pub mod config;
@@ -17,5 +18,7 @@ pub mod provenance;
 pub mod reference;
 pub mod renderer;
 pub mod shader;
+pub mod sweep;
+pub mod sweep_chart;
 pub mod uniforms;
 pub mod window;

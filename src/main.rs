@@ -7,6 +7,7 @@ use std::process::ExitCode;
 use anyhow::Context as _;
 use clap::{Args, Parser, Subcommand};
 
+use spheres::accumulate;
 use spheres::bench;
 use spheres::config::{self, OPTION_SPECS};
 use spheres::gpu::Gpu;
@@ -41,7 +42,8 @@ enum Command {
     /// Render one frame offscreen and write it as a PNG.
     #[command(after_help = config_help())]
     Render(RenderArgs),
-    /// Time frames of one configuration on the GPU; the last line is `median_ms_per_frame: X`.
+    /// Time frames of one configuration on the GPU (the last line is `median_ms_per_frame: X`),
+    /// or with --sweep measure the speed/accuracy trade over many.
     #[command(after_help = config_help())]
     Bench(BenchArgs),
     /// Print the commented example config (all keys with their defaults and ranges).
@@ -82,6 +84,10 @@ struct RenderArgs {
     /// Where to write the PNG.
     #[arg(long, value_name = "FILE.png")]
     out: PathBuf,
+    /// Average this many frames of the same instant, each with its samples shifted by a
+    /// different sub-pixel offset, so the frame converges towards the many-sample reference.
+    #[arg(long, default_value_t = 1, value_name = "FRAMES", value_parser = clap::value_parser!(u32).range(1..=65_536))]
+    accumulate: u32,
     #[command(flatten)]
     options: OptionArgs,
 }
@@ -97,6 +103,16 @@ struct BenchArgs {
     /// Which entry point traces the frame: the product's fragment pass, or the same functions from compute.
     #[arg(long, value_enum, default_value_t = bench::Entry::Fragment)]
     entry: bench::Entry,
+    /// Sweep samples per pixel, DEPTH 1 to 8, both intersections and resolution at --size, with
+    /// errors against a converged f64 reference; writes results.md, results.csv and tradeoff.png.
+    #[arg(long, requires = "out")]
+    sweep: bool,
+    /// The folder for the sweep's results.
+    #[arg(long, value_name = "DIR")]
+    out: Option<PathBuf>,
+    /// Samples per pixel of the converged reference, as an N × N grid.
+    #[arg(long, default_value_t = 12, value_name = "N", value_parser = clap::value_parser!(u32).range(2..=32))]
+    reference_grid: u32,
     #[command(flatten)]
     options: OptionArgs,
 }
@@ -185,13 +201,24 @@ fn run_window(args: &WindowArgs) -> anyhow::Result<()> {
 fn run_render(args: &RenderArgs) -> anyhow::Result<()> {
     let options = load_options(&args.options)?;
     let gpu = Gpu::new()?;
-    let image = offscreen::render_frame(&gpu, &options, args.size, args.time, args.mouse)?;
+    let image = if args.accumulate > 1 {
+        let bar = indicatif::ProgressBar::new(u64::from(args.accumulate))
+            .with_style(progress_style("accumulating {pos}/{len} frames"));
+        let image = accumulate::accumulate(&gpu, &options, args.size, args.time, args.mouse, args.accumulate, |done| {
+            bar.set_position(u64::from(done))
+        })?;
+        bar.finish_and_clear();
+        image
+    } else {
+        offscreen::render_frame(&gpu, &options, args.size, args.time, args.mouse)?
+    };
     let provenance = Provenance {
         time: args.time,
         mouse: args.mouse,
         size: args.size,
         options,
         adapter: gpu.adapter_description(),
+        accumulated_frames: args.accumulate,
     };
     provenance::write_png(&args.out, &image, &provenance)
         .with_context(|| format!("cannot write the frame to {}", args.out.display()))?;
@@ -202,6 +229,9 @@ fn run_render(args: &RenderArgs) -> anyhow::Result<()> {
 fn run_bench(args: &BenchArgs) -> anyhow::Result<()> {
     let options = load_options(&args.options)?;
     let gpu = Gpu::new()?;
+    if args.sweep {
+        return run_sweep(args, &gpu);
+    }
     let measurement = bench::measure(&gpu, &options, args.size, args.frames as usize, args.entry)?;
     let settings: Vec<String> = options.key_values().iter().map(|(key, value)| format!("{key}={value}")).collect();
     println!("device: {}", gpu.adapter_description());
@@ -213,5 +243,35 @@ fn run_bench(args: &BenchArgs) -> anyhow::Result<()> {
     println!("frames: {} after {} warm-up, timed by {source}", measurement.frames, bench::WARM_UP_FRAMES);
     println!("min_ms: {:.3}, max_ms: {:.3}", measurement.min_ms, measurement.max_ms);
     println!("median_ms_per_frame: {:.3}", measurement.median_ms);
+    Ok(())
+}
+
+/// A progress bar with an estimate of the time left, on stderr.
+fn progress_style(message: &str) -> indicatif::ProgressStyle {
+    indicatif::ProgressStyle::with_template(&format!("{{bar:40}} {message} ({{elapsed}} so far, about {{eta}} left)"))
+        .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar())
+}
+
+fn run_sweep(args: &BenchArgs, gpu: &Gpu) -> anyhow::Result<()> {
+    let out = args.out.as_deref().expect("clap requires --out with --sweep");
+    anyhow::ensure!(
+        args.options.set.is_empty() && args.options.config.is_none(),
+        "--sweep sets the options itself; leave out --set and --config"
+    );
+    let cases = spheres::sweep::default_cases(args.size);
+    let bar = indicatif::ProgressBar::new(cases.len() as u64 + 1).with_style(progress_style("{msg}"));
+    bar.set_message(format!("converged reference ({0}×{0} samples per pixel, f64)", args.reference_grid));
+    let reference = spheres::sweep::converged_reference(args.size, args.reference_grid);
+    let rows = spheres::sweep::run(gpu, &cases, args.frames as usize, &reference, |name| {
+        bar.inc(1);
+        bar.set_message(name.to_string());
+    })?;
+    bar.finish_and_clear();
+    let device = gpu.adapter_description();
+    let written = spheres::sweep::write_outputs(out, &rows, &device, args.reference_grid)?;
+    print!("{}", spheres::sweep::markdown_table(&rows, &device, args.reference_grid));
+    for path in written {
+        eprintln!("wrote {}", path.display());
+    }
     Ok(())
 }

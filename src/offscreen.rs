@@ -93,24 +93,35 @@ impl OffscreenRenderer {
     pub fn render(&self, gpu: &Gpu, time: f64, mouse: [f32; 4]) -> Result<image::RgbaImage, OffscreenError> {
         assert_eq!(self.format, OFFSCREEN_FORMAT, "render() reads an 8-bit target");
         let (width, height) = self.size;
-        let pixels = self.render_bytes(gpu, time, mouse)?;
+        let pixels = self.render_bytes(gpu, time, mouse, [0.0; 2])?;
         Ok(image::RgbaImage::from_raw(width, height, pixels).expect("the readback holds exactly width × height pixels"))
     }
 
     /// Renders one frame into the float target and returns RGBA values,
     /// top row first, exactly as the shader wrote them.
     pub fn render_linear(&self, gpu: &Gpu, time: f64, mouse: [f32; 4]) -> Result<Vec<[f32; 4]>, OffscreenError> {
+        self.render_linear_jittered(gpu, time, mouse, [0.0; 2])
+    }
+
+    /// Like [`Self::render_linear`], with every sample shifted by `jitter` pixels.
+    pub fn render_linear_jittered(
+        &self,
+        gpu: &Gpu,
+        time: f64,
+        mouse: [f32; 4],
+        jitter: [f32; 2],
+    ) -> Result<Vec<[f32; 4]>, OffscreenError> {
         assert_eq!(self.format, LINEAR_FORMAT, "render_linear() reads a float target");
-        let bytes = self.render_bytes(gpu, time, mouse)?;
+        let bytes = self.render_bytes(gpu, time, mouse, jitter)?;
         // The byte vector is not aligned for f32, so copy rather than cast.
         Ok(bytemuck::pod_collect_to_vec::<u8, [f32; 4]>(&bytes))
     }
 
     /// Renders and reads back the target's bytes without row padding.
-    fn render_bytes(&self, gpu: &Gpu, time: f64, mouse: [f32; 4]) -> Result<Vec<u8>, OffscreenError> {
+    fn render_bytes(&self, gpu: &Gpu, time: f64, mouse: [f32; 4], jitter: [f32; 2]) -> Result<Vec<u8>, OffscreenError> {
         let (width, height) = self.size;
         let row_bytes = (width * self.format.block_copy_size(None).expect("a colour format")) as usize;
-        let inputs = FrameInputs { time, size: self.size, mouse };
+        let inputs = FrameInputs { time, size: self.size, mouse, jitter };
         let mut encoder = gpu.device.create_command_encoder(&wgpu::CommandEncoderDescriptor {
             label: Some("offscreen frame"),
         });

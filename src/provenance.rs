@@ -18,6 +18,8 @@ pub struct Provenance {
     pub options: Options,
     /// Adapter name, backend and driver, as `Gpu::adapter_description` gives them.
     pub adapter: String,
+    /// Jittered frames averaged into this one (1: an ordinary frame).
+    pub accumulated_frames: u32,
 }
 
 impl Provenance {
@@ -29,6 +31,9 @@ impl Provenance {
             "spheres render --time {} --mouse {mouse} --size {}x{}",
             self.time, self.size.0, self.size.1
         );
+        if self.accumulated_frames > 1 {
+            command.push_str(&format!(" --accumulate {}", self.accumulated_frames));
+        }
         for (key, value) in self.options.key_values() {
             command.push_str(&format!(" --set {key}={value}"));
         }
@@ -44,6 +49,7 @@ impl Provenance {
             ("spheres.mouse".to_string(), format!("{x},{y},{z},{w}")),
             ("spheres.size".to_string(), format!("{}x{}", self.size.0, self.size.1)),
             ("spheres.adapter".to_string(), self.adapter.clone()),
+            ("spheres.accumulated_frames".to_string(), self.accumulated_frames.to_string()),
         ];
         for (key, value) in self.options.key_values() {
             chunks.push((format!("spheres.{key}"), value));

@@ -41,6 +41,8 @@ pub struct Frame {
     pub size: (u32, u32),
     pub depth: u32,
     pub antialiasing: bool,
+    /// 0: the seed's sampling; n ≥ 1: n × n samples over the pixel.
+    pub sample_grid: u32,
 }
 
 /// The document's rotation matrices (Formeln 5–7), as column-vector maps.
@@ -115,6 +117,7 @@ impl Frame {
             size,
             depth: options.depth,
             antialiasing: options.antialiasing_enabled,
+            sample_grid: options.sample_grid,
         }
     }
 
@@ -187,6 +190,17 @@ impl Frame {
 
     /// Linear colour of the pixel whose centre is at `frag_coord`.
     pub fn pixel(&self, frag_coord: DVec2) -> DVec3 {
+        if self.sample_grid > 0 {
+            let cells = f64::from(self.sample_grid);
+            let mut sum = DVec3::ZERO;
+            for i in 0..self.sample_grid {
+                for j in 0..self.sample_grid {
+                    let offset = (DVec2::new(f64::from(i), f64::from(j)) + 0.5) / cells - 0.5;
+                    sum += self.trace(self.primary_direction(frag_coord + offset));
+                }
+            }
+            return sum / (cells * cells);
+        }
         if !self.antialiasing {
             return self.trace(self.primary_direction(frag_coord));
         }

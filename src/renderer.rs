@@ -18,6 +18,8 @@ pub struct FrameInputs {
     pub size: (u32, u32),
     /// Shadertoy's `iMouse` in pixels, origin bottom-left.
     pub mouse: [f32; 4],
+    /// Offset in pixels of every sample; (0, 0) except when accumulating.
+    pub jitter: [f32; 2],
 }
 
 /// Every frame repeats after this many seconds of `iTime`, exactly.
@@ -46,6 +48,8 @@ impl FrameInputs {
             time: self.shader_time(),
             padding: 0.0,
             mouse: self.mouse,
+            jitter: self.jitter,
+            padding_end: [0.0; 2],
         }
     }
 }

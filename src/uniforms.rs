@@ -20,6 +20,10 @@ pub struct FrameUniforms {
     pub padding: f32,
     /// Shadertoy's `iMouse`, in pixels with the origin bottom-left.
     pub mouse: [f32; 4],
+    /// Pixel offset of every sample, for accumulating jittered frames.
+    pub jitter: [f32; 2],
+    /// Rounds the block up to a multiple of 16 bytes.
+    pub padding_end: [f32; 2],
 }
 
 impl FrameUniforms {

@@ -254,6 +254,7 @@ impl WindowState {
             time: self.start.elapsed().as_secs_f64(),
             size: (self.surface_config.width, self.surface_config.height),
             mouse: self.mouse.uniform(),
+            jitter: [0.0; 2],
         };
         let mut encoder = self
             .gpu

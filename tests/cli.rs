@@ -146,3 +146,22 @@ fn bench_times_one_configuration_through_either_entry_point() {
         assert!(text.contains("DEPTH=2") && text.contains(&format!("entry: {}", if entry == "fragment" { "Fragment" } else { "Compute" })), "{text}");
     }
 }
+
+#[test]
+fn bench_sweep_writes_table_csv_and_chart() {
+    let dir = scratch_dir("sweep");
+    let output = spheres(&[
+        "bench", "--sweep", "--size", "16x9", "--frames", "1", "--reference-grid", "2", "--out", dir.to_str().unwrap(),
+    ]);
+    assert!(output.status.success(), "{}", stderr(&output));
+    let table = std::fs::read_to_string(dir.join("results.md")).unwrap();
+    assert!(table.contains("| samples per pixel | 64 spp, DEPTH 3 | 16×9 | 64 |"), "{table}");
+    assert!(table.contains("★"), "a Pareto front is marked: {table}");
+    let csv = std::fs::read_to_string(dir.join("results.csv")).unwrap();
+    let rows: Vec<&str> = csv.lines().collect();
+    assert!(rows[0].starts_with("group,name,width,height,samples_per_pixel"), "{csv}");
+    assert_eq!(rows.len() - 1, spheres::sweep::default_cases((16, 9)).len(), "one CSV row per case");
+    let chart = image::open(dir.join("tradeoff.png")).unwrap();
+    assert!(chart.width() >= 800 && chart.height() >= 500);
+    std::fs::remove_dir_all(dir).ok();
+}

@@ -47,7 +47,7 @@ fn the_file_sets_every_key() {
     let options = from_toml(
         "ANTIALIASING_ENABLED = false\nDEPTH = 8\nSTART_FOV = 70\nVARIANCE_FOV = 5.5\n\
          CAMERA_HEIGHT = 1.5\nRADIUS_OF_CAMERA_ORBIT = 3\nJUMP_HEIGHT = 0.5\n\
-         WALL_RADIUS = 1e6\nINTERSECTION = \"textbook\"\n",
+         WALL_RADIUS = 1e6\nSAMPLE_GRID = 4\nINTERSECTION = \"textbook\"\n",
     )
     .unwrap();
     assert_eq!(
@@ -61,6 +61,7 @@ fn the_file_sets_every_key() {
             radius_of_camera_orbit: 3.0,
             jump_height: 0.5,
             wall_radius: 1e6,
+            sample_grid: 4,
             intersection: config::Intersection::Textbook,
             shadow_rays_test_walls: false,
         }
@@ -126,6 +127,7 @@ fn out_of_range_values_name_key_value_and_range() {
         ("START_FOV = nan", "from 1.0 to 179.0"),
         ("JUMP_HEIGHT = inf", "from 0.0 to 3.0"),
         ("WALL_RADIUS = 10", "from 100.0 to 100000000.0"),
+        ("SAMPLE_GRID = 17", "from 0 to 16"),
     ] {
         let error = error_of(&format!("# comment\n{text}\n"));
         let key = text.split(' ').next().unwrap();

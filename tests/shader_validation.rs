@@ -56,6 +56,8 @@ fn uniform_block_layout_matches_the_rust_struct() {
         ("time", std::mem::offset_of!(FrameUniforms, time)),
         ("padding", std::mem::offset_of!(FrameUniforms, padding)),
         ("mouse", std::mem::offset_of!(FrameUniforms, mouse)),
+        ("jitter", std::mem::offset_of!(FrameUniforms, jitter)),
+        ("padding_end", std::mem::offset_of!(FrameUniforms, padding_end)),
     ];
     let shader_offsets: Vec<(String, usize)> =
         members.iter().map(|member| (member.name.clone().unwrap_or_default(), member.offset as usize)).collect();
