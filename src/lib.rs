@@ -8,6 +8,7 @@
 
 pub mod accumulate;
 pub mod bench;
+pub mod clock;
 pub mod compute;
 pub mod config;
 pub mod gpu;

@@ -36,7 +36,7 @@ struct Cli {
 
 #[derive(Subcommand)]
 enum Command {
-    /// Open the demo window (the default): drag with the left mouse button to steer the camera, Esc quits.
+    /// Open the demo window (the default): drag with the left mouse button to steer the camera; keys below.
     #[command(after_help = config_help())]
     Window(WindowArgs),
     /// Render one frame offscreen and write it as a PNG.
@@ -129,7 +129,10 @@ fn config_help() -> String {
             spec.help
         ));
     }
-    text.push_str("\nIn the window: drag with the left mouse button to steer the camera; Esc quits.");
+    text.push_str(&format!(
+        "\nIn the window: drag with the left mouse button to steer the camera. Keys: {}.",
+        window::KEY_HELP
+    ));
     text
 }
 

@@ -15,12 +15,21 @@ use winit::dpi::LogicalSize;
 use winit::event::{ElementState, MouseButton, WindowEvent};
 use winit::event_loop::{ActiveEventLoop, ControlFlow, EventLoop};
 use winit::keyboard::{Key, NamedKey};
-use winit::window::{Window, WindowId};
+use winit::window::{Fullscreen, Window, WindowId};
 
+use crate::clock::AnimationClock;
 use crate::config::Options;
 use crate::gpu::{self, Gpu};
 use crate::mouse::ShadertoyMouse;
+use crate::offscreen::OffscreenRenderer;
+use crate::provenance::{self, Provenance};
 use crate::renderer::{FrameInputs, Renderer};
+
+/// The keys, for `--help`, the README and the title bar.
+pub const KEY_HELP: &str = "Space pause, R restart, A antialiasing, Up/Down depth, S screenshot, F fullscreen, Esc quit";
+
+/// How long a message (a saved screenshot, an error) stays in the title bar.
+const MESSAGE_TIME: Duration = Duration::from_secs(4);
 
 /// The original page's canvas size.
 pub const DEFAULT_WINDOW_SIZE: (u32, u32) = (1000, 563);
@@ -76,10 +85,16 @@ struct WindowState {
     gpu: Gpu,
     renderer: Renderer,
     mouse: ShadertoyMouse,
-    start: Instant,
+    clock: AnimationClock,
     /// False while the window is minimized or fully covered.
     visible: bool,
+    /// When the window stopped being visible, so that its clock can skip it.
+    hidden_since: Option<Instant>,
     frame_times: FrameTimes,
+    /// A message for the title bar and until when to show it.
+    message: Option<(String, Instant)>,
+    /// The inputs of the last frame drawn, for screenshots.
+    last_inputs: Option<FrameInputs>,
 }
 
 /// Frame times since the title bar was last refreshed.
@@ -110,10 +125,14 @@ impl ApplicationHandler for App {
         let Some(state) = self.state.as_mut() else { return };
         match event {
             WindowEvent::CloseRequested => event_loop.exit(),
-            WindowEvent::KeyboardInput { event, .. }
-                if event.state == ElementState::Pressed && event.logical_key == Key::Named(NamedKey::Escape) =>
-            {
-                event_loop.exit();
+            // Synthetic presses are keys that were already down when the
+            // window gained focus: not presses meant for this window.
+            WindowEvent::KeyboardInput { event, is_synthetic: false, .. } if event.state == ElementState::Pressed => {
+                if event.logical_key == Key::Named(NamedKey::Escape) {
+                    event_loop.exit();
+                } else if !event.repeat || matches!(event.logical_key, Key::Named(NamedKey::ArrowUp | NamedKey::ArrowDown)) {
+                    state.key_pressed(&event.logical_key);
+                }
             }
             WindowEvent::Resized(size) => state.resize(size.width, size.height),
             WindowEvent::ScaleFactorChanged { .. } => {
@@ -121,10 +140,7 @@ impl ApplicationHandler for App {
                 state.resize(size.width, size.height);
             }
             WindowEvent::Occluded(occluded) => {
-                state.visible = !occluded && state.surface_config.width > 0;
-                if state.visible {
-                    state.window.request_redraw();
-                }
+                state.set_visible(!occluded && state.surface_config.width > 0);
             }
             WindowEvent::CursorMoved { position, .. } => {
                 let height = state.window.inner_size().height;
@@ -194,9 +210,12 @@ impl WindowState {
             gpu,
             renderer,
             mouse: ShadertoyMouse::default(),
-            start: Instant::now(),
+            clock: AnimationClock::new(Instant::now()),
             visible: true,
+            hidden_since: None,
             frame_times: FrameTimes { last_frame: None, last_title: Instant::now(), milliseconds: Vec::new() },
+            message: None,
+            last_inputs: None,
         };
         state.resize(physical.width, physical.height);
         Ok(state)
@@ -206,14 +225,93 @@ impl WindowState {
     /// the window has an area again, since wgpu cannot configure 0×0.
     fn resize(&mut self, width: u32, height: u32) {
         if width == 0 || height == 0 {
-            self.visible = false;
+            self.set_visible(false);
             return;
         }
         self.surface_config.width = width;
         self.surface_config.height = height;
         self.surface.configure(&self.gpu.device, &self.surface_config);
-        self.visible = true;
-        self.window.request_redraw();
+        self.set_visible(true);
+    }
+
+    /// Stops or restarts drawing; the clock leaves out the hidden time, so
+    /// the animation does not jump when the window comes back.
+    fn set_visible(&mut self, visible: bool) {
+        let now = Instant::now();
+        if visible {
+            if let Some(since) = self.hidden_since.take() {
+                self.clock.skip(now - since);
+                self.frame_times.last_frame = None;
+            }
+            self.window.request_redraw();
+        } else if self.visible || self.hidden_since.is_none() {
+            self.hidden_since.get_or_insert(now);
+        }
+        self.visible = visible;
+    }
+
+    fn key_pressed(&mut self, key: &Key) {
+        let now = Instant::now();
+        let mut options = *self.renderer.options();
+        match key {
+            Key::Named(NamedKey::Space) => self.clock.toggle_pause(now),
+            Key::Named(NamedKey::ArrowUp) => options.depth = (options.depth + 1).min(16),
+            Key::Named(NamedKey::ArrowDown) => options.depth = options.depth.saturating_sub(1).max(1),
+            Key::Named(NamedKey::F11) => self.toggle_fullscreen(),
+            Key::Character(text) => match text.to_lowercase().as_str() {
+                " " => self.clock.toggle_pause(now),
+                "r" => self.clock.restart(now),
+                "a" => options.antialiasing_enabled = !options.antialiasing_enabled,
+                "+" | "=" => options.depth = (options.depth + 1).min(16),
+                "-" => options.depth = options.depth.saturating_sub(1).max(1),
+                "s" => self.save_screenshot(),
+                "f" => self.toggle_fullscreen(),
+                _ => {}
+            },
+            _ => {}
+        }
+        self.renderer.set_options(&self.gpu.device, &options);
+        self.frame_times.last_title = now - TITLE_REFRESH;
+    }
+
+    fn toggle_fullscreen(&self) {
+        let fullscreen = match self.window.fullscreen() {
+            Some(_) => None,
+            None => Some(Fullscreen::Borderless(None)),
+        };
+        self.window.set_fullscreen(fullscreen);
+    }
+
+    /// Renders the frame on screen again offscreen and writes it as a PNG
+    /// with its provenance into the working directory; a failure is
+    /// reported, and the window carries on.
+    fn save_screenshot(&mut self) {
+        let Some(inputs) = self.last_inputs else { return };
+        let seconds = std::time::SystemTime::now()
+            .duration_since(std::time::UNIX_EPOCH)
+            .map_or(0, |since| since.as_millis());
+        let path = std::path::PathBuf::from(format!("spheres-{seconds}.png"));
+        let options = *self.renderer.options();
+        let result = OffscreenRenderer::new(&self.gpu, &options, inputs.size)
+            .map_err(anyhow::Error::from)
+            .and_then(|renderer| Ok(renderer.render(&self.gpu, inputs.time, inputs.mouse)?))
+            .and_then(|image| {
+                let provenance = Provenance {
+                    time: inputs.time,
+                    mouse: inputs.mouse,
+                    size: inputs.size,
+                    options,
+                    adapter: self.gpu.adapter_description(),
+                    accumulated_frames: 1,
+                };
+                provenance::write_png(&path, &image, &provenance)
+            });
+        let message = match result {
+            Ok(()) => format!("saved {}", path.display()),
+            Err(error) => format!("screenshot failed: {error:#}"),
+        };
+        eprintln!("{message}");
+        self.message = Some((message, Instant::now() + MESSAGE_TIME));
     }
 
     fn draw(&mut self) -> anyhow::Result<()> {
@@ -251,7 +349,7 @@ impl WindowState {
             ..Default::default()
         });
         let inputs = FrameInputs {
-            time: self.start.elapsed().as_secs_f64(),
+            time: self.clock.time(Instant::now()),
             size: (self.surface_config.width, self.surface_config.height),
             mouse: self.mouse.uniform(),
             jitter: [0.0; 2],
@@ -265,6 +363,7 @@ impl WindowState {
         self.window.pre_present_notify();
         self.gpu.queue.present(frame);
         self.mouse.frame_drawn();
+        self.last_inputs = Some(inputs);
         for error in self.gpu.take_errors() {
             log::error!("{error}");
         }
@@ -285,8 +384,13 @@ impl WindowState {
         times.clear();
         self.frame_times.last_title = now;
         let options = self.renderer.options();
+        let status = match &self.message {
+            Some((message, until)) if *until > now => message.clone(),
+            _ if self.clock.is_paused() => "paused".to_string(),
+            _ => format!("drag to steer · {KEY_HELP}"),
+        };
         self.window.set_title(&format!(
-            "Bouncing spheres · {median:.1} ms ({:.0} fps) · {}×{} · AA {} · DEPTH {} · drag to steer, Esc quits",
+            "Bouncing spheres · {median:.1} ms ({:.0} fps) · {}×{} · AA {} · DEPTH {} · {status}",
             1000.0 / median,
             self.surface_config.width,
             self.surface_config.height,

@@ -8,30 +8,39 @@
 //! `scripts/test.sh` installs them.
 
 use std::io::Read as _;
-use std::path::Path;
 use std::process::{Child, Command, Stdio};
 use std::time::{Duration, Instant};
 
-/// A private X server, stopped when dropped.
+/// A private X server, stopped when dropped. One at a time: two servers
+/// started at the same instant were seen to race for one display.
 struct Xvfb {
     child: Child,
     display: String,
+    _one_at_a_time: std::sync::MutexGuard<'static, ()>,
 }
+
+static ONE_SERVER: std::sync::Mutex<()> = std::sync::Mutex::new(());
 
 impl Xvfb {
     fn start() -> Self {
-        // A display number unlikely to clash with a developer's own servers.
-        let number = 100 + std::process::id() % 800;
-        let display = format!(":{number}");
-        let child = Command::new("Xvfb")
-            .args([display.as_str(), "-screen", "0", "640x480x24", "-nolisten", "tcp"])
-            .stdout(Stdio::null())
+        // -displayfd: Xvfb picks a free display itself and writes its number
+        // to stdout once it accepts connections, so stale sockets of killed
+        // servers and parallel tests cannot collide.
+        let guard = ONE_SERVER.lock().unwrap_or_else(|poisoned| poisoned.into_inner());
+        let mut child = Command::new("Xvfb")
+            .args(["-displayfd", "1", "-screen", "0", "640x480x24", "-nolisten", "tcp"])
+            .stdout(Stdio::piped())
             .stderr(Stdio::null())
             .spawn()
             .unwrap_or_else(|error| panic!("cannot start Xvfb ({error}): install it with scripts/test.sh or apt-get install xvfb"));
-        let socket = format!("/tmp/.X11-unix/X{number}");
-        wait_until(Duration::from_secs(10), "Xvfb to listen", || Path::new(&socket).exists());
-        Self { child, display }
+        let mut stdout = child.stdout.take().unwrap();
+        let mut number = String::new();
+        let mut byte = [0u8; 1];
+        while stdout.read(&mut byte).unwrap_or(0) == 1 && byte[0] != b'\n' {
+            number.push(byte[0] as char);
+        }
+        assert!(!number.trim().is_empty(), "Xvfb did not report its display");
+        Self { child, display: format!(":{}", number.trim()), _one_at_a_time: guard }
     }
 
     fn command(&self, program: &str) -> Command {
@@ -62,7 +71,8 @@ impl Xvfb {
 
 impl Drop for Xvfb {
     fn drop(&mut self) {
-        let _ = self.child.kill();
+        // SIGTERM lets Xvfb remove its socket and lock file; SIGKILL would not.
+        let _ = Command::new("kill").arg(self.child.id().to_string()).status();
         let _ = self.child.wait();
     }
 }
@@ -107,6 +117,111 @@ fn assert_shows_the_scene(screen: &image::RgbImage, width: u32, height: u32, whe
     }
 }
 
+fn window_area(screen: &image::RgbImage, width: u32, height: u32) -> image::RgbImage {
+    image::imageops::crop_imm(screen, 0, 0, width, height).to_image()
+}
+
+/// Waits until the title contains `text` (the title follows the frames).
+fn wait_for_title(xvfb: &Xvfb, window: &str, text: &str) {
+    wait_until(Duration::from_secs(30), &format!("the title to show {text:?}"), || {
+        xvfb.xdotool(&["getwindowname", window]).contains(text)
+    });
+}
+
+#[test]
+fn the_keys_pause_steer_toggle_and_save_a_screenshot_that_reproduces() {
+    let xvfb = Xvfb::start();
+    let (width, height) = (320, 180);
+    let dir = std::env::temp_dir().join(format!("spheres-window-keys-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let mut app = xvfb
+        .command(env!("CARGO_BIN_EXE_spheres"))
+        .args(["--size", &format!("{width}x{height}"), "--set", "ANTIALIASING_ENABLED=false"])
+        .env("XDG_RUNTIME_DIR", std::env::var("XDG_RUNTIME_DIR").unwrap_or_else(|_| "/tmp".into()))
+        .current_dir(&dir)
+        .stdout(Stdio::null())
+        .stderr(Stdio::piped())
+        .spawn()
+        .expect("the spheres binary starts");
+    let mut window = String::new();
+    wait_until(Duration::from_secs(60), "the window to appear", || {
+        if app.try_wait().unwrap().is_some() {
+            let mut stderr = String::new();
+            app.stderr.take().unwrap().read_to_string(&mut stderr).unwrap();
+            panic!("spheres exited before its window appeared: {stderr}");
+        }
+        window = xvfb.xdotool(&["search", "--name", "Bouncing spheres"]).lines().next().unwrap_or("").to_string();
+        !window.is_empty()
+    });
+    wait_for_title(&xvfb, &window, " ms ");
+    let key = |name: &str| {
+        xvfb.xdotool(&["windowfocus", "--sync", &window, "key", name]);
+    };
+
+    // Space pauses: the frame stands still.
+    key("space");
+    wait_for_title(&xvfb, &window, "paused");
+    std::thread::sleep(Duration::from_millis(500));
+    let paused = window_area(&xvfb.screenshot(), width, height);
+    std::thread::sleep(Duration::from_millis(700));
+    assert_eq!(paused, window_area(&xvfb.screenshot(), width, height), "a paused frame changes");
+
+    // A drag while paused steers the camera: the still frame changes.
+    xvfb.xdotool(&["mousemove", "60", "90", "mousedown", "1", "mousemove", "150", "90", "sleep", "0.3", "mousemove", "260", "90", "sleep", "0.5", "mouseup", "1", "sleep", "0.7"]);
+    let steered = window_area(&xvfb.screenshot(), width, height);
+    assert_ne!(paused, steered, "dragging did not move the camera");
+
+    // A toggles antialiasing, Up and Down change DEPTH; the title says so.
+    key("a");
+    wait_for_title(&xvfb, &window, "AA on");
+    key("Up");
+    key("Up");
+    wait_for_title(&xvfb, &window, "DEPTH 5");
+    key("Down");
+    wait_for_title(&xvfb, &window, "DEPTH 4");
+
+    // S saves the frame on screen with its provenance; `spheres render` with
+    // the recorded command draws the same pixels.
+    key("s");
+    wait_for_title(&xvfb, &window, "saved spheres-");
+    let screenshot = std::fs::read_dir(&dir)
+        .unwrap()
+        .filter_map(|entry| entry.ok().map(|entry| entry.path()))
+        .find(|path| path.extension().is_some_and(|extension| extension == "png"))
+        .expect("a screenshot PNG in the working directory");
+    let saved = image::open(&screenshot).unwrap().to_rgb8();
+    let on_screen = window_area(&xvfb.screenshot(), width, height);
+    assert_eq!(saved.dimensions(), (width, height));
+    let chunks = spheres::provenance::read_png_text(&screenshot).unwrap();
+    let command = chunks.iter().find(|(k, _)| k == "spheres.command").map(|(_, v)| v.clone()).unwrap();
+    assert!(command.contains("ANTIALIASING_ENABLED=true") && command.contains("DEPTH=4"), "{command}");
+    let again = dir.join("again.png");
+    let mut args: Vec<String> = command.split_whitespace().skip(1).map(str::to_string).collect();
+    args.extend(["--out".to_string(), again.to_str().unwrap().to_string()]);
+    let status = Command::new(env!("CARGO_BIN_EXE_spheres")).args(&args).stderr(Stdio::null()).status().unwrap();
+    assert!(status.success(), "{command}");
+    assert_eq!(image::open(&again).unwrap().to_rgb8(), saved, "the recorded command reproduces the screenshot");
+    // And the screenshot is what the window shows (paused, so the same instant).
+    let differing = saved.pixels().zip(on_screen.pixels()).filter(|(a, b)| a != b).count();
+    assert!(differing * 1000 <= (width * height) as usize, "{differing} pixels differ between the window and its screenshot");
+
+    // Space resumes: the frame moves again.
+    key("space");
+    std::thread::sleep(Duration::from_millis(1500));
+    assert_ne!(on_screen, window_area(&xvfb.screenshot(), width, height), "resuming did not animate");
+
+    xvfb.xdotool(&["windowfocus", "--sync", &window, "key", "Escape"]);
+    let mut status = None;
+    wait_until(Duration::from_secs(20), "spheres to quit on Esc", || {
+        status = app.try_wait().unwrap();
+        status.is_some()
+    });
+    let mut stderr = String::new();
+    app.stderr.take().unwrap().read_to_string(&mut stderr).unwrap();
+    assert!(status.unwrap().success(), "spheres failed: {stderr}");
+    std::fs::remove_dir_all(dir).ok();
+}
+
 #[test]
 fn the_window_shows_the_scene_and_survives_drag_resize_and_minimize() {
     let xvfb = Xvfb::start();
@@ -123,7 +238,11 @@ fn the_window_shows_the_scene_and_survives_drag_resize_and_minimize() {
 
     let mut window = String::new();
     wait_until(Duration::from_secs(60), "the window to appear", || {
-        assert!(app.try_wait().unwrap().is_none(), "spheres exited before its window appeared");
+        if app.try_wait().unwrap().is_some() {
+            let mut stderr = String::new();
+            app.stderr.take().unwrap().read_to_string(&mut stderr).unwrap();
+            panic!("spheres exited before its window appeared: {stderr}");
+        }
         window = xvfb.xdotool(&["search", "--name", "Bouncing spheres"]).lines().next().unwrap_or("").to_string();
         !window.is_empty()
     });
