@@ -11,6 +11,7 @@ pub mod bench;
 pub mod clock;
 pub mod compute;
 pub mod config;
+pub mod config_watch;
 pub mod gpu;
 pub mod image_compare;
 pub mod mouse;

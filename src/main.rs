@@ -46,6 +46,9 @@ enum Command {
     /// or with --sweep measure the speed/accuracy trade over many.
     #[command(after_help = config_help())]
     Bench(BenchArgs),
+    /// Render a deterministic PNG sequence: a fixed time step, every frame written, none dropped.
+    #[command(after_help = RECORD_HELP)]
+    Record(RecordArgs),
     /// Print the commented example config (all keys with their defaults and ranges).
     ExampleConfig,
 }
@@ -88,6 +91,34 @@ struct RenderArgs {
     /// different sub-pixel offset, so the frame converges towards the many-sample reference.
     #[arg(long, default_value_t = 1, value_name = "FRAMES", value_parser = clap::value_parser!(u32).range(1..=65_536))]
     accumulate: u32,
+    #[command(flatten)]
+    options: OptionArgs,
+}
+
+const RECORD_HELP: &str = "Frames are named frame-000000.png, frame-000001.png, … and carry their provenance.\n\
+Turn them into a video with ffmpeg, for example:\n  \
+ffmpeg -framerate 30 -i DIR/frame-%06d.png -c:v libx264 -pix_fmt yuv420p clip.mp4";
+
+#[derive(Args)]
+struct RecordArgs {
+    /// Time of the first frame in seconds.
+    #[arg(long, default_value_t = 0.0, value_parser = parse_time, allow_negative_numbers = true)]
+    from: f64,
+    /// Time of the end of the clip in seconds (not included).
+    #[arg(long, value_parser = parse_time, allow_negative_numbers = true)]
+    to: f64,
+    /// Frames per second of animation time.
+    #[arg(long, default_value_t = 30, value_parser = clap::value_parser!(u32).range(1..=1000))]
+    fps: u32,
+    /// Frame size in pixels.
+    #[arg(long, default_value = "1000x563", value_name = "WxH", value_parser = parse_size)]
+    size: (u32, u32),
+    /// Shadertoy's iMouse for every frame: X,Y (or X,Y,Z,W).
+    #[arg(long, default_value = "0,0", value_parser = parse_mouse, allow_negative_numbers = true)]
+    mouse: [f32; 4],
+    /// The folder for the frames (created when missing).
+    #[arg(long, value_name = "DIR")]
+    out: PathBuf,
     #[command(flatten)]
     options: OptionArgs,
 }
@@ -178,6 +209,7 @@ fn main() -> ExitCode {
         Some(Command::Window(args)) => run_window(&args),
         Some(Command::Render(args)) => run_render(&args),
         Some(Command::Bench(args)) => run_bench(&args),
+        Some(Command::Record(args)) => run_record(&args),
         Some(Command::ExampleConfig) => {
             print!("{}", config::example_config());
             Ok(())
@@ -198,7 +230,13 @@ fn load_options(args: &OptionArgs) -> anyhow::Result<config::Options> {
 
 fn run_window(args: &WindowArgs) -> anyhow::Result<()> {
     let options = load_options(&args.options)?;
-    window::run(options, args.size.unwrap_or(window::DEFAULT_WINDOW_SIZE))
+    // The file the options came from is watched: saving it applies the edit.
+    let watched = match &args.options.config {
+        Some(path) => Some(path.clone()),
+        None => Some(PathBuf::from(config::DEFAULT_CONFIG_FILE)).filter(|path| path.exists()),
+    };
+    let watch = watched.map(|path| spheres::config_watch::ConfigWatcher::new(path, args.options.set.clone()));
+    window::run(options, args.size.unwrap_or(window::DEFAULT_WINDOW_SIZE), watch)
 }
 
 fn run_render(args: &RenderArgs) -> anyhow::Result<()> {
@@ -276,5 +314,36 @@ fn run_sweep(args: &BenchArgs, gpu: &Gpu) -> anyhow::Result<()> {
     for path in written {
         eprintln!("wrote {}", path.display());
     }
+    Ok(())
+}
+
+fn run_record(args: &RecordArgs) -> anyhow::Result<()> {
+    anyhow::ensure!(args.to > args.from, "--to ({}) must be later than --from ({})", args.to, args.from);
+    let options = load_options(&args.options)?;
+    // Frame i is at from + i / fps, exactly: no accumulated step error.
+    let count = ((args.to - args.from) * f64::from(args.fps)).ceil() as u64;
+    anyhow::ensure!(count <= 10_000_000, "{count} frames is more than this command will write");
+    std::fs::create_dir_all(&args.out).with_context(|| format!("cannot create {}", args.out.display()))?;
+    let gpu = Gpu::new()?;
+    let renderer = offscreen::OffscreenRenderer::new(&gpu, &options, args.size)?;
+    let adapter = gpu.adapter_description();
+    let bar = indicatif::ProgressBar::new(count).with_style(progress_style("frame {pos}/{len}"));
+    for index in 0..count {
+        let time = args.from + index as f64 / f64::from(args.fps);
+        let image = renderer.render(&gpu, time, args.mouse)?;
+        let path = args.out.join(format!("frame-{index:06}.png"));
+        let provenance = Provenance {
+            time,
+            mouse: args.mouse,
+            size: args.size,
+            options,
+            adapter: adapter.clone(),
+            accumulated_frames: 1,
+        };
+        provenance::write_png(&path, &image, &provenance)?;
+        bar.inc(1);
+    }
+    bar.finish_and_clear();
+    eprintln!("wrote {count} frames to {} ({} fps, {}×{})", args.out.display(), args.fps, args.size.0, args.size.1);
     Ok(())
 }

@@ -19,6 +19,7 @@ use winit::window::{Fullscreen, Window, WindowId};
 
 use crate::clock::AnimationClock;
 use crate::config::Options;
+use crate::config_watch::{ConfigChange, ConfigWatcher, POLL_INTERVAL};
 use crate::gpu::{self, Gpu};
 use crate::mouse::ShadertoyMouse;
 use crate::offscreen::OffscreenRenderer;
@@ -38,13 +39,14 @@ pub const DEFAULT_WINDOW_SIZE: (u32, u32) = (1000, 563);
 const TITLE_REFRESH: Duration = Duration::from_millis(500);
 
 /// Opens the window and runs until it is closed or Esc is pressed.
-pub fn run(options: Options, size: (u32, u32)) -> anyhow::Result<()> {
+/// Opens the window; with `watch`, edits of the config file apply live.
+pub fn run(options: Options, size: (u32, u32), watch: Option<ConfigWatcher>) -> anyhow::Result<()> {
     check_display()?;
     let event_loop = EventLoop::new().map_err(|error| {
         anyhow!("cannot open a window ({error}); to render without a display use `spheres render`")
     })?;
     event_loop.set_control_flow(ControlFlow::Poll);
-    let mut app = App { options, size, state: None, failure: None };
+    let mut app = App { options, size, watch, state: None, failure: None };
     event_loop.run_app(&mut app).context("the window's event loop failed")?;
     match app.failure {
         Some(error) => Err(error),
@@ -70,6 +72,7 @@ fn check_display() -> anyhow::Result<()> {
 struct App {
     options: Options,
     size: (u32, u32),
+    watch: Option<ConfigWatcher>,
     state: Option<WindowState>,
     /// The error that ended the event loop, reported after it returns.
     failure: Option<anyhow::Error>,
@@ -95,6 +98,8 @@ struct WindowState {
     message: Option<(String, Instant)>,
     /// The inputs of the last frame drawn, for screenshots.
     last_inputs: Option<FrameInputs>,
+    /// Why the config file's last edit was refused, until it is fixed.
+    config_error: Option<String>,
 }
 
 /// Frame times since the title bar was last refreshed.
@@ -162,12 +167,21 @@ impl ApplicationHandler for App {
     }
 
     fn about_to_wait(&mut self, event_loop: &ActiveEventLoop) {
-        // Animate while visible; otherwise sleep until an event arrives.
+        if let (Some(state), Some(watch)) = (self.state.as_mut(), self.watch.as_mut()) {
+            match watch.poll(Instant::now()) {
+                Some(ConfigChange::Applied(options)) => state.apply_config(options, watch),
+                Some(ConfigChange::Refused(error)) => state.refuse_config(&error.to_string()),
+                None => {}
+            }
+        }
+        // Animate while visible; otherwise sleep until an event arrives, or
+        // until the config file is due to be looked at again.
         match self.state.as_ref() {
             Some(state) if state.visible => {
                 event_loop.set_control_flow(ControlFlow::Poll);
                 state.window.request_redraw();
             }
+            _ if self.watch.is_some() => event_loop.set_control_flow(ControlFlow::WaitUntil(Instant::now() + POLL_INTERVAL)),
             _ => event_loop.set_control_flow(ControlFlow::Wait),
         }
     }
@@ -216,6 +230,7 @@ impl WindowState {
             frame_times: FrameTimes { last_frame: None, last_title: Instant::now(), milliseconds: Vec::new() },
             message: None,
             last_inputs: None,
+            config_error: None,
         };
         state.resize(physical.width, physical.height);
         Ok(state)
@@ -248,6 +263,23 @@ impl WindowState {
             self.hidden_since.get_or_insert(now);
         }
         self.visible = visible;
+    }
+
+    /// A good edit of the config file: rebuild the pipeline with it.
+    fn apply_config(&mut self, options: Options, watch: &ConfigWatcher) {
+        self.renderer.set_options(&self.gpu.device, &options);
+        self.config_error = None;
+        let message = format!("applied {}", watch.path().display());
+        eprintln!("{message}");
+        self.message = Some((message, Instant::now() + MESSAGE_TIME));
+        self.frame_times.last_title = Instant::now() - TITLE_REFRESH;
+    }
+
+    /// A broken edit: keep the last good options, say why until fixed.
+    fn refuse_config(&mut self, error: &str) {
+        eprintln!("config not applied, the last good settings stay: {error}");
+        self.config_error = Some(error.to_string());
+        self.frame_times.last_title = Instant::now() - TITLE_REFRESH;
     }
 
     fn key_pressed(&mut self, key: &Key) {
@@ -385,6 +417,9 @@ impl WindowState {
         self.frame_times.last_title = now;
         let options = self.renderer.options();
         let status = match &self.message {
+            _ if self.config_error.is_some() => {
+                format!("config error, last good settings kept: {}", self.config_error.as_deref().unwrap_or_default())
+            }
             Some((message, until)) if *until > now => message.clone(),
             _ if self.clock.is_paused() => "paused".to_string(),
             _ => format!("drag to steer · {KEY_HELP}"),

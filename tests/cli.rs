@@ -165,3 +165,28 @@ fn bench_sweep_writes_table_csv_and_chart() {
     assert!(chart.width() >= 800 && chart.height() >= 500);
     std::fs::remove_dir_all(dir).ok();
 }
+
+#[test]
+fn record_writes_every_frame_at_a_fixed_step() {
+    let dir = scratch_dir("record");
+    let frames = dir.join("frames");
+    let output = spheres(&[
+        "record", "--from", "2", "--to", "2.5", "--fps", "8", "--size", "32x18", "--out", frames.to_str().unwrap(),
+    ]);
+    assert!(output.status.success(), "{}", stderr(&output));
+    let mut names: Vec<String> =
+        std::fs::read_dir(&frames).unwrap().map(|entry| entry.unwrap().file_name().to_string_lossy().into_owned()).collect();
+    names.sort();
+    assert_eq!(names, (0..4).map(|i| format!("frame-{i:06}.png")).collect::<Vec<_>>(), "0.5 s at 8 fps");
+    // Frame 3 is at 2 + 3/8 s, and `spheres render` at that time draws it.
+    let third = frames.join("frame-000003.png");
+    let chunks = spheres::provenance::read_png_text(&third).unwrap();
+    assert!(chunks.iter().any(|(k, v)| k == "spheres.time" && v == "2.375"), "{chunks:?}");
+    let single = dir.join("single.png");
+    let output = spheres(&["render", "--time", "2.375", "--size", "32x18", "--out", single.to_str().unwrap()]);
+    assert!(output.status.success(), "{}", stderr(&output));
+    assert_eq!(image::open(&third).unwrap().to_rgba8(), image::open(&single).unwrap().to_rgba8());
+    let output = spheres(&["record", "--from", "3", "--to", "1", "--out", frames.to_str().unwrap()]);
+    assert!(stderr(&output).contains("must be later"), "{}", stderr(&output));
+    std::fs::remove_dir_all(dir).ok();
+}

@@ -279,3 +279,50 @@ fn the_window_shows_the_scene_and_survives_drag_resize_and_minimize() {
     assert!(status.unwrap().success(), "spheres failed: {stderr}");
     assert!(!stderr.contains("panicked"), "{stderr}");
 }
+
+#[test]
+fn a_config_edit_applies_live_and_a_broken_one_is_reported_and_survived() {
+    let xvfb = Xvfb::start();
+    let dir = std::env::temp_dir().join(format!("spheres-window-config-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let config = dir.join("live.toml");
+    std::fs::write(&config, "ANTIALIASING_ENABLED = false\nDEPTH = 3\n").unwrap();
+    let mut app = xvfb
+        .command(env!("CARGO_BIN_EXE_spheres"))
+        .args(["--size", "160x90", "--config", config.to_str().unwrap()])
+        .env("XDG_RUNTIME_DIR", std::env::var("XDG_RUNTIME_DIR").unwrap_or_else(|_| "/tmp".into()))
+        .stdout(Stdio::null())
+        .stderr(Stdio::piped())
+        .spawn()
+        .expect("the spheres binary starts");
+    let mut window = String::new();
+    wait_until(Duration::from_secs(60), "the window to appear", || {
+        assert!(app.try_wait().unwrap().is_none(), "spheres exited before its window appeared");
+        window = xvfb.xdotool(&["search", "--name", "Bouncing spheres"]).lines().next().unwrap_or("").to_string();
+        !window.is_empty()
+    });
+    wait_for_title(&xvfb, &window, "DEPTH 3");
+
+    std::fs::write(&config, "ANTIALIASING_ENABLED = false\nDEPTH = 0\n").unwrap();
+    wait_for_title(&xvfb, &window, "config error");
+    let title = xvfb.xdotool(&["getwindowname", &window]);
+    assert!(title.contains("DEPTH = 0 is out of range") && title.contains("DEPTH 3"), "{title}");
+    std::thread::sleep(Duration::from_millis(500));
+    assert!(app.try_wait().unwrap().is_none(), "a broken edit stopped spheres");
+
+    std::fs::write(&config, "ANTIALIASING_ENABLED = false\nDEPTH = 6\n").unwrap();
+    wait_for_title(&xvfb, &window, "DEPTH 6");
+    assert!(!xvfb.xdotool(&["getwindowname", &window]).contains("config error"));
+
+    xvfb.xdotool(&["windowfocus", "--sync", &window, "key", "Escape"]);
+    let mut status = None;
+    wait_until(Duration::from_secs(20), "spheres to quit on Esc", || {
+        status = app.try_wait().unwrap();
+        status.is_some()
+    });
+    let mut stderr = String::new();
+    app.stderr.take().unwrap().read_to_string(&mut stderr).unwrap();
+    assert!(status.unwrap().success(), "{stderr}");
+    assert!(stderr.contains("live.toml:2:1: DEPTH = 0 is out of range"), "the error is on stderr too: {stderr}");
+    std::fs::remove_dir_all(dir).ok();
+}
