@@ -39,7 +39,7 @@ pub struct OptionSpec {
 }
 
 /// Every option: the original shader's top block, then the port's own.
-pub const OPTION_SPECS: [OptionSpec; 10] = [
+pub const OPTION_SPECS: [OptionSpec; 11] = [
     OptionSpec {
         key: "ANTIALIASING_ENABLED",
         kind: ValueKind::Boolean,
@@ -100,6 +100,12 @@ pub const OPTION_SPECS: [OptionSpec; 10] = [
         default: "\"robust\"",
         help: "Ray-sphere intersection: \"robust\" stays exact in f32 at any WALL_RADIUS, \"textbook\" is the original's quadratic",
     },
+    OptionSpec {
+        key: "MOUSE_MODE",
+        kind: ValueKind::Choice(&["continue", "original"]),
+        default: "\"continue\"",
+        help: "Window: \"continue\" starts a new drag where the last left the camera, \"original\" jumps to the cursor as the original page does",
+    },
 ];
 
 /// How the shader intersects rays with spheres.
@@ -138,6 +144,8 @@ pub struct Options {
     /// 0: the seed's samples; n ≥ 1: an n × n grid over the pixel.
     pub sample_grid: u32,
     pub intersection: Intersection,
+    /// How a new drag in the window steers (host only, not a pipeline constant).
+    pub mouse_mode: crate::mouse::MouseMode,
     /// Not a config key: makes shadow rays test the room spheres too, which
     /// cannot change the frame; the tests use it to prove exactly that.
     pub shadow_rays_test_walls: bool,
@@ -157,6 +165,7 @@ impl Default for Options {
             wall_radius: 9000.0,
             sample_grid: 0,
             intersection: Intersection::Robust,
+            mouse_mode: crate::mouse::MouseMode::Continue,
             shadow_rays_test_walls: false,
         }
     }
@@ -203,6 +212,7 @@ impl Options {
             ("WALL_RADIUS", format_number(self.wall_radius)),
             ("SAMPLE_GRID", self.sample_grid.to_string()),
             ("INTERSECTION", format!("\"{}\"", self.intersection.name())),
+            ("MOUSE_MODE", format!("\"{}\"", self.mouse_mode.name())),
         ]
     }
 
@@ -221,6 +231,8 @@ impl Options {
             ("SAMPLE_GRID", CheckedValue::Integer(v)) => self.sample_grid = v as u32,
             ("INTERSECTION", CheckedValue::Choice("robust")) => self.intersection = Intersection::Robust,
             ("INTERSECTION", CheckedValue::Choice(_)) => self.intersection = Intersection::Textbook,
+            ("MOUSE_MODE", CheckedValue::Choice("continue")) => self.mouse_mode = crate::mouse::MouseMode::Continue,
+            ("MOUSE_MODE", CheckedValue::Choice(_)) => self.mouse_mode = crate::mouse::MouseMode::Original,
             _ => unreachable!("OPTION_SPECS and Options::store disagree about {key}"),
         }
     }

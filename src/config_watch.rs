@@ -1,17 +1,16 @@
 //! Live config: the window re-reads its config file when it changes.
 //!
-//! The file is polled (read and compared, a few hundred bytes) every
-//! [`POLL_INTERVAL`], which needs no file-system notification support and
-//! notices every save within a second. A broken edit is reported and the
-//! last good options stay in force until the file is fixed.
+//! The file is polled through [`FileWatcher`], so every save is noticed
+//! within a second. A broken edit is reported and the last good options stay
+//! in force until the file is fixed.
 
 use std::path::PathBuf;
-use std::time::{Duration, Instant};
+use std::time::Instant;
 
 use crate::config::{self, ConfigError, Options};
+use crate::file_watch::FileWatcher;
 
-/// How often the file is looked at.
-pub const POLL_INTERVAL: Duration = Duration::from_millis(250);
+pub use crate::file_watch::POLL_INTERVAL;
 
 /// What a poll found.
 #[derive(Debug, Clone, PartialEq)]
@@ -25,36 +24,24 @@ pub enum ConfigChange {
 /// Watches one config file plus the `--set` overrides layered over it.
 #[derive(Debug)]
 pub struct ConfigWatcher {
-    path: PathBuf,
+    file: FileWatcher,
     overrides: Vec<String>,
-    /// The file's contents when last read (None: missing or unreadable).
-    last_contents: Option<String>,
-    next_poll: Instant,
 }
 
 impl ConfigWatcher {
     /// Starts watching; the file's current contents are the baseline.
     pub fn new(path: PathBuf, overrides: Vec<String>) -> Self {
-        let last_contents = std::fs::read_to_string(&path).ok();
-        Self { path, overrides, last_contents, next_poll: Instant::now() + POLL_INTERVAL }
+        Self { file: FileWatcher::new(path), overrides }
     }
 
     pub fn path(&self) -> &std::path::Path {
-        &self.path
+        self.file.path()
     }
 
-    /// Re-reads the file when it is time to and it changed.
+    /// Re-reads the options when it is time to and the file changed.
     pub fn poll(&mut self, now: Instant) -> Option<ConfigChange> {
-        if now < self.next_poll {
-            return None;
-        }
-        self.next_poll = now + POLL_INTERVAL;
-        let contents = std::fs::read_to_string(&self.path).ok();
-        if contents == self.last_contents {
-            return None;
-        }
-        self.last_contents = contents;
-        Some(match config::load(Some(&self.path), &self.overrides) {
+        self.file.poll(now)?;
+        Some(match config::load(Some(self.file.path()), &self.overrides) {
             Ok(options) => ConfigChange::Applied(options),
             Err(error) => ConfigChange::Refused(error),
         })

@@ -12,6 +12,7 @@ pub mod clock;
 pub mod compute;
 pub mod config;
 pub mod config_watch;
+pub mod file_watch;
 pub mod gpu;
 pub mod image_compare;
 pub mod mouse;

@@ -62,6 +62,19 @@ struct OptionArgs {
     /// Set one option, overriding the config file; repeatable, e.g. --set ANTIALIASING_ENABLED=false.
     #[arg(long = "set", value_name = "KEY=VALUE")]
     set: Vec<String>,
+    /// Use this WGSL file instead of the built-in shader (the window reloads it on save).
+    #[arg(long, value_name = "FILE.wgsl")]
+    shader: Option<PathBuf>,
+}
+
+impl OptionArgs {
+    /// The shader to render with: the file given by --shader, checked by naga, or the built-in one.
+    fn shader_source(&self) -> anyhow::Result<spheres::shader::WgslSource> {
+        match &self.shader {
+            Some(path) => spheres::shader::WgslSource::from_file(path).map_err(anyhow::Error::msg),
+            None => Ok(spheres::shader::WgslSource::embedded()),
+        }
+    }
 }
 
 #[derive(Args, Clone, Default)]
@@ -236,12 +249,18 @@ fn run_window(args: &WindowArgs) -> anyhow::Result<()> {
         None => Some(PathBuf::from(config::DEFAULT_CONFIG_FILE)).filter(|path| path.exists()),
     };
     let watch = watched.map(|path| spheres::config_watch::ConfigWatcher::new(path, args.options.set.clone()));
-    window::run(options, args.size.unwrap_or(window::DEFAULT_WINDOW_SIZE), watch)
+    let shader = args.options.shader_source()?;
+    let shader_file = args.options.shader.clone();
+    window::run(options, args.size.unwrap_or(window::DEFAULT_WINDOW_SIZE), watch, shader, shader_file)
 }
 
 fn run_render(args: &RenderArgs) -> anyhow::Result<()> {
     let options = load_options(&args.options)?;
     let gpu = Gpu::new()?;
+    anyhow::ensure!(
+        args.options.shader.is_none() || args.accumulate == 1,
+        "--shader and --accumulate do not combine yet: accumulation uses the built-in shader"
+    );
     let image = if args.accumulate > 1 {
         let bar = indicatif::ProgressBar::new(u64::from(args.accumulate))
             .with_style(progress_style("accumulating {pos}/{len} frames"));
@@ -251,7 +270,11 @@ fn run_render(args: &RenderArgs) -> anyhow::Result<()> {
         bar.finish_and_clear();
         image
     } else {
-        offscreen::render_frame(&gpu, &options, args.size, args.time, args.mouse)?
+        let mut renderer = offscreen::OffscreenRenderer::new(&gpu, &options, args.size)?;
+        if args.options.shader.is_some() {
+            renderer.renderer.set_shader(&gpu.device, &args.options.shader_source()?).map_err(anyhow::Error::msg)?;
+        }
+        renderer.render(&gpu, args.time, args.mouse)?
     };
     let provenance = Provenance {
         time: args.time,

@@ -11,10 +11,39 @@
 //!
 //! Before any click everything is 0, which is what `spheres render` uses
 //! unless `--mouse` says otherwise.
+//!
+//! The camera follows `iMouse.x`, so on the original page a new drag makes
+//! the camera jump to wherever the cursor is pressed. In
+//! [`MouseMode::Continue`] (the default) x and z are shifted by an offset,
+//! fixed for each drag, that makes the new drag start where the last one
+//! left the camera; y and w, and everything in [`MouseMode::Original`], are
+//! Shadertoy's values unchanged.
+
+/// How a new drag relates to the last one.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
+pub enum MouseMode {
+    /// A new drag continues from where the last one left the camera.
+    #[default]
+    Continue,
+    /// As on the original page: the camera jumps to the pressed cursor.
+    Original,
+}
+
+impl MouseMode {
+    pub fn name(self) -> &'static str {
+        match self {
+            MouseMode::Continue => "continue",
+            MouseMode::Original => "original",
+        }
+    }
+}
 
 /// The mouse as the shader sees it, updated from window events.
 #[derive(Debug, Clone, Copy, Default, PartialEq)]
 pub struct ShadertoyMouse {
+    mode: MouseMode,
+    /// Added to x and z in Continue mode; fixed during a drag.
+    offset_x: f32,
     /// Last cursor position in Shadertoy pixels, if the cursor is over the window.
     cursor: Option<[f32; 2]>,
     /// `iMouse.xy`.
@@ -27,6 +56,17 @@ pub struct ShadertoyMouse {
 }
 
 impl ShadertoyMouse {
+    pub fn new(mode: MouseMode) -> Self {
+        Self { mode, ..Self::default() }
+    }
+
+    pub fn set_mode(&mut self, mode: MouseMode) {
+        self.mode = mode;
+        if mode == MouseMode::Original {
+            self.offset_x = 0.0;
+        }
+    }
+
     /// Converts a window position (physical pixels, origin top-left) into
     /// Shadertoy's convention (origin bottom-left) for a target `height` high.
     pub fn to_shadertoy(x: f64, y: f64, height: u32) -> [f32; 2] {
@@ -46,6 +86,10 @@ impl ShadertoyMouse {
 
     pub fn button_pressed(&mut self) {
         if let Some(position) = self.cursor {
+            if self.mode == MouseMode::Continue {
+                // The x the shader saw last, reached again from this cursor.
+                self.offset_x = (self.drag_position[0] + self.offset_x) - position[0];
+            }
             self.button_down = true;
             self.click_frame = true;
             self.click_position = position;
@@ -64,11 +108,14 @@ impl ShadertoyMouse {
     /// The `iMouse` value for the frame about to be drawn.
     pub fn uniform(&self) -> [f32; 4] {
         let [click_x, click_y] = self.click_position;
+        let click_x = click_x + self.offset_x;
         [
-            self.drag_position[0],
+            self.drag_position[0] + self.offset_x,
             self.drag_position[1],
-            if self.button_down { click_x } else { -click_x },
-            if self.click_frame { click_y } else { -click_y },
+            // The sign says whether the button is down, as in Shadertoy; the
+            // magnitude is the (shifted) click position.
+            if self.button_down { click_x.abs() } else { -click_x.abs() },
+            if self.click_frame { click_y.abs() } else { -click_y.abs() },
         ]
     }
 
@@ -84,7 +131,7 @@ mod tests {
 
     #[test]
     fn follows_shadertoy_semantics_through_a_drag() {
-        let mut mouse = ShadertoyMouse::default();
+        let mut mouse = ShadertoyMouse::new(MouseMode::Original);
         assert_eq!(mouse.uniform(), [0.0, 0.0, 0.0, 0.0], "nothing before the first click");
         mouse.cursor_moved([10.0, 20.0]);
         assert_eq!(mouse.uniform(), [0.0, 0.0, 0.0, 0.0], "hovering does not move iMouse");
@@ -96,6 +143,34 @@ mod tests {
         mouse.button_released();
         mouse.cursor_moved([50.0, 60.0]);
         assert_eq!(mouse.uniform(), [30.0, 40.0, -10.0, -20.0], "released: xy stays, z negative");
+    }
+
+    #[test]
+    fn a_new_drag_continues_where_the_last_left_the_camera() {
+        let mut mouse = ShadertoyMouse::new(MouseMode::Continue);
+        mouse.cursor_moved([100.0, 50.0]);
+        mouse.button_pressed();
+        assert_eq!(mouse.uniform()[0], 0.0, "the first press does not move the camera");
+        mouse.cursor_moved([160.0, 50.0]);
+        assert_eq!(mouse.uniform()[0], 60.0, "dragging 60 px turns it by 60 px");
+        mouse.button_released();
+        mouse.cursor_moved([500.0, 20.0]);
+        mouse.button_pressed();
+        assert_eq!(mouse.uniform()[0], 60.0, "a press elsewhere keeps the camera where it was");
+        mouse.frame_drawn();
+        mouse.cursor_moved([470.0, 20.0]);
+        let [x, y, z, w] = mouse.uniform();
+        assert_eq!([x, y], [30.0, 20.0], "x continues, y is the cursor's");
+        assert_eq!(x - z, 470.0 - 500.0, "x − z is the drag distance, as in Shadertoy");
+        assert!(z > 0.0 && w < 0.0);
+    }
+
+    #[test]
+    fn the_original_mode_jumps_to_the_cursor() {
+        let mut mouse = ShadertoyMouse::new(MouseMode::Original);
+        mouse.cursor_moved([100.0, 50.0]);
+        mouse.button_pressed();
+        assert_eq!(mouse.uniform()[0], 100.0);
     }
 
     #[test]

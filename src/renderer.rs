@@ -6,7 +6,7 @@
 //! uniforms and draws one triangle.
 
 use crate::config::Options;
-use crate::shader;
+use crate::shader::{self, WgslSource};
 use crate::uniforms::FrameUniforms;
 
 /// What changes from frame to frame.
@@ -69,11 +69,19 @@ impl Renderer {
     /// Builds the pipeline for `target_format`. The format must not be an
     /// sRGB one: the original writes linear values straight into 8 bits.
     pub fn new(device: &wgpu::Device, target_format: wgpu::TextureFormat, options: &Options) -> Self {
+        Self::with_source(device, target_format, options, &WgslSource::embedded())
+    }
+
+    /// Like [`Renderer::new`] with another WGSL source, which must have passed
+    /// [`WgslSource::check`].
+    pub fn with_source(
+        device: &wgpu::Device,
+        target_format: wgpu::TextureFormat,
+        options: &Options,
+        source: &WgslSource,
+    ) -> Self {
         debug_assert!(!target_format.is_srgb(), "an sRGB target would encode the colours a second time");
-        let shader_module = device.create_shader_module(wgpu::ShaderModuleDescriptor {
-            label: Some(shader::RAYTRACER_PATH),
-            source: wgpu::ShaderSource::Wgsl(shader::RAYTRACER_WGSL.into()),
-        });
+        let shader_module = create_module(device, source);
         let bind_group_layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
             label: Some("frame uniforms layout"),
             entries: &[wgpu::BindGroupLayoutEntry {
@@ -115,6 +123,22 @@ impl Renderer {
         &self.options
     }
 
+    /// Replaces the shader. Checked with naga first and built inside an error
+    /// scope, so a shader that fails leaves the last good pipeline in place
+    /// and returns the diagnostic.
+    pub fn set_shader(&mut self, device: &wgpu::Device, source: &WgslSource) -> Result<(), String> {
+        source.check()?;
+        let scope = device.push_error_scope(wgpu::ErrorFilter::Validation);
+        let module = create_module(device, source);
+        let pipeline = create_pipeline(device, &module, &self.pipeline_layout, self.target_format, &self.options);
+        if let Some(error) = pollster::block_on(scope.pop()) {
+            return Err(format!("{}: wgpu refused the shader: {error}", source.path));
+        }
+        self.shader_module = module;
+        self.pipeline = pipeline;
+        Ok(())
+    }
+
     /// Rebuilds the pipeline when the options changed.
     pub fn set_options(&mut self, device: &wgpu::Device, options: &Options) {
         if *options != self.options {
@@ -154,6 +178,13 @@ impl Renderer {
         pass.set_bind_group(0, &self.bind_group, &[]);
         pass.draw(0..3, 0..1);
     }
+}
+
+fn create_module(device: &wgpu::Device, source: &WgslSource) -> wgpu::ShaderModule {
+    device.create_shader_module(wgpu::ShaderModuleDescriptor {
+        label: Some(&source.path),
+        source: wgpu::ShaderSource::Wgsl(source.code.as_str().into()),
+    })
 }
 
 fn create_pipeline(

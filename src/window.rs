@@ -20,6 +20,8 @@ use winit::window::{Fullscreen, Window, WindowId};
 use crate::clock::AnimationClock;
 use crate::config::Options;
 use crate::config_watch::{ConfigChange, ConfigWatcher, POLL_INTERVAL};
+use crate::file_watch::FileWatcher;
+use crate::shader::WgslSource;
 use crate::gpu::{self, Gpu};
 use crate::mouse::ShadertoyMouse;
 use crate::offscreen::OffscreenRenderer;
@@ -39,14 +41,22 @@ pub const DEFAULT_WINDOW_SIZE: (u32, u32) = (1000, 563);
 const TITLE_REFRESH: Duration = Duration::from_millis(500);
 
 /// Opens the window and runs until it is closed or Esc is pressed.
-/// Opens the window; with `watch`, edits of the config file apply live.
-pub fn run(options: Options, size: (u32, u32), watch: Option<ConfigWatcher>) -> anyhow::Result<()> {
+/// Opens the window; with `watch`, edits of the config file apply live,
+/// and with `shader_file`, edits of the shader (first read as `shader`).
+pub fn run(
+    options: Options,
+    size: (u32, u32),
+    watch: Option<ConfigWatcher>,
+    shader: WgslSource,
+    shader_file: Option<std::path::PathBuf>,
+) -> anyhow::Result<()> {
     check_display()?;
     let event_loop = EventLoop::new().map_err(|error| {
         anyhow!("cannot open a window ({error}); to render without a display use `spheres render`")
     })?;
     event_loop.set_control_flow(ControlFlow::Poll);
-    let mut app = App { options, size, watch, state: None, failure: None };
+    let shader_watch = shader_file.map(FileWatcher::new);
+    let mut app = App { options, size, watch, shader, shader_watch, state: None, failure: None };
     event_loop.run_app(&mut app).context("the window's event loop failed")?;
     match app.failure {
         Some(error) => Err(error),
@@ -73,6 +83,9 @@ struct App {
     options: Options,
     size: (u32, u32),
     watch: Option<ConfigWatcher>,
+    /// The shader the window starts with.
+    shader: WgslSource,
+    shader_watch: Option<FileWatcher>,
     state: Option<WindowState>,
     /// The error that ended the event loop, reported after it returns.
     failure: Option<anyhow::Error>,
@@ -100,6 +113,8 @@ struct WindowState {
     last_inputs: Option<FrameInputs>,
     /// Why the config file's last edit was refused, until it is fixed.
     config_error: Option<String>,
+    /// Why the shader file's last edit was refused, until it is fixed.
+    shader_error: Option<String>,
 }
 
 /// Frame times since the title bar was last refreshed.
@@ -114,7 +129,7 @@ impl ApplicationHandler for App {
         if self.state.is_some() {
             return;
         }
-        match WindowState::new(event_loop, &self.options, self.size) {
+        match WindowState::new(event_loop, &self.options, self.size, &self.shader) {
             Ok(state) => {
                 state.window.request_redraw();
                 self.state = Some(state);
@@ -174,6 +189,12 @@ impl ApplicationHandler for App {
                 None => {}
             }
         }
+        if let (Some(state), Some(watch)) = (self.state.as_mut(), self.shader_watch.as_mut()) {
+            if let Some(contents) = watch.poll(Instant::now()) {
+                let path = watch.path().display().to_string();
+                state.reload_shader(&path, contents);
+            }
+        }
         // Animate while visible; otherwise sleep until an event arrives, or
         // until the config file is due to be looked at again.
         match self.state.as_ref() {
@@ -181,14 +202,14 @@ impl ApplicationHandler for App {
                 event_loop.set_control_flow(ControlFlow::Poll);
                 state.window.request_redraw();
             }
-            _ if self.watch.is_some() => event_loop.set_control_flow(ControlFlow::WaitUntil(Instant::now() + POLL_INTERVAL)),
+            _ if self.watch.is_some() || self.shader_watch.is_some() => event_loop.set_control_flow(ControlFlow::WaitUntil(Instant::now() + POLL_INTERVAL)),
             _ => event_loop.set_control_flow(ControlFlow::Wait),
         }
     }
 }
 
 impl WindowState {
-    fn new(event_loop: &ActiveEventLoop, options: &Options, size: (u32, u32)) -> anyhow::Result<Self> {
+    fn new(event_loop: &ActiveEventLoop, options: &Options, size: (u32, u32), shader: &WgslSource) -> anyhow::Result<Self> {
         let attributes = Window::default_attributes()
             .with_title("Bouncing spheres")
             .with_inner_size(LogicalSize::new(size.0, size.1));
@@ -215,7 +236,7 @@ impl WindowState {
                 .get_default_config(&gpu.adapter, physical.width.max(1), physical.height.max(1))
                 .ok_or_else(|| anyhow!("the adapter cannot present to this window"))?
         };
-        let renderer = Renderer::new(&gpu.device, view_format, options);
+        let renderer = Renderer::with_source(&gpu.device, view_format, options, shader);
         let mut state = Self {
             window,
             surface,
@@ -223,7 +244,7 @@ impl WindowState {
             view_format,
             gpu,
             renderer,
-            mouse: ShadertoyMouse::default(),
+            mouse: ShadertoyMouse::new(options.mouse_mode),
             clock: AnimationClock::new(Instant::now()),
             visible: true,
             hidden_since: None,
@@ -231,6 +252,7 @@ impl WindowState {
             message: None,
             last_inputs: None,
             config_error: None,
+            shader_error: None,
         };
         state.resize(physical.width, physical.height);
         Ok(state)
@@ -268,10 +290,34 @@ impl WindowState {
     /// A good edit of the config file: rebuild the pipeline with it.
     fn apply_config(&mut self, options: Options, watch: &ConfigWatcher) {
         self.renderer.set_options(&self.gpu.device, &options);
+        self.mouse.set_mode(options.mouse_mode);
         self.config_error = None;
         let message = format!("applied {}", watch.path().display());
         eprintln!("{message}");
         self.message = Some((message, Instant::now() + MESSAGE_TIME));
+        self.frame_times.last_title = Instant::now() - TITLE_REFRESH;
+    }
+
+    /// A saved shader: build it, or keep the last good pipeline and say why.
+    fn reload_shader(&mut self, path: &str, contents: Option<String>) {
+        let result = match contents {
+            Some(code) => self.renderer.set_shader(&self.gpu.device, &WgslSource { path: path.to_string(), code }),
+            None => Err(format!("{path}: cannot read the shader")),
+        };
+        match result {
+            Ok(()) => {
+                self.shader_error = None;
+                let message = format!("reloaded {path}");
+                eprintln!("{message}");
+                self.message = Some((message, Instant::now() + MESSAGE_TIME));
+            }
+            Err(diagnostic) => {
+                eprintln!("shader not applied, the last good one stays:\n{diagnostic}");
+                // The title gets the first line: naga's "error: …".
+                let first = diagnostic.lines().find(|line| !line.trim().is_empty()).unwrap_or("shader error").trim();
+                self.shader_error = Some(first.to_string());
+            }
+        }
         self.frame_times.last_title = Instant::now() - TITLE_REFRESH;
     }
 
@@ -417,6 +463,9 @@ impl WindowState {
         self.frame_times.last_title = now;
         let options = self.renderer.options();
         let status = match &self.message {
+            _ if self.shader_error.is_some() => {
+                format!("shader error, last good kept: {}", self.shader_error.as_deref().unwrap_or_default())
+            }
             _ if self.config_error.is_some() => {
                 format!("config error, last good settings kept: {}", self.config_error.as_deref().unwrap_or_default())
             }

@@ -190,3 +190,31 @@ fn record_writes_every_frame_at_a_fixed_step() {
     assert!(stderr(&output).contains("must be later"), "{}", stderr(&output));
     std::fs::remove_dir_all(dir).ok();
 }
+
+#[test]
+fn render_takes_a_shader_file_and_reports_its_errors_with_file_line_and_column() {
+    let dir = scratch_dir("shader");
+    let shipped = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/shaders/raytracer.wgsl")).unwrap();
+    let background = "const BACKGROUND_COLOUR: vec3<f32> = vec3<f32>(0.2, 0.2, 0.2);";
+    assert!(shipped.contains(background));
+    // A variant whose room spheres all miss is the background colour alone.
+    let variant = dir.join("variant.wgsl");
+    let no_walls = shipped.replace(background, "const BACKGROUND_COLOUR: vec3<f32> = vec3<f32>(1.0, 0.0, 1.0);")
+        .replace("fn sphere_intersect(sphere: Sphere, origin: vec3<f32>, direction: vec3<f32>) -> f32 {", "fn sphere_intersect(sphere: Sphere, origin: vec3<f32>, direction: vec3<f32>) -> f32 {\n    return NO_HIT;");
+    std::fs::write(&variant, no_walls).unwrap();
+    let out = dir.join("variant.png");
+    let output = spheres(&["render", "--size", "8x8", "--shader", variant.to_str().unwrap(), "--out", out.to_str().unwrap()]);
+    assert!(output.status.success(), "{}", stderr(&output));
+    let image = image::open(&out).unwrap().to_rgba8();
+    assert!(image.pixels().all(|pixel| pixel.0 == [255, 0, 255, 255]), "the variant shader was not used");
+
+    let broken = dir.join("broken.wgsl");
+    std::fs::write(&broken, shipped.replacen("fn trace(", "fn trace(;", 1)).unwrap();
+    let output = spheres(&["render", "--size", "8x8", "--shader", broken.to_str().unwrap(), "--out", out.to_str().unwrap()]);
+    let message = stderr(&output);
+    assert_eq!(output.status.code(), Some(1), "{message}");
+    let line = shipped.lines().position(|line| line.starts_with("fn trace(")).unwrap() + 1;
+    assert!(message.contains(&format!("broken.wgsl:{line}:10")), "names file, line and column: {message}");
+    assert!(message.contains("expected identifier"), "{message}");
+    std::fs::remove_dir_all(dir).ok();
+}

@@ -47,7 +47,7 @@ fn the_file_sets_every_key() {
     let options = from_toml(
         "ANTIALIASING_ENABLED = false\nDEPTH = 8\nSTART_FOV = 70\nVARIANCE_FOV = 5.5\n\
          CAMERA_HEIGHT = 1.5\nRADIUS_OF_CAMERA_ORBIT = 3\nJUMP_HEIGHT = 0.5\n\
-         WALL_RADIUS = 1e6\nSAMPLE_GRID = 4\nINTERSECTION = \"textbook\"\n",
+         WALL_RADIUS = 1e6\nSAMPLE_GRID = 4\nINTERSECTION = \"textbook\"\nMOUSE_MODE = \"original\"\n",
     )
     .unwrap();
     assert_eq!(
@@ -64,6 +64,7 @@ fn the_file_sets_every_key() {
             sample_grid: 4,
             intersection: config::Intersection::Textbook,
             shadow_rays_test_walls: false,
+            mouse_mode: spheres::mouse::MouseMode::Original,
         }
     );
 }
@@ -190,6 +191,6 @@ fn pipeline_constants_carry_every_value() {
     assert!(constants.contains(&("ANTIALIASING_ENABLED", 0.0)));
     assert!(constants.contains(&("DEPTH", 6.0)));
     assert!(constants.contains(&("JUMP_HEIGHT", 1.25)));
-    // Every config key, plus the test-only SHADOW_RAYS_TEST_WALLS.
-    assert_eq!(constants.len(), OPTION_SPECS.len() + 1);
+    // Every config key but the host's MOUSE_MODE, plus the test-only SHADOW_RAYS_TEST_WALLS.
+    assert_eq!(constants.len(), OPTION_SPECS.len());
 }

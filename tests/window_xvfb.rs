@@ -326,3 +326,56 @@ fn a_config_edit_applies_live_and_a_broken_one_is_reported_and_survived() {
     assert!(stderr.contains("live.toml:2:1: DEPTH = 0 is out of range"), "the error is on stderr too: {stderr}");
     std::fs::remove_dir_all(dir).ok();
 }
+
+#[test]
+fn a_shader_file_reloads_on_save_and_a_broken_one_keeps_the_last_good() {
+    let xvfb = Xvfb::start();
+    let dir = std::env::temp_dir().join(format!("spheres-window-shader-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let shader = dir.join("live.wgsl");
+    let shipped = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/shaders/raytracer.wgsl")).unwrap();
+    std::fs::write(&shader, &shipped).unwrap();
+    let mut app = xvfb
+        .command(env!("CARGO_BIN_EXE_spheres"))
+        .args(["--size", "160x90", "--set", "ANTIALIASING_ENABLED=false", "--shader", shader.to_str().unwrap()])
+        .env("XDG_RUNTIME_DIR", std::env::var("XDG_RUNTIME_DIR").unwrap_or_else(|_| "/tmp".into()))
+        .stdout(Stdio::null())
+        .stderr(Stdio::piped())
+        .spawn()
+        .expect("the spheres binary starts");
+    let mut window = String::new();
+    wait_until(Duration::from_secs(60), "the window to appear", || {
+        assert!(app.try_wait().unwrap().is_none(), "spheres exited before its window appeared");
+        window = xvfb.xdotool(&["search", "--name", "Bouncing spheres"]).lines().next().unwrap_or("").to_string();
+        !window.is_empty()
+    });
+    wait_for_title(&xvfb, &window, " ms ");
+
+    std::fs::write(&shader, shipped.replacen("fn trace(", "fn trace(;", 1)).unwrap();
+    wait_for_title(&xvfb, &window, "shader error");
+    assert!(app.try_wait().unwrap().is_none(), "a broken shader stopped spheres");
+    assert_shows_the_scene(&xvfb.screenshot(), 160, 90, "broken-shader");
+
+    // A shader that draws only the background: the window turns magenta.
+    let magenta = shipped
+        .replace("const BACKGROUND_COLOUR: vec3<f32> = vec3<f32>(0.2, 0.2, 0.2);", "const BACKGROUND_COLOUR: vec3<f32> = vec3<f32>(1.0, 0.0, 1.0);")
+        .replace("fn sphere_intersect(sphere: Sphere, origin: vec3<f32>, direction: vec3<f32>) -> f32 {", "fn sphere_intersect(sphere: Sphere, origin: vec3<f32>, direction: vec3<f32>) -> f32 {\n    return NO_HIT;");
+    std::fs::write(&shader, magenta).unwrap();
+    wait_for_title(&xvfb, &window, "reloaded");
+    std::thread::sleep(Duration::from_millis(300));
+    let screen = window_area(&xvfb.screenshot(), 160, 90);
+    assert!(screen.pixels().all(|pixel| pixel.0 == [255, 0, 255]), "the reloaded shader is not on screen");
+
+    xvfb.xdotool(&["windowfocus", "--sync", &window, "key", "Escape"]);
+    let mut status = None;
+    wait_until(Duration::from_secs(20), "spheres to quit on Esc", || {
+        status = app.try_wait().unwrap();
+        status.is_some()
+    });
+    let mut stderr = String::new();
+    app.stderr.take().unwrap().read_to_string(&mut stderr).unwrap();
+    assert!(status.unwrap().success(), "{stderr}");
+    let line = shipped.lines().position(|line| line.starts_with("fn trace(")).unwrap() + 1;
+    assert!(stderr.contains(&format!("live.wgsl:{line}:10")), "naga's diagnostic on stderr: {stderr}");
+    std::fs::remove_dir_all(dir).ok();
+}
