@@ -214,8 +214,11 @@ fn parse_time(text: &str) -> Result<f64, String> {
     }
 }
 
+/// wgpu_hal is silenced by default: with no Vulkan driver, its loader
+/// messages would bury the one line that says what to install (RUST_LOG
+/// brings them back).
 fn main() -> ExitCode {
-    env_logger::Builder::from_env(env_logger::Env::default().default_filter_or("warn")).init();
+    env_logger::Builder::from_env(env_logger::Env::default().default_filter_or("warn,wgpu_hal=off")).init();
     let cli = Cli::parse();
     let result = match cli.command {
         None => run_window(&cli.window),

@@ -218,3 +218,20 @@ fn render_takes_a_shader_file_and_reports_its_errors_with_file_line_and_column()
     assert!(message.contains("expected identifier"), "{message}");
     std::fs::remove_dir_all(dir).ok();
 }
+
+#[test]
+fn no_vulkan_driver_is_one_line_naming_the_package() {
+    let output = Command::new(env!("CARGO_BIN_EXE_spheres"))
+        .args(["render", "--size", "8x8", "--out", "unused.png"])
+        .env("VK_ICD_FILENAMES", "/nonexistent/icd.json")
+        .env("VK_DRIVER_FILES", "/nonexistent/icd.json")
+        .env("WGPU_BACKEND", "vulkan")
+        .env_remove("RUST_LOG")
+        .current_dir(std::env::temp_dir())
+        .output()
+        .unwrap();
+    let message = stderr(&output);
+    assert_eq!(output.status.code(), Some(1), "{message}");
+    assert_eq!(message.trim().lines().count(), 1, "one line: {message}");
+    assert!(message.contains("no GPU adapter found") && message.contains("mesa-vulkan-drivers"), "{message}");
+}
