@@ -6,6 +6,7 @@
 //! frames instead of failing, and stops redrawing while nothing is visible so
 //! that a minimized window does not spin the CPU.
 
+use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::Arc;
 use std::time::{Duration, Instant};
 
@@ -100,6 +101,10 @@ struct WindowState {
     view_format: wgpu::TextureFormat,
     gpu: Gpu,
     renderer: Renderer,
+    /// Set by wgpu's device-lost callback.
+    device_lost: Arc<AtomicBool>,
+    /// The shader in force, to rebuild with after a lost device.
+    shader: WgslSource,
     mouse: ShadertoyMouse,
     clock: AnimationClock,
     /// False while the window is minimized or fully covered.
@@ -115,6 +120,52 @@ struct WindowState {
     config_error: Option<String>,
     /// Why the shader file's last edit was refused, until it is fixed.
     shader_error: Option<String>,
+}
+
+/// What the window needs from the GPU, built at start and again after a
+/// lost device.
+struct GpuParts {
+    surface: wgpu::Surface<'static>,
+    surface_config: wgpu::SurfaceConfiguration,
+    view_format: wgpu::TextureFormat,
+    gpu: Gpu,
+    renderer: Renderer,
+    device_lost: Arc<AtomicBool>,
+}
+
+impl GpuParts {
+    fn new(window: &Arc<Window>, options: &Options, shader: &WgslSource) -> anyhow::Result<Self> {
+        let instance = gpu::new_instance();
+        let surface = instance
+            .create_surface(Arc::clone(window))
+            .context("cannot create a drawing surface for the window")?;
+        let gpu = Gpu::with_instance(instance, Some(&surface))?;
+        let device_lost = Arc::new(AtomicBool::new(false));
+        let flag = Arc::clone(&device_lost);
+        gpu.device.set_device_lost_callback(move |reason, message| {
+            log::error!("GPU device lost ({reason:?}): {message}");
+            flag.store(true, Ordering::SeqCst);
+        });
+        let capabilities = surface.get_capabilities(&gpu.adapter);
+        let (format, view_format) = choose_formats(&capabilities.formats)
+            .ok_or_else(|| anyhow!("the window's surface offers no 8-bit RGBA or BGRA format: {:?}", capabilities.formats))?;
+        let physical = window.inner_size();
+        let surface_config = wgpu::SurfaceConfiguration {
+            usage: wgpu::TextureUsages::RENDER_ATTACHMENT,
+            format,
+            width: physical.width,
+            height: physical.height,
+            present_mode: wgpu::PresentMode::AutoVsync,
+            desired_maximum_frame_latency: 2,
+            alpha_mode: capabilities.alpha_modes.first().copied().unwrap_or(wgpu::CompositeAlphaMode::Auto),
+            view_formats: if view_format == format { vec![] } else { vec![view_format] },
+            ..surface
+                .get_default_config(&gpu.adapter, physical.width.max(1), physical.height.max(1))
+                .ok_or_else(|| anyhow!("the adapter cannot present to this window"))?
+        };
+        let renderer = Renderer::with_source(&gpu.device, view_format, options, shader);
+        Ok(Self { surface, surface_config, view_format, gpu, renderer, device_lost })
+    }
 }
 
 /// Frame times since the title bar was last refreshed.
@@ -214,36 +265,17 @@ impl WindowState {
             .with_title("Bouncing spheres")
             .with_inner_size(LogicalSize::new(size.0, size.1));
         let window = Arc::new(event_loop.create_window(attributes).context("cannot create the window")?);
-        let instance = gpu::new_instance();
-        let surface = instance
-            .create_surface(Arc::clone(&window))
-            .context("cannot create a drawing surface for the window")?;
-        let gpu = Gpu::with_instance(instance, Some(&surface))?;
-        let capabilities = surface.get_capabilities(&gpu.adapter);
-        let (format, view_format) = choose_formats(&capabilities.formats)
-            .ok_or_else(|| anyhow!("the window's surface offers no 8-bit RGBA or BGRA format: {:?}", capabilities.formats))?;
+        let parts = GpuParts::new(&window, options, shader)?;
         let physical = window.inner_size();
-        let surface_config = wgpu::SurfaceConfiguration {
-            usage: wgpu::TextureUsages::RENDER_ATTACHMENT,
-            format,
-            width: physical.width,
-            height: physical.height,
-            present_mode: wgpu::PresentMode::AutoVsync,
-            desired_maximum_frame_latency: 2,
-            alpha_mode: capabilities.alpha_modes.first().copied().unwrap_or(wgpu::CompositeAlphaMode::Auto),
-            view_formats: if view_format == format { vec![] } else { vec![view_format] },
-            ..surface
-                .get_default_config(&gpu.adapter, physical.width.max(1), physical.height.max(1))
-                .ok_or_else(|| anyhow!("the adapter cannot present to this window"))?
-        };
-        let renderer = Renderer::with_source(&gpu.device, view_format, options, shader);
         let mut state = Self {
             window,
-            surface,
-            surface_config,
-            view_format,
-            gpu,
-            renderer,
+            surface: parts.surface,
+            surface_config: parts.surface_config,
+            view_format: parts.view_format,
+            gpu: parts.gpu,
+            renderer: parts.renderer,
+            device_lost: parts.device_lost,
+            shader: shader.clone(),
             mouse: ShadertoyMouse::new(options.mouse_mode),
             clock: AnimationClock::new(Instant::now()),
             visible: true,
@@ -256,6 +288,37 @@ impl WindowState {
         };
         state.resize(physical.width, physical.height);
         Ok(state)
+    }
+
+    /// After a lost device: a new instance, adapter, device, surface and
+    /// pipeline for the same window, with the options and shader in force.
+    fn recover_from_device_loss(&mut self) -> anyhow::Result<()> {
+        let options = *self.renderer.options();
+        let parts = GpuParts::new(&self.window, &options, &self.shader)?;
+        let (width, height) = (self.surface_config.width, self.surface_config.height);
+        self.surface = parts.surface;
+        self.surface_config = parts.surface_config;
+        self.view_format = parts.view_format;
+        self.gpu = parts.gpu;
+        self.renderer = parts.renderer;
+        self.device_lost = parts.device_lost;
+        self.resize(width, height);
+        let message = "the GPU device was lost; recovered with a new one".to_string();
+        eprintln!("{message}");
+        self.message = Some((message, Instant::now() + MESSAGE_TIME));
+        Ok(())
+    }
+
+    /// After a lost surface: a new surface on the same device.
+    fn recreate_surface(&mut self) -> anyhow::Result<()> {
+        self.surface = self
+            .gpu
+            .instance
+            .create_surface(Arc::clone(&self.window))
+            .context("cannot create a new drawing surface for the window")?;
+        let size = self.window.inner_size();
+        self.resize(size.width, size.height);
+        Ok(())
     }
 
     /// Reconfigures the surface; a 0×0 size (minimized) stops drawing until
@@ -301,7 +364,14 @@ impl WindowState {
     /// A saved shader: build it, or keep the last good pipeline and say why.
     fn reload_shader(&mut self, path: &str, contents: Option<String>) {
         let result = match contents {
-            Some(code) => self.renderer.set_shader(&self.gpu.device, &WgslSource { path: path.to_string(), code }),
+            Some(code) => {
+                let source = WgslSource { path: path.to_string(), code };
+                let result = self.renderer.set_shader(&self.gpu.device, &source);
+                if result.is_ok() {
+                    self.shader = source;
+                }
+                result
+            }
             None => Err(format!("{path}: cannot read the shader")),
         };
         match result {
@@ -344,6 +414,9 @@ impl WindowState {
                 "-" => options.depth = options.depth.saturating_sub(1).max(1),
                 "s" => self.save_screenshot(),
                 "f" => self.toggle_fullscreen(),
+                // Only with SPHERES_TEST_KEYS=1: lose the device on purpose,
+                // so that the tests can check the recovery.
+                "l" if std::env::var_os("SPHERES_TEST_KEYS").is_some_and(|value| value == "1") => self.gpu.device.destroy(),
                 _ => {}
             },
             _ => {}
@@ -393,6 +466,9 @@ impl WindowState {
     }
 
     fn draw(&mut self) -> anyhow::Result<()> {
+        if self.device_lost.load(Ordering::SeqCst) {
+            self.recover_from_device_loss()?;
+        }
         if !self.visible {
             return Ok(());
         }
@@ -406,14 +482,26 @@ impl WindowState {
                 return Ok(());
             }
             wgpu::CurrentSurfaceTexture::Timeout | wgpu::CurrentSurfaceTexture::Occluded => return Ok(()),
-            wgpu::CurrentSurfaceTexture::Outdated | wgpu::CurrentSurfaceTexture::Lost => {
+            wgpu::CurrentSurfaceTexture::Outdated => {
                 let size = self.window.inner_size();
                 self.resize(size.width, size.height);
                 return Ok(());
             }
+            wgpu::CurrentSurfaceTexture::Lost => {
+                self.recreate_surface()?;
+                return Ok(());
+            }
             wgpu::CurrentSurfaceTexture::Validation => {
+                // A destroyed or lost device shows up here first; polling
+                // lets wgpu run the device-lost callback.
+                let _ = self.gpu.device.poll(wgpu::PollType::Poll);
                 let errors = self.gpu.take_errors();
-                return Err(anyhow!("the surface refused a frame: {}", errors.join("; ")));
+                if self.device_lost.load(Ordering::SeqCst) {
+                    self.recover_from_device_loss()?;
+                } else {
+                    log::error!("the surface refused a frame: {}", errors.join("; "));
+                }
+                return Ok(());
             }
         };
         self.present(frame);

@@ -28,7 +28,9 @@ impl Xvfb {
         // servers and parallel tests cannot collide.
         let guard = ONE_SERVER.lock().unwrap_or_else(|poisoned| poisoned.into_inner());
         let mut child = Command::new("Xvfb")
-            .args(["-displayfd", "1", "-screen", "0", "640x480x24", "-nolisten", "tcp"])
+            // -noreset: by default the server resets whenever its last client
+            // leaves, and a connection made during the reset fails.
+            .args(["-displayfd", "1", "-noreset", "-screen", "0", "640x480x24", "-nolisten", "tcp"])
             .stdout(Stdio::piped())
             .stderr(Stdio::null())
             .spawn()
@@ -205,6 +207,23 @@ fn the_keys_pause_steer_toggle_and_save_a_screenshot_that_reproduces() {
     let differing = saved.pixels().zip(on_screen.pixels()).filter(|(a, b)| a != b).count();
     assert!(differing * 1000 <= (width * height) as usize, "{differing} pixels differ between the window and its screenshot");
 
+    // R restarts time at 0 (still paused): a new screenshot says so.
+    std::fs::remove_file(&screenshot).unwrap();
+    key("r");
+    std::thread::sleep(Duration::from_millis(300));
+    key("s");
+    wait_until(Duration::from_secs(20), "a second screenshot", || {
+        std::fs::read_dir(&dir).unwrap().filter_map(|e| e.ok()).any(|e| e.file_name().to_string_lossy().starts_with("spheres-"))
+    });
+    let restarted = std::fs::read_dir(&dir)
+        .unwrap()
+        .filter_map(|entry| entry.ok().map(|entry| entry.path()))
+        .find(|path| path.file_name().is_some_and(|name| name.to_string_lossy().starts_with("spheres-")))
+        .unwrap();
+    wait_until(Duration::from_secs(10), "the screenshot to be written", || spheres::provenance::read_png_text(&restarted).is_ok());
+    let chunks = spheres::provenance::read_png_text(&restarted).unwrap();
+    assert!(chunks.iter().any(|(k, v)| k == "spheres.time" && v == "0"), "after R: {chunks:?}");
+
     // Space resumes: the frame moves again.
     key("space");
     std::thread::sleep(Duration::from_millis(1500));
@@ -378,4 +397,43 @@ fn a_shader_file_reloads_on_save_and_a_broken_one_keeps_the_last_good() {
     let line = shipped.lines().position(|line| line.starts_with("fn trace(")).unwrap() + 1;
     assert!(stderr.contains(&format!("live.wgsl:{line}:10")), "naga's diagnostic on stderr: {stderr}");
     std::fs::remove_dir_all(dir).ok();
+}
+
+#[test]
+fn a_lost_device_is_recovered_and_the_scene_comes_back() {
+    let xvfb = Xvfb::start();
+    let mut app = xvfb
+        .command(env!("CARGO_BIN_EXE_spheres"))
+        .args(["--size", "160x90", "--set", "ANTIALIASING_ENABLED=false"])
+        .env("XDG_RUNTIME_DIR", std::env::var("XDG_RUNTIME_DIR").unwrap_or_else(|_| "/tmp".into()))
+        .env("SPHERES_TEST_KEYS", "1")
+        .current_dir(std::env::temp_dir())
+        .stdout(Stdio::null())
+        .stderr(Stdio::piped())
+        .spawn()
+        .expect("the spheres binary starts");
+    let mut window = String::new();
+    wait_until(Duration::from_secs(60), "the window to appear", || {
+        assert!(app.try_wait().unwrap().is_none(), "spheres exited before its window appeared");
+        window = xvfb.xdotool(&["search", "--name", "Bouncing spheres"]).lines().next().unwrap_or("").to_string();
+        !window.is_empty()
+    });
+    wait_for_title(&xvfb, &window, " ms ");
+    // L (test builds only, through SPHERES_TEST_KEYS) destroys the device.
+    xvfb.xdotool(&["windowfocus", "--sync", &window, "key", "l"]);
+    wait_for_title(&xvfb, &window, "device was lost");
+    std::thread::sleep(Duration::from_millis(1000));
+    assert!(app.try_wait().unwrap().is_none(), "spheres died with its device");
+    assert_shows_the_scene(&xvfb.screenshot(), 160, 90, "after-device-loss");
+
+    xvfb.xdotool(&["windowfocus", "--sync", &window, "key", "Escape"]);
+    let mut status = None;
+    wait_until(Duration::from_secs(20), "spheres to quit on Esc", || {
+        status = app.try_wait().unwrap();
+        status.is_some()
+    });
+    let mut stderr = String::new();
+    app.stderr.take().unwrap().read_to_string(&mut stderr).unwrap();
+    assert!(status.unwrap().success(), "{stderr}");
+    assert!(!stderr.contains("panicked"), "{stderr}");
 }
