@@ -58,7 +58,9 @@ impl Gpu {
         let adapter_limits = adapter.limits();
         // Large offscreen frames (4096 px and more) need the adapter's own
         // texture limits, not the conservative defaults.
-        let required_limits = wgpu::Limits::downlevel_defaults().using_resolution(adapter_limits.clone());
+        let mut required_limits = wgpu::Limits::downlevel_defaults().using_resolution(adapter_limits.clone());
+        // And so do their readback buffers.
+        required_limits.max_buffer_size = adapter_limits.max_buffer_size;
         // Timestamp queries let the benchmark time the GPU itself.
         let required_features = adapter.features() & wgpu::Features::TIMESTAMP_QUERY;
         let (device, queue) = pollster::block_on(adapter.request_device(&wgpu::DeviceDescriptor {

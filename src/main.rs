@@ -92,7 +92,7 @@ struct RenderArgs {
     #[arg(long, default_value_t = 0.0, value_parser = parse_time, allow_negative_numbers = true)]
     time: f64,
     /// Shadertoy's iMouse in pixels, origin bottom-left: X,Y (or X,Y,Z,W). Only X steers the camera.
-    #[arg(long, default_value = "0,0", value_parser = parse_mouse, allow_negative_numbers = true)]
+    #[arg(long, default_value = "0,0", value_parser = parse_mouse, allow_hyphen_values = true)]
     mouse: [f32; 4],
     /// Frame size in pixels.
     #[arg(long, default_value = "1000x563", value_name = "WxH", value_parser = parse_size)]
@@ -127,7 +127,7 @@ struct RecordArgs {
     #[arg(long, default_value = "1000x563", value_name = "WxH", value_parser = parse_size)]
     size: (u32, u32),
     /// Shadertoy's iMouse for every frame: X,Y (or X,Y,Z,W).
-    #[arg(long, default_value = "0,0", value_parser = parse_mouse, allow_negative_numbers = true)]
+    #[arg(long, default_value = "0,0", value_parser = parse_mouse, allow_hyphen_values = true)]
     mouse: [f32; 4],
     /// The folder for the frames (created when missing).
     #[arg(long, value_name = "DIR")]
@@ -259,11 +259,11 @@ fn run_window(args: &WindowArgs) -> anyhow::Result<()> {
 
 fn run_render(args: &RenderArgs) -> anyhow::Result<()> {
     let options = load_options(&args.options)?;
-    let gpu = Gpu::new()?;
     anyhow::ensure!(
         args.options.shader.is_none() || args.accumulate == 1,
         "--shader and --accumulate do not combine yet: accumulation uses the built-in shader"
     );
+    let gpu = Gpu::new()?;
     let image = if args.accumulate > 1 {
         let bar = indicatif::ProgressBar::new(u64::from(args.accumulate))
             .with_style(progress_style("accumulating {pos}/{len} frames"));
@@ -286,6 +286,7 @@ fn run_render(args: &RenderArgs) -> anyhow::Result<()> {
         options,
         adapter: gpu.adapter_description(),
         accumulated_frames: args.accumulate,
+        shader: args.options.shader.as_ref().map(|path| path.display().to_string()),
     };
     provenance::write_png(&args.out, &image, &provenance)
         .with_context(|| format!("cannot write the frame to {}", args.out.display()))?;
@@ -294,6 +295,7 @@ fn run_render(args: &RenderArgs) -> anyhow::Result<()> {
 }
 
 fn run_bench(args: &BenchArgs) -> anyhow::Result<()> {
+    anyhow::ensure!(args.options.shader.is_none(), "bench measures the built-in shader; leave out --shader");
     let options = load_options(&args.options)?;
     let gpu = Gpu::new()?;
     if args.sweep {
@@ -325,6 +327,14 @@ fn run_sweep(args: &BenchArgs, gpu: &Gpu) -> anyhow::Result<()> {
         args.options.set.is_empty() && args.options.config.is_none(),
         "--sweep sets the options itself; leave out --set and --config"
     );
+    let max = gpu.max_texture_size();
+    let doubled = (args.size.0.checked_mul(2), args.size.1.checked_mul(2));
+    anyhow::ensure!(
+        matches!(doubled, (Some(w), Some(h)) if w <= max && h <= max),
+        "--sweep also measures double the size, so --size may be at most {}x{} on this adapter",
+        max / 2,
+        max / 2
+    );
     let cases = spheres::sweep::default_cases(args.size);
     let bar = indicatif::ProgressBar::new(cases.len() as u64 + 1).with_style(progress_style("{msg}"));
     bar.set_message(format!("converged reference ({0}×{0} samples per pixel, f64)", args.reference_grid));
@@ -346,16 +356,24 @@ fn run_sweep(args: &BenchArgs, gpu: &Gpu) -> anyhow::Result<()> {
 fn run_record(args: &RecordArgs) -> anyhow::Result<()> {
     anyhow::ensure!(args.to > args.from, "--to ({}) must be later than --from ({})", args.to, args.from);
     let options = load_options(&args.options)?;
-    // Frame i is at from + i / fps, exactly: no accumulated step error.
-    let count = ((args.to - args.from) * f64::from(args.fps)).ceil() as u64;
-    anyhow::ensure!(count <= 10_000_000, "{count} frames is more than this command will write");
+    // Frame i is at from + i / fps, exactly (no accumulated step error), for
+    // every i whose time lies before --to.
+    let frame_time = |index: u64| args.from + index as f64 / f64::from(args.fps);
+    let estimate = ((args.to - args.from) * f64::from(args.fps)).ceil();
+    anyhow::ensure!(estimate <= 10_000_000.0, "{estimate} frames is more than this command will write");
+    let mut count = (estimate as u64).saturating_sub(1);
+    while frame_time(count) < args.to {
+        count += 1;
+    }
     std::fs::create_dir_all(&args.out).with_context(|| format!("cannot create {}", args.out.display()))?;
+    let shader = args.options.shader_source()?;
     let gpu = Gpu::new()?;
-    let renderer = offscreen::OffscreenRenderer::new(&gpu, &options, args.size)?;
+    let mut renderer = offscreen::OffscreenRenderer::new(&gpu, &options, args.size)?;
+    renderer.renderer.set_shader(&gpu.device, &shader).map_err(anyhow::Error::msg)?;
     let adapter = gpu.adapter_description();
     let bar = indicatif::ProgressBar::new(count).with_style(progress_style("frame {pos}/{len}"));
     for index in 0..count {
-        let time = args.from + index as f64 / f64::from(args.fps);
+        let time = frame_time(index);
         let image = renderer.render(&gpu, time, args.mouse)?;
         let path = args.out.join(format!("frame-{index:06}.png"));
         let provenance = Provenance {
@@ -365,6 +383,7 @@ fn run_record(args: &RecordArgs) -> anyhow::Result<()> {
             options,
             adapter: adapter.clone(),
             accumulated_frames: 1,
+            shader: args.options.shader.as_ref().map(|path| path.display().to_string()),
         };
         provenance::write_png(&path, &image, &provenance)?;
         bar.inc(1);

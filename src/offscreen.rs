@@ -21,6 +21,8 @@ const ROW_ALIGNMENT: u32 = wgpu::COPY_BYTES_PER_ROW_ALIGNMENT;
 pub enum OffscreenError {
     #[error("a frame of {width}×{height} pixels is not possible: width and height must each be from 1 to {max} on this adapter")]
     BadSize { width: u32, height: u32, max: u32 },
+    #[error("a frame of {width}×{height} pixels needs {bytes} bytes to read back, more than this adapter's {max}: render a smaller frame")]
+    TooLarge { width: u32, height: u32, bytes: u64, max: u64 },
     #[error("reading the frame back from the GPU failed: {0}")]
     Readback(String),
     #[error("wgpu reported an error while rendering: {0}")]
@@ -70,6 +72,11 @@ impl OffscreenRenderer {
         let view = texture.create_view(&wgpu::TextureViewDescriptor::default());
         let pixel_bytes = format.block_copy_size(None).expect("a colour format");
         let padded_row_bytes = (width * pixel_bytes).div_ceil(ROW_ALIGNMENT) * ROW_ALIGNMENT;
+        let readback_bytes = u64::from(padded_row_bytes) * u64::from(height);
+        let max_buffer = gpu.device.limits().max_buffer_size;
+        if readback_bytes > max_buffer {
+            return Err(OffscreenError::TooLarge { width, height, bytes: readback_bytes, max: max_buffer });
+        }
         let readback = gpu.device.create_buffer(&wgpu::BufferDescriptor {
             label: Some("offscreen readback"),
             size: u64::from(padded_row_bytes) * u64::from(height),

@@ -20,6 +20,8 @@ pub struct Provenance {
     pub adapter: String,
     /// Jittered frames averaged into this one (1: an ordinary frame).
     pub accumulated_frames: u32,
+    /// The WGSL file rendered with, when not the built-in shader.
+    pub shader: Option<String>,
 }
 
 impl Provenance {
@@ -27,10 +29,14 @@ impl Provenance {
     pub fn command(&self) -> String {
         let [x, y, z, w] = self.mouse;
         let mouse = if z == 0.0 && w == 0.0 { format!("{x},{y}") } else { format!("{x},{y},{z},{w}") };
+        // `--mouse=` keeps a negative x from reading as an option.
         let mut command = format!(
-            "spheres render --time {} --mouse {mouse} --size {}x{}",
+            "spheres render --time={} --mouse={mouse} --size {}x{}",
             self.time, self.size.0, self.size.1
         );
+        if let Some(shader) = &self.shader {
+            command.push_str(&format!(" --shader {shader}"));
+        }
         if self.accumulated_frames > 1 {
             command.push_str(&format!(" --accumulate {}", self.accumulated_frames));
         }
@@ -50,6 +56,7 @@ impl Provenance {
             ("spheres.size".to_string(), format!("{}x{}", self.size.0, self.size.1)),
             ("spheres.adapter".to_string(), self.adapter.clone()),
             ("spheres.accumulated_frames".to_string(), self.accumulated_frames.to_string()),
+            ("spheres.shader".to_string(), self.shader.clone().unwrap_or_else(|| "built-in".to_string())),
         ];
         for (key, value) in self.options.key_values() {
             chunks.push((format!("spheres.{key}"), value));

@@ -2,7 +2,7 @@
 //!
 //! The window and the offscreen path are thin callers of [`Renderer`]. The
 //! options reach the shader as pipeline constants, so changing one rebuilds
-//! the pipeline (milliseconds) while each frame only uploads 32 bytes of
+//! the pipeline (milliseconds) while each frame only uploads 48 bytes of
 //! uniforms and draws one triangle.
 
 use crate::config::Options;

@@ -445,7 +445,11 @@ impl WindowState {
         let options = *self.renderer.options();
         let result = OffscreenRenderer::new(&self.gpu, &options, inputs.size)
             .map_err(anyhow::Error::from)
-            .and_then(|renderer| Ok(renderer.render(&self.gpu, inputs.time, inputs.mouse)?))
+            .and_then(|mut renderer| {
+                // The shader on screen, which may be a reloaded --shader file.
+                renderer.renderer.set_shader(&self.gpu.device, &self.shader).map_err(anyhow::Error::msg)?;
+                Ok(renderer.render(&self.gpu, inputs.time, inputs.mouse)?)
+            })
             .and_then(|image| {
                 let provenance = Provenance {
                     time: inputs.time,
@@ -454,6 +458,7 @@ impl WindowState {
                     options,
                     adapter: self.gpu.adapter_description(),
                     accumulated_frames: 1,
+                    shader: (self.shader.path != crate::shader::RAYTRACER_PATH).then(|| self.shader.path.clone()),
                 };
                 provenance::write_png(&path, &image, &provenance)
             });

@@ -27,7 +27,14 @@ fn scratch_dir(name: &str) -> PathBuf {
 
 #[test]
 fn every_command_has_help() {
-    for args in [&["--help"][..], &["render", "--help"], &["window", "--help"], &["example-config", "--help"]] {
+    for args in [
+        &["--help"][..],
+        &["render", "--help"],
+        &["window", "--help"],
+        &["bench", "--help"],
+        &["record", "--help"],
+        &["example-config", "--help"],
+    ] {
         let output = spheres(args);
         assert!(output.status.success(), "{args:?}: {}", stderr(&output));
         let text = String::from_utf8_lossy(&output.stdout);
@@ -42,7 +49,7 @@ fn render_writes_a_png_that_says_how_to_render_it_again() {
     let dir = scratch_dir("render");
     let first = dir.join("first.png");
     let output = spheres(&[
-        "render", "--time", "2.5", "--mouse", "120,40", "--size", "64x36", "--set", "DEPTH=2",
+        "render", "--time", "2.5", "--mouse", "-120,40", "--size", "64x36", "--set", "DEPTH=2",
         "--out", first.to_str().unwrap(),
     ]);
     assert!(output.status.success(), "{}", stderr(&output));
@@ -52,7 +59,7 @@ fn render_writes_a_png_that_says_how_to_render_it_again() {
     let chunks = spheres::provenance::read_png_text(&first).unwrap();
     let get = |key: &str| chunks.iter().find(|(k, _)| k == key).map(|(_, v)| v.clone()).unwrap_or_default();
     assert_eq!(get("spheres.time"), "2.5");
-    assert_eq!(get("spheres.mouse"), "120,40,0,0");
+    assert_eq!(get("spheres.mouse"), "-120,40,0,0", "a negative x (left of the window) is taken");
     assert_eq!(get("spheres.size"), "64x36");
     assert_eq!(get("spheres.DEPTH"), "2");
     assert!(get("spheres.adapter").contains("Vulkan"), "adapter: {}", get("spheres.adapter"));
@@ -186,6 +193,11 @@ fn record_writes_every_frame_at_a_fixed_step() {
     let output = spheres(&["render", "--time", "2.375", "--size", "32x18", "--out", single.to_str().unwrap()]);
     assert!(output.status.success(), "{}", stderr(&output));
     assert_eq!(image::open(&third).unwrap().to_rgba8(), image::open(&single).unwrap().to_rgba8());
+    // --to is not included, even where the step does not add up exactly.
+    let tenths = dir.join("tenths");
+    let output = spheres(&["record", "--from", "0.1", "--to", "0.4", "--fps", "10", "--size", "8x8", "--out", tenths.to_str().unwrap()]);
+    assert!(output.status.success(), "{}", stderr(&output));
+    assert_eq!(std::fs::read_dir(&tenths).unwrap().count(), 3, "0.1, 0.2 and 0.3, not 0.4");
     let output = spheres(&["record", "--from", "3", "--to", "1", "--out", frames.to_str().unwrap()]);
     assert!(stderr(&output).contains("must be later"), "{}", stderr(&output));
     std::fs::remove_dir_all(dir).ok();

@@ -62,8 +62,25 @@ fn thousands_of_generated_configs_never_panic_and_every_error_says_where() {
             Ok(Ok(_)) => accepted += 1,
             Ok(Err(error)) => {
                 refused += 1;
-                let names_a_line = error.location.starts_with("fuzz.toml:") || error.location.contains("fuzz.toml line");
-                assert!(names_a_line || error.key.is_some(), "case {case}: {error} for {text:?}");
+                // The location's line is a line of the input, and when a key
+                // is blamed, that line is where the key stands.
+                let line_number = error
+                    .location
+                    .strip_prefix("fuzz.toml:")
+                    .and_then(|rest| rest.split(':').next())
+                    .or_else(|| error.location.strip_prefix("fuzz.toml line "))
+                    .and_then(|number| number.parse::<usize>().ok())
+                    .unwrap_or_else(|| panic!("case {case}: no line in {:?} for {text:?}", error.location));
+                let lines: Vec<&str> = text.lines().collect();
+                assert!(line_number >= 1 && line_number <= lines.len().max(1), "case {case}: line {line_number} of {text:?}");
+                if let Some(key) = &error.key {
+                    let line = lines.get(line_number - 1).copied().unwrap_or_default();
+                    let blamed = if error.location.contains(" line ") { "START_FOV|VARIANCE_FOV" } else { key.as_str() };
+                    assert!(
+                        blamed.split('|').any(|name| line.contains(name)) || line.contains(&format!("[{key}")),
+                        "case {case}: {error} points at line {line_number} {line:?}, which lacks {key}, in {text:?}"
+                    );
+                }
                 assert!(!error.message.is_empty(), "case {case}: empty message for {text:?}");
             }
         }

@@ -191,6 +191,16 @@ fn pipeline_constants_carry_every_value() {
     assert!(constants.contains(&("ANTIALIASING_ENABLED", 0.0)));
     assert!(constants.contains(&("DEPTH", 6.0)));
     assert!(constants.contains(&("JUMP_HEIGHT", 1.25)));
-    // Every config key but the host's MOUSE_MODE, plus the test-only SHADOW_RAYS_TEST_WALLS.
-    assert_eq!(constants.len(), OPTION_SPECS.len());
+    // Every config key but the host's MOUSE_MODE (INTERSECTION under the
+    // shader's name), plus the test-only SHADOW_RAYS_TEST_WALLS.
+    let mut names: Vec<&str> = constants.iter().map(|(name, _)| *name).collect();
+    let mut expected: Vec<&str> = OPTION_SPECS
+        .iter()
+        .map(|spec| if spec.key == "INTERSECTION" { "ROBUST_INTERSECTION" } else { spec.key })
+        .filter(|key| *key != "MOUSE_MODE")
+        .chain(["SHADOW_RAYS_TEST_WALLS"])
+        .collect();
+    names.sort_unstable();
+    expected.sort_unstable();
+    assert_eq!(names, expected);
 }

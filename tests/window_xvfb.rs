@@ -357,6 +357,7 @@ fn a_shader_file_reloads_on_save_and_a_broken_one_keeps_the_last_good() {
     let mut app = xvfb
         .command(env!("CARGO_BIN_EXE_spheres"))
         .args(["--size", "160x90", "--set", "ANTIALIASING_ENABLED=false", "--shader", shader.to_str().unwrap()])
+        .current_dir(&dir)
         .env("XDG_RUNTIME_DIR", std::env::var("XDG_RUNTIME_DIR").unwrap_or_else(|_| "/tmp".into()))
         .stdout(Stdio::null())
         .stderr(Stdio::piped())
@@ -384,6 +385,18 @@ fn a_shader_file_reloads_on_save_and_a_broken_one_keeps_the_last_good() {
     std::thread::sleep(Duration::from_millis(300));
     let screen = window_area(&xvfb.screenshot(), 160, 90);
     assert!(screen.pixels().all(|pixel| pixel.0 == [255, 0, 255]), "the reloaded shader is not on screen");
+
+    // S saves what is on screen, the reloaded shader's frame, and records the file.
+    xvfb.xdotool(&["windowfocus", "--sync", &window, "key", "s"]);
+    wait_for_title(&xvfb, &window, "saved spheres-");
+    let saved = std::fs::read_dir(&dir)
+        .unwrap()
+        .filter_map(|entry| entry.ok().map(|entry| entry.path()))
+        .find(|path| path.extension().is_some_and(|extension| extension == "png"))
+        .expect("a screenshot");
+    assert!(image::open(&saved).unwrap().to_rgb8().pixels().all(|pixel| pixel.0 == [255, 0, 255]));
+    let chunks = spheres::provenance::read_png_text(&saved).unwrap();
+    assert!(chunks.iter().any(|(k, v)| k == "spheres.shader" && v.ends_with("live.wgsl")), "{chunks:?}");
 
     xvfb.xdotool(&["windowfocus", "--sync", &window, "key", "Escape"]);
     let mut status = None;
