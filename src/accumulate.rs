@@ -36,6 +36,52 @@ pub fn jitter_offset(index: u32) -> [f32; 2] {
     [x as f32, (y - (y + 0.5).floor()) as f32]
 }
 
+/// A running average of jittered frames of one instant.
+pub struct Accumulator {
+    renderer: OffscreenRenderer,
+    sum: Vec<[f64; 3]>,
+    frames: u32,
+}
+
+impl Accumulator {
+    pub fn new(gpu: &Gpu, options: &Options, size: (u32, u32)) -> Result<Self, OffscreenError> {
+        let renderer = OffscreenRenderer::with_format(gpu, options, size, LINEAR_FORMAT)?;
+        Ok(Self { renderer, sum: vec![[0.0; 3]; (size.0 * size.1) as usize], frames: 0 })
+    }
+
+    /// The renderer, for example to set the shader before the first frame.
+    pub fn renderer_mut(&mut self) -> &mut OffscreenRenderer {
+        &mut self.renderer
+    }
+
+    /// Frames averaged so far.
+    pub fn frames(&self) -> u32 {
+        self.frames
+    }
+
+    /// Renders the next jittered frame and adds it to the average.
+    pub fn add_frame(&mut self, gpu: &Gpu, time: f64, mouse: [f32; 4]) -> Result<(), OffscreenError> {
+        let pixels = self.renderer.render_linear_jittered(gpu, time, mouse, jitter_offset(self.frames))?;
+        for (total, pixel) in self.sum.iter_mut().zip(&pixels) {
+            for channel in 0..3 {
+                total[channel] += f64::from(pixel[channel]);
+            }
+        }
+        self.frames += 1;
+        Ok(())
+    }
+
+    /// The average so far, as a UNORM target would store it.
+    pub fn image(&self) -> image::RgbaImage {
+        let (width, height) = self.renderer.size();
+        let count = f64::from(self.frames.max(1));
+        let bytes = self.sum.iter().flat_map(|total| {
+            [to_unorm8(total[0] / count), to_unorm8(total[1] / count), to_unorm8(total[2] / count), 255]
+        });
+        image::RgbaImage::from_raw(width, height, bytes.collect()).expect("one RGBA pixel per sum")
+    }
+}
+
 /// Renders `frames` jittered frames of one instant and averages them;
 /// `progress` is called after each frame with the number done.
 pub fn accumulate(
@@ -47,22 +93,12 @@ pub fn accumulate(
     frames: u32,
     mut progress: impl FnMut(u32),
 ) -> Result<image::RgbaImage, OffscreenError> {
-    let renderer = OffscreenRenderer::with_format(gpu, options, size, LINEAR_FORMAT)?;
-    let mut sum = vec![[0.0f64; 3]; (size.0 * size.1) as usize];
-    for index in 0..frames.max(1) {
-        let pixels = renderer.render_linear_jittered(gpu, time, mouse, jitter_offset(index))?;
-        for (total, pixel) in sum.iter_mut().zip(&pixels) {
-            for channel in 0..3 {
-                total[channel] += f64::from(pixel[channel]);
-            }
-        }
-        progress(index + 1);
+    let mut accumulator = Accumulator::new(gpu, options, size)?;
+    for _ in 0..frames.max(1) {
+        accumulator.add_frame(gpu, time, mouse)?;
+        progress(accumulator.frames());
     }
-    let count = f64::from(frames.max(1));
-    let bytes = sum.iter().flat_map(|total| {
-        [to_unorm8(total[0] / count), to_unorm8(total[1] / count), to_unorm8(total[2] / count), 255]
-    });
-    Ok(image::RgbaImage::from_raw(size.0, size.1, bytes.collect()).expect("one RGBA pixel per sum"))
+    Ok(accumulator.image())
 }
 
 #[cfg(test)]

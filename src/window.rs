@@ -18,6 +18,7 @@ use winit::event_loop::{ActiveEventLoop, ControlFlow, EventLoop};
 use winit::keyboard::{Key, NamedKey};
 use winit::window::{Fullscreen, Window, WindowId};
 
+use crate::accumulate::Accumulator;
 use crate::clock::AnimationClock;
 use crate::config::Options;
 use crate::config_watch::{ConfigChange, ConfigWatcher, POLL_INTERVAL};
@@ -30,7 +31,11 @@ use crate::provenance::{self, Provenance};
 use crate::renderer::{FrameInputs, Renderer};
 
 /// The keys, for `--help`, the README and the title bar.
-pub const KEY_HELP: &str = "Space pause, R restart, A antialiasing, Up/Down depth, S screenshot, F fullscreen, Esc quit";
+pub const KEY_HELP: &str =
+    "Space pause, C converge (while paused), R restart, A antialiasing, Up/Down depth, S screenshot, F fullscreen, Esc quit";
+
+/// Jittered frames the C key averages before it holds still.
+pub const CONVERGE_FRAMES: u32 = 64;
 
 /// How long a message (a saved screenshot, an error) stays in the title bar.
 const MESSAGE_TIME: Duration = Duration::from_secs(4);
@@ -120,6 +125,11 @@ struct WindowState {
     config_error: Option<String>,
     /// Why the shader file's last edit was refused, until it is fixed.
     shader_error: Option<String>,
+    /// While paused, after C: jittered frames of the paused instant being
+    /// averaged, with the inputs and options they belong to.
+    converging: Option<(Accumulator, FrameInputs, Options)>,
+    /// Whether the surface accepts copies, which showing the average needs.
+    surface_accepts_copies: bool,
 }
 
 /// What the window needs from the GPU, built at start and again after a
@@ -131,6 +141,7 @@ struct GpuParts {
     gpu: Gpu,
     renderer: Renderer,
     device_lost: Arc<AtomicBool>,
+    surface_accepts_copies: bool,
 }
 
 impl GpuParts {
@@ -150,8 +161,15 @@ impl GpuParts {
         let (format, view_format) = choose_formats(&capabilities.formats)
             .ok_or_else(|| anyhow!("the window's surface offers no 8-bit RGBA or BGRA format: {:?}", capabilities.formats))?;
         let physical = window.inner_size();
+        // Copies into the surface show the converging average.
+        let surface_accepts_copies = capabilities.usages.contains(wgpu::TextureUsages::COPY_DST);
+        let usage = if surface_accepts_copies {
+            wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::COPY_DST
+        } else {
+            wgpu::TextureUsages::RENDER_ATTACHMENT
+        };
         let surface_config = wgpu::SurfaceConfiguration {
-            usage: wgpu::TextureUsages::RENDER_ATTACHMENT,
+            usage,
             format,
             width: physical.width,
             height: physical.height,
@@ -164,7 +182,7 @@ impl GpuParts {
                 .ok_or_else(|| anyhow!("the adapter cannot present to this window"))?
         };
         let renderer = Renderer::with_source(&gpu.device, view_format, options, shader);
-        Ok(Self { surface, surface_config, view_format, gpu, renderer, device_lost })
+        Ok(Self { surface, surface_config, view_format, gpu, renderer, device_lost, surface_accepts_copies })
     }
 }
 
@@ -285,6 +303,8 @@ impl WindowState {
             last_inputs: None,
             config_error: None,
             shader_error: None,
+            converging: None,
+            surface_accepts_copies: parts.surface_accepts_copies,
         };
         state.resize(physical.width, physical.height);
         Ok(state)
@@ -302,6 +322,8 @@ impl WindowState {
         self.gpu = parts.gpu;
         self.renderer = parts.renderer;
         self.device_lost = parts.device_lost;
+        self.surface_accepts_copies = parts.surface_accepts_copies;
+        self.converging = None;
         self.resize(width, height);
         let message = "the GPU device was lost; recovered with a new one".to_string();
         eprintln!("{message}");
@@ -413,6 +435,7 @@ impl WindowState {
                 "+" | "=" => options.depth = (options.depth + 1).min(16),
                 "-" => options.depth = options.depth.saturating_sub(1).max(1),
                 "s" => self.save_screenshot(),
+                "c" => self.toggle_converging(),
                 "f" => self.toggle_fullscreen(),
                 // Only with SPHERES_TEST_KEYS=1: lose the device on purpose,
                 // so that the tests can check the recovery.
@@ -423,6 +446,71 @@ impl WindowState {
         }
         self.renderer.set_options(&self.gpu.device, &options);
         self.frame_times.last_title = now - TITLE_REFRESH;
+    }
+
+    /// C while paused: start (or stop) averaging jittered frames of the
+    /// paused instant on screen, so that it converges towards the
+    /// many-sample reference. Off by default: a paused frame stays still.
+    fn toggle_converging(&mut self) {
+        if self.converging.take().is_some() {
+            return;
+        }
+        let message = if !self.clock.is_paused() {
+            "converging works on a still frame: pause with Space first".to_string()
+        } else if !self.surface_accepts_copies {
+            "this window's surface cannot show the converging frame".to_string()
+        } else if let Some(inputs) = self.last_inputs {
+            let options = *self.renderer.options();
+            let accumulator = Accumulator::new(&self.gpu, &options, inputs.size).map_err(|error| error.to_string()).and_then(
+                |mut accumulator| {
+                    // The shader on screen, which may be a reloaded --shader file.
+                    accumulator.renderer_mut().renderer.set_shader(&self.gpu.device, &self.shader)?;
+                    Ok(accumulator)
+                },
+            );
+            match accumulator {
+                Ok(accumulator) => {
+                    self.converging = Some((accumulator, inputs, options));
+                    return;
+                }
+                Err(error) => format!("cannot converge: {error}"),
+            }
+        } else {
+            return;
+        };
+        self.message = Some((message, Instant::now() + MESSAGE_TIME));
+    }
+
+    /// Adds a frame to the converging average and copies it to `frame`;
+    /// false when the inputs moved on, which ends the converging.
+    fn show_converging(&mut self, frame: &wgpu::SurfaceTexture, inputs: &FrameInputs) -> bool {
+        let options = *self.renderer.options();
+        let Some((accumulator, started, started_options)) = self.converging.as_mut() else { return false };
+        if *started != *inputs || *started_options != options || !self.clock.is_paused() {
+            self.converging = None;
+            return false;
+        }
+        if accumulator.frames() < CONVERGE_FRAMES {
+            if let Err(error) = accumulator.add_frame(&self.gpu, inputs.time, inputs.mouse) {
+                log::error!("converging stopped: {error}");
+                self.converging = None;
+                return false;
+            }
+        }
+        let mut bytes = accumulator.image().into_raw();
+        if matches!(self.surface_config.format.remove_srgb_suffix(), wgpu::TextureFormat::Bgra8Unorm) {
+            for pixel in bytes.chunks_exact_mut(4) {
+                pixel.swap(0, 2);
+            }
+        }
+        let (width, height) = inputs.size;
+        self.gpu.queue.write_texture(
+            frame.texture.as_image_copy(),
+            &bytes,
+            wgpu::TexelCopyBufferLayout { offset: 0, bytes_per_row: Some(width * 4), rows_per_image: Some(height) },
+            wgpu::Extent3d { width, height, depth_or_array_layers: 1 },
+        );
+        true
     }
 
     fn toggle_fullscreen(&self) {
@@ -525,12 +613,14 @@ impl WindowState {
             mouse: self.mouse.uniform(),
             jitter: [0.0; 2],
         };
-        let mut encoder = self
-            .gpu
-            .device
-            .create_command_encoder(&wgpu::CommandEncoderDescriptor { label: Some("window frame") });
-        self.renderer.render(&self.gpu.queue, &mut encoder, &view, &inputs, None);
-        self.gpu.queue.submit([encoder.finish()]);
+        if !self.show_converging(&frame, &inputs) {
+            let mut encoder = self
+                .gpu
+                .device
+                .create_command_encoder(&wgpu::CommandEncoderDescriptor { label: Some("window frame") });
+            self.renderer.render(&self.gpu.queue, &mut encoder, &view, &inputs, None);
+            self.gpu.queue.submit([encoder.finish()]);
+        }
         self.window.pre_present_notify();
         self.gpu.queue.present(frame);
         self.mouse.frame_drawn();
@@ -563,6 +653,10 @@ impl WindowState {
                 format!("config error, last good settings kept: {}", self.config_error.as_deref().unwrap_or_default())
             }
             Some((message, until)) if *until > now => message.clone(),
+            _ if self.converging.is_some() => {
+                let frames = self.converging.as_ref().map_or(0, |(accumulator, _, _)| accumulator.frames());
+                format!("paused, converging: {frames}/{CONVERGE_FRAMES} frames")
+            }
             _ if self.clock.is_paused() => "paused".to_string(),
             _ => format!("drag to steer · {KEY_HELP}"),
         };

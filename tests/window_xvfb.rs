@@ -450,3 +450,77 @@ fn a_lost_device_is_recovered_and_the_scene_comes_back() {
     assert!(status.unwrap().success(), "{stderr}");
     assert!(!stderr.contains("panicked"), "{stderr}");
 }
+
+#[test]
+fn c_while_paused_converges_to_what_render_accumulate_draws() {
+    let xvfb = Xvfb::start();
+    let (width, height) = (160, 90);
+    let dir = std::env::temp_dir().join(format!("spheres-window-converge-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let mut app = xvfb
+        .command(env!("CARGO_BIN_EXE_spheres"))
+        .args(["--size", &format!("{width}x{height}"), "--set", "ANTIALIASING_ENABLED=false"])
+        .env("XDG_RUNTIME_DIR", std::env::var("XDG_RUNTIME_DIR").unwrap_or_else(|_| "/tmp".into()))
+        .current_dir(&dir)
+        .stdout(Stdio::null())
+        .stderr(Stdio::piped())
+        .spawn()
+        .expect("the spheres binary starts");
+    let mut window = String::new();
+    wait_until(Duration::from_secs(60), "the window to appear", || {
+        assert!(app.try_wait().unwrap().is_none(), "spheres exited before its window appeared");
+        window = xvfb.xdotool(&["search", "--name", "Bouncing spheres"]).lines().next().unwrap_or("").to_string();
+        !window.is_empty()
+    });
+    wait_for_title(&xvfb, &window, " ms ");
+    let key = |name: &str| {
+        xvfb.xdotool(&["windowfocus", "--sync", &window, "key", name]);
+    };
+    // C while running only says to pause first.
+    key("c");
+    wait_for_title(&xvfb, &window, "pause with Space first");
+    key("space");
+    wait_for_title(&xvfb, &window, "paused");
+    key("s");
+    wait_for_title(&xvfb, &window, "saved spheres-");
+    let screenshot = std::fs::read_dir(&dir)
+        .unwrap()
+        .filter_map(|entry| entry.ok().map(|entry| entry.path()))
+        .find(|path| path.extension().is_some_and(|extension| extension == "png"))
+        .expect("a screenshot");
+    let still = image::open(&screenshot).unwrap().to_rgb8();
+    key("c");
+    wait_for_title(&xvfb, &window, "converging: 64/64");
+    std::thread::sleep(Duration::from_millis(300));
+    let converged = window_area(&xvfb.screenshot(), width, height);
+    assert_ne!(converged, still, "converging did not change the frame");
+
+    // The same instant through `spheres render --accumulate 64`.
+    let chunks = spheres::provenance::read_png_text(&screenshot).unwrap();
+    let command = chunks.iter().find(|(k, _)| k == "spheres.command").map(|(_, v)| v.clone()).unwrap();
+    let again = dir.join("accumulated.png");
+    let mut args: Vec<String> = command.split_whitespace().skip(1).map(str::to_string).collect();
+    args.extend(["--accumulate", "64", "--out", again.to_str().unwrap()].map(str::to_string));
+    let status = Command::new(env!("CARGO_BIN_EXE_spheres")).args(&args).stderr(Stdio::null()).status().unwrap();
+    assert!(status.success(), "{args:?}");
+    let accumulated = image::open(&again).unwrap().to_rgb8();
+    let worst = accumulated
+        .pixels()
+        .zip(converged.pixels())
+        .map(|(a, b)| (0..3).map(|c| a[c].abs_diff(b[c])).max().unwrap())
+        .max()
+        .unwrap();
+    assert!(worst <= 1, "the window's converged frame and render --accumulate 64 differ by {worst} levels");
+
+    // Space resumes and ends the converging.
+    key("space");
+    wait_for_title(&xvfb, &window, "drag to steer");
+    xvfb.xdotool(&["windowfocus", "--sync", &window, "key", "Escape"]);
+    let mut status = None;
+    wait_until(Duration::from_secs(20), "spheres to quit on Esc", || {
+        status = app.try_wait().unwrap();
+        status.is_some()
+    });
+    assert!(status.unwrap().success());
+    std::fs::remove_dir_all(dir).ok();
+}
