@@ -50,7 +50,13 @@ const START_TIME: f64 = 1.0;
 const TIME_STEP: f64 = 1.0 / 60.0;
 
 /// Times `frames` frames of `options` at `size` through `entry`.
-pub fn measure(gpu: &Gpu, options: &Options, size: (u32, u32), frames: usize, entry: Entry) -> anyhow::Result<Measurement> {
+pub fn measure(
+    gpu: &Gpu,
+    options: &Options,
+    size: (u32, u32),
+    frames: usize,
+    entry: Entry,
+) -> anyhow::Result<Measurement> {
     anyhow::ensure!(frames >= 1, "--frames must be at least 1");
     let max = gpu.max_texture_size();
     anyhow::ensure!(
@@ -78,7 +84,8 @@ pub fn measure(gpu: &Gpu, options: &Options, size: (u32, u32), frames: usize, en
     let timestamps = device.features().contains(wgpu::Features::TIMESTAMP_QUERY).then(|| Timestamps::new(device));
     let mut times = Vec::with_capacity(frames);
     for index in 0..WARM_UP_FRAMES + frames {
-        let inputs = FrameInputs { time: START_TIME + index as f64 * TIME_STEP, size, mouse: [0.0; 4], jitter: [0.0; 2] };
+        let inputs =
+            FrameInputs { time: START_TIME + index as f64 * TIME_STEP, size, mouse: [0.0; 4], jitter: [0.0; 2] };
         let mut encoder = device.create_command_encoder(&wgpu::CommandEncoderDescriptor { label: Some("bench frame") });
         match &tracer {
             Tracer::Fragment(renderer) => renderer.render(
@@ -133,7 +140,11 @@ pub fn measure(gpu: &Gpu, options: &Options, size: (u32, u32), frames: usize, en
 /// Median of sorted values.
 pub fn median(sorted: &[f64]) -> f64 {
     let middle = sorted.len() / 2;
-    if sorted.len() % 2 == 1 { sorted[middle] } else { (sorted[middle - 1] + sorted[middle]) / 2.0 }
+    if sorted.len() % 2 == 1 {
+        sorted[middle]
+    } else {
+        (sorted[middle - 1] + sorted[middle]) / 2.0
+    }
 }
 
 enum Tracer {

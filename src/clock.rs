@@ -46,7 +46,11 @@ impl AnimationClock {
     }
 
     pub fn toggle_pause(&mut self, now: Instant) {
-        if self.is_paused() { self.resume(now) } else { self.pause(now) }
+        if self.is_paused() {
+            self.resume(now)
+        } else {
+            self.pause(now)
+        }
     }
 
     /// Back to time 0, keeping the paused or running state.

@@ -90,10 +90,8 @@ impl ComputeTracer {
         timestamp_writes: Option<wgpu::ComputePassTimestampWrites<'_>>,
     ) {
         queue.write_buffer(&self.uniform_buffer, 0, bytemuck::bytes_of(&inputs.uniforms()));
-        let mut pass = encoder.begin_compute_pass(&wgpu::ComputePassDescriptor {
-            label: Some("compute tracer pass"),
-            timestamp_writes,
-        });
+        let mut pass = encoder
+            .begin_compute_pass(&wgpu::ComputePassDescriptor { label: Some("compute tracer pass"), timestamp_writes });
         pass.set_pipeline(&self.pipeline);
         pass.set_bind_group(0, &self.bind_group, &[]);
         let side = shader::COMPUTE_WORKGROUP_SIDE;

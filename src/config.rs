@@ -20,9 +20,15 @@ pub const DEFAULT_CONFIG_FILE: &str = "spheres.toml";
 pub enum ValueKind {
     Boolean,
     /// A whole number in `min..=max`.
-    Integer { min: i64, max: i64 },
+    Integer {
+        min: i64,
+        max: i64,
+    },
     /// A number (integer or float) in `min..=max`.
-    Number { min: f64, max: f64 },
+    Number {
+        min: f64,
+        max: f64,
+    },
     /// One of a few strings.
     Choice(&'static [&'static str]),
 }
@@ -254,7 +260,10 @@ fn format_number(value: f64) -> String {
 pub enum Origin {
     Default,
     /// A config file, with the 1-based line of the key.
-    File { path: String, line: usize },
+    File {
+        path: String,
+        line: usize,
+    },
     /// A `--set KEY=VALUE` argument, quoted as given.
     Override(String),
 }
@@ -358,11 +367,7 @@ impl ConfigBuilder {
     /// `true`, `5` and `90.5` work as they would in the file.
     pub fn apply_override(&mut self, argument: &str) -> Result<(), ConfigError> {
         let location = format!("--set {argument}");
-        let fail = |key: Option<String>, message: String| ConfigError {
-            location: location.clone(),
-            key,
-            message,
-        };
+        let fail = |key: Option<String>, message: String| ConfigError { location: location.clone(), key, message };
         let Some((key, value_text)) = argument.split_once('=') else {
             return Err(fail(None, "expected KEY=VALUE, for example --set DEPTH=5".to_string()));
         };
@@ -395,11 +400,8 @@ impl ConfigBuilder {
         origin: Origin,
         location: &str,
     ) -> Result<(), ConfigError> {
-        let fail = |message: String| ConfigError {
-            location: location.to_string(),
-            key: Some(key.to_string()),
-            message,
-        };
+        let fail =
+            |message: String| ConfigError { location: location.to_string(), key: Some(key.to_string()), message };
         let Some(spec) = OPTION_SPECS.iter().find(|spec| spec.key == key) else {
             return Err(fail(unknown_key_message(key)));
         };
@@ -485,14 +487,12 @@ fn check_value(spec: &OptionSpec, value: &toml::Value) -> Result<CheckedValue, S
                 Err(format!("{key} = {shown} is out of range: allowed is {range}"))
             }
         }
-        (ValueKind::Choice(choices), toml::Value::String(text)) => match choices.iter().find(|choice| **choice == text) {
+        (ValueKind::Choice(choices), toml::Value::String(text)) => match choices.iter().find(|choice| **choice == text)
+        {
             Some(choice) => Ok(CheckedValue::Choice(choice)),
             None => Err(format!("{key} = {shown} is not one of the choices: allowed is {range}")),
         },
-        _ => Err(format!(
-            "{key} = {shown} has the wrong type ({}): {key} takes {range}",
-            value.type_str()
-        )),
+        _ => Err(format!("{key} = {shown} has the wrong type ({}): {key} takes {range}", value.type_str())),
     }
 }
 
@@ -558,7 +558,13 @@ pub fn example_config() -> String {
          # A single value can also be set on the command line: --set DEPTH=5\n",
     );
     for spec in OPTION_SPECS {
-        text.push_str(&format!("\n# {}.\n# Allowed: {}.\n{} = {}\n", spec.help, describe_kind(spec.kind), spec.key, spec.default));
+        text.push_str(&format!(
+            "\n# {}.\n# Allowed: {}.\n{} = {}\n",
+            spec.help,
+            describe_kind(spec.kind),
+            spec.key,
+            spec.default
+        ));
     }
     text
 }

@@ -44,10 +44,7 @@ impl Gpu {
     }
 
     /// Opens a device that can present to `surface` when one is given.
-    pub fn with_instance(
-        instance: wgpu::Instance,
-        surface: Option<&wgpu::Surface<'_>>,
-    ) -> Result<Self, GpuError> {
+    pub fn with_instance(instance: wgpu::Instance, surface: Option<&wgpu::Surface<'_>>) -> Result<Self, GpuError> {
         let adapter = pollster::block_on(instance.request_adapter(&wgpu::RequestAdapterOptions {
             power_preference: wgpu::PowerPreference::HighPerformance,
             force_fallback_adapter: false,
@@ -69,10 +66,7 @@ impl Gpu {
             required_limits,
             ..Default::default()
         }))
-        .map_err(|error| GpuError::NoDevice {
-            adapter: adapter.get_info().name,
-            reason: error.to_string(),
-        })?;
+        .map_err(|error| GpuError::NoDevice { adapter: adapter.get_info().name, reason: error.to_string() })?;
         let errors = Arc::new(Mutex::new(Vec::new()));
         let sink = Arc::clone(&errors);
         device.on_uncaptured_error(Arc::new(move |error: wgpu::Error| {

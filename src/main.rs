@@ -193,10 +193,8 @@ fn parse_size(text: &str) -> Result<(u32, u32), String> {
 
 fn parse_mouse(text: &str) -> Result<[f32; 4], String> {
     let bad = || format!("`{text}` is not a mouse position: write X,Y (or X,Y,Z,W) in pixels, for example 300,200");
-    let values: Vec<f32> = text
-        .split(',')
-        .map(|part| part.trim().parse::<f32>().map_err(|_| bad()))
-        .collect::<Result<_, _>>()?;
+    let values: Vec<f32> =
+        text.split(',').map(|part| part.trim().parse::<f32>().map_err(|_| bad())).collect::<Result<_, _>>()?;
     if values.iter().any(|value| !value.is_finite()) {
         return Err(bad());
     }
@@ -267,9 +265,10 @@ fn run_render(args: &RenderArgs) -> anyhow::Result<()> {
     let image = if args.accumulate > 1 {
         let bar = indicatif::ProgressBar::new(u64::from(args.accumulate))
             .with_style(progress_style("accumulating {pos}/{len} frames"));
-        let image = accumulate::accumulate(&gpu, &options, args.size, args.time, args.mouse, args.accumulate, |done| {
-            bar.set_position(u64::from(done))
-        })?;
+        let image =
+            accumulate::accumulate(&gpu, &options, args.size, args.time, args.mouse, args.accumulate, |done| {
+                bar.set_position(u64::from(done))
+            })?;
         bar.finish_and_clear();
         image
     } else {
@@ -290,7 +289,14 @@ fn run_render(args: &RenderArgs) -> anyhow::Result<()> {
     };
     provenance::write_png(&args.out, &image, &provenance)
         .with_context(|| format!("cannot write the frame to {}", args.out.display()))?;
-    eprintln!("wrote {} ({}×{}, time {}, {})", args.out.display(), args.size.0, args.size.1, args.time, gpu.adapter_description());
+    eprintln!(
+        "wrote {} ({}×{}, time {}, {})",
+        args.out.display(),
+        args.size.0,
+        args.size.1,
+        args.time,
+        gpu.adapter_description()
+    );
     Ok(())
 }
 

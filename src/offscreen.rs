@@ -129,9 +129,8 @@ impl OffscreenRenderer {
         let (width, height) = self.size;
         let row_bytes = (width * self.format.block_copy_size(None).expect("a colour format")) as usize;
         let inputs = FrameInputs { time, size: self.size, mouse, jitter };
-        let mut encoder = gpu.device.create_command_encoder(&wgpu::CommandEncoderDescriptor {
-            label: Some("offscreen frame"),
-        });
+        let mut encoder =
+            gpu.device.create_command_encoder(&wgpu::CommandEncoderDescriptor { label: Some("offscreen frame") });
         self.renderer.render(&gpu.queue, &mut encoder, &self.view, &inputs, None);
         encoder.copy_texture_to_buffer(
             self.texture.as_image_copy(),

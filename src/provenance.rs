@@ -30,10 +30,8 @@ impl Provenance {
         let [x, y, z, w] = self.mouse;
         let mouse = if z == 0.0 && w == 0.0 { format!("{x},{y}") } else { format!("{x},{y},{z},{w}") };
         // `--mouse=` keeps a negative x from reading as an option.
-        let mut command = format!(
-            "spheres render --time={} --mouse={mouse} --size {}x{}",
-            self.time, self.size.0, self.size.1
-        );
+        let mut command =
+            format!("spheres render --time={} --mouse={mouse} --size {}x{}", self.time, self.size.0, self.size.1);
         if let Some(shader) = &self.shader {
             command.push_str(&format!(" --shader {shader}"));
         }

@@ -66,14 +66,8 @@ impl Frame {
     /// `size` target, per SCENE.md.
     pub fn new(options: &Options, time: f64, mouse_x: f64, size: (u32, u32)) -> Self {
         let bounce = |frequency: f64, radius: f64| (options.jump_height * (time * frequency).sin()).abs() + radius;
-        let small = |centre: DVec3, radius: f64, colour: DVec3, ambient: f64, shininess: f64, reflectiveness: f64| Sphere {
-            centre,
-            radius,
-            colour,
-            ambient,
-            specular: 0.7,
-            shininess,
-            reflectiveness,
+        let small = |centre: DVec3, radius: f64, colour: DVec3, ambient: f64, shininess: f64, reflectiveness: f64| {
+            Sphere { centre, radius, colour, ambient, specular: 0.7, shininess, reflectiveness }
         };
         // A room sphere whose surface passes through `anchor` with normal
         // `facing`: its centre lies the wall radius behind the surface.
@@ -125,11 +119,8 @@ impl Frame {
     pub fn primary_direction(&self, frag_coord: DVec2) -> DVec3 {
         let (width, height) = (f64::from(self.size.0), f64::from(self.size.1));
         let ratio = width / height;
-        let on_plane = DVec3::new(
-            (frag_coord.x / width - 0.5) * ratio,
-            frag_coord.y / height - 0.5,
-            -self.distance_to_plane,
-        );
+        let on_plane =
+            DVec3::new((frag_coord.x / width - 0.5) * ratio, frag_coord.y / height - 0.5, -self.distance_to_plane);
         (self.camera_rotation * on_plane).normalize()
     }
 
@@ -344,7 +335,8 @@ mod tests {
         let frame = Frame::new(&Options::default(), 0.0, 0.0, (16, 9));
         // The big sphere touches the floor at (−1, 0, 0): the point on the
         // floor just away from the light, behind it, is shadowed.
-        let behind = DVec3::new(-1.0, 0.0, 0.0) + (DVec3::new(-1.0, 0.0, 0.0) - DVec3::new(3.0, 0.0, 3.0)).normalize() * 0.5;
+        let behind =
+            DVec3::new(-1.0, 0.0, 0.0) + (DVec3::new(-1.0, 0.0, 0.0) - DVec3::new(3.0, 0.0, 3.0)).normalize() * 0.5;
         assert!(frame.in_shadow(behind));
         assert!(!frame.in_shadow(DVec3::new(3.0, 0.0, -3.0)));
         // A shadowed point gets ambient light only (Formel 19).

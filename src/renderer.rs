@@ -107,15 +107,7 @@ impl Renderer {
             entries: &[wgpu::BindGroupEntry { binding: 0, resource: uniform_buffer.as_entire_binding() }],
         });
         let pipeline = create_pipeline(device, &shader_module, &pipeline_layout, target_format, options);
-        Self {
-            shader_module,
-            pipeline_layout,
-            pipeline,
-            uniform_buffer,
-            bind_group,
-            target_format,
-            options: *options,
-        }
+        Self { shader_module, pipeline_layout, pipeline, uniform_buffer, bind_group, target_format, options: *options }
     }
 
     /// The options the current pipeline was built with.

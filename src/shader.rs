@@ -36,7 +36,8 @@ impl WgslSource {
     /// A shader read from `path` and checked with naga; the error is naga's
     /// diagnostic with file, line and column.
     pub fn from_file(path: &std::path::Path) -> Result<Self, String> {
-        let code = std::fs::read_to_string(path).map_err(|error| format!("{}: cannot read the shader: {error}", path.display()))?;
+        let code = std::fs::read_to_string(path)
+            .map_err(|error| format!("{}: cannot read the shader: {error}", path.display()))?;
         let source = Self { path: path.display().to_string(), code };
         source.check()?;
         Ok(source)

@@ -123,9 +123,8 @@ pub fn measure_error(gpu: &Gpu, case: &SweepCase, reference: &image::RgbaImage) 
     let renderer = OffscreenRenderer::with_format(gpu, &case.options, case.size, LINEAR_FORMAT)?;
     let pixels = renderer.render_linear(gpu, ERROR_TIME, [0.0; 4])?;
     let nan_count = pixels.iter().flatten().filter(|value| !value.is_finite()).count();
-    let bytes = pixels
-        .iter()
-        .flat_map(|p| [to_unorm8(p[0].into()), to_unorm8(p[1].into()), to_unorm8(p[2].into()), 255]);
+    let bytes =
+        pixels.iter().flat_map(|p| [to_unorm8(p[0].into()), to_unorm8(p[1].into()), to_unorm8(p[2].into()), 255]);
     let frame = image::RgbaImage::from_raw(case.size.0, case.size.1, bytes.collect()).expect("one pixel each");
     let difference = image_compare::compare(reference, &frame, 0);
     Ok(ErrorStats {
@@ -149,7 +148,11 @@ pub fn psnr(expected: &image::RgbaImage, actual: &image::RgbaImage) -> f64 {
         }
     }
     let mse = squared / count as f64;
-    if mse == 0.0 { f64::INFINITY } else { 10.0 * (255.0 * 255.0 / mse).log10() }
+    if mse == 0.0 {
+        f64::INFINITY
+    } else {
+        10.0 * (255.0 * 255.0 / mse).log10()
+    }
 }
 
 /// Measures every case; `progress` is called with a message before each step.
@@ -290,8 +293,20 @@ mod tests {
                 size: (1, 1),
                 measure_error: flip_mean.is_some(),
             },
-            timing: Measurement { median_ms, min_ms: median_ms, max_ms: median_ms, frames: 1, source: TimingSource::WallClock },
-            error: flip_mean.map(|flip_mean| ErrorStats { flip_mean, flip_p99: 0.0, psnr_db: 0.0, max_levels: 0, nan_count: 0 }),
+            timing: Measurement {
+                median_ms,
+                min_ms: median_ms,
+                max_ms: median_ms,
+                frames: 1,
+                source: TimingSource::WallClock,
+            },
+            error: flip_mean.map(|flip_mean| ErrorStats {
+                flip_mean,
+                flip_p99: 0.0,
+                psnr_db: 0.0,
+                max_levels: 0,
+                nan_count: 0,
+            }),
             pareto: false,
         }
     }
@@ -324,7 +339,8 @@ mod tests {
     #[test]
     fn the_default_sweep_covers_what_users_trade() {
         let cases = default_cases((320, 180));
-        let spp: Vec<u32> = cases.iter().filter(|c| c.group == "samples per pixel").map(SweepCase::samples_per_pixel).collect();
+        let spp: Vec<u32> =
+            cases.iter().filter(|c| c.group == "samples per pixel").map(SweepCase::samples_per_pixel).collect();
         for wanted in [1, 4, 9, 16, 64] {
             assert!(spp.contains(&wanted), "{wanted} spp missing: {spp:?}");
         }

@@ -11,10 +11,8 @@ use plotters::prelude::*;
 use crate::sweep::SweepRow;
 
 /// Where the chart's font is looked for.
-const FONT_PATHS: [&str; 2] = [
-    "/usr/share/fonts/truetype/dejavu/DejaVuSans.ttf",
-    "/usr/share/fonts/TTF/DejaVuSans.ttf",
-];
+const FONT_PATHS: [&str; 2] =
+    ["/usr/share/fonts/truetype/dejavu/DejaVuSans.ttf", "/usr/share/fonts/TTF/DejaVuSans.ttf"];
 
 /// Registers DejaVu Sans as plotters' "sans-serif", once.
 fn register_font() -> anyhow::Result<()> {
@@ -51,7 +49,10 @@ pub fn draw(path: &Path, rows: &[SweepRow], device: &str) -> anyhow::Result<()> 
         .margin(20)
         .x_label_area_size(50)
         .y_label_area_size(70)
-        .build_cartesian_2d((min_time / 1.5..max_time * 1.5).log_scale(), (min_error / 1.5..max_error * 1.5).log_scale())?;
+        .build_cartesian_2d(
+            (min_time / 1.5..max_time * 1.5).log_scale(),
+            (min_error / 1.5..max_error * 1.5).log_scale(),
+        )?;
     chart
         .configure_mesh()
         .x_desc("median GPU time per frame (ms)")

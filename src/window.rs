@@ -23,12 +23,12 @@ use crate::clock::AnimationClock;
 use crate::config::Options;
 use crate::config_watch::{ConfigChange, ConfigWatcher, POLL_INTERVAL};
 use crate::file_watch::FileWatcher;
-use crate::shader::WgslSource;
 use crate::gpu::{self, Gpu};
 use crate::mouse::ShadertoyMouse;
 use crate::offscreen::OffscreenRenderer;
 use crate::provenance::{self, Provenance};
 use crate::renderer::{FrameInputs, Renderer};
+use crate::shader::WgslSource;
 
 /// The keys, for `--help`, the README and the title bar.
 pub const KEY_HELP: &str =
@@ -57,9 +57,8 @@ pub fn run(
     shader_file: Option<std::path::PathBuf>,
 ) -> anyhow::Result<()> {
     check_display()?;
-    let event_loop = EventLoop::new().map_err(|error| {
-        anyhow!("cannot open a window ({error}); to render without a display use `spheres render`")
-    })?;
+    let event_loop = EventLoop::new()
+        .map_err(|error| anyhow!("cannot open a window ({error}); to render without a display use `spheres render`"))?;
     event_loop.set_control_flow(ControlFlow::Poll);
     let shader_watch = shader_file.map(FileWatcher::new);
     let mut app = App { options, size, watch, shader, shader_watch, state: None, failure: None };
@@ -147,9 +146,8 @@ struct GpuParts {
 impl GpuParts {
     fn new(window: &Arc<Window>, options: &Options, shader: &WgslSource) -> anyhow::Result<Self> {
         let instance = gpu::new_instance();
-        let surface = instance
-            .create_surface(Arc::clone(window))
-            .context("cannot create a drawing surface for the window")?;
+        let surface =
+            instance.create_surface(Arc::clone(window)).context("cannot create a drawing surface for the window")?;
         let gpu = Gpu::with_instance(instance, Some(&surface))?;
         let device_lost = Arc::new(AtomicBool::new(false));
         let flag = Arc::clone(&device_lost);
@@ -158,8 +156,9 @@ impl GpuParts {
             flag.store(true, Ordering::SeqCst);
         });
         let capabilities = surface.get_capabilities(&gpu.adapter);
-        let (format, view_format) = choose_formats(&capabilities.formats)
-            .ok_or_else(|| anyhow!("the window's surface offers no 8-bit RGBA or BGRA format: {:?}", capabilities.formats))?;
+        let (format, view_format) = choose_formats(&capabilities.formats).ok_or_else(|| {
+            anyhow!("the window's surface offers no 8-bit RGBA or BGRA format: {:?}", capabilities.formats)
+        })?;
         let physical = window.inner_size();
         // Copies into the surface show the converging average.
         let surface_accepts_copies = capabilities.usages.contains(wgpu::TextureUsages::COPY_DST);
@@ -219,7 +218,9 @@ impl ApplicationHandler for App {
             WindowEvent::KeyboardInput { event, is_synthetic: false, .. } if event.state == ElementState::Pressed => {
                 if event.logical_key == Key::Named(NamedKey::Escape) {
                     event_loop.exit();
-                } else if !event.repeat || matches!(event.logical_key, Key::Named(NamedKey::ArrowUp | NamedKey::ArrowDown)) {
+                } else if !event.repeat
+                    || matches!(event.logical_key, Key::Named(NamedKey::ArrowUp | NamedKey::ArrowDown))
+                {
                     state.key_pressed(&event.logical_key);
                 }
             }
@@ -271,14 +272,21 @@ impl ApplicationHandler for App {
                 event_loop.set_control_flow(ControlFlow::Poll);
                 state.window.request_redraw();
             }
-            _ if self.watch.is_some() || self.shader_watch.is_some() => event_loop.set_control_flow(ControlFlow::WaitUntil(Instant::now() + POLL_INTERVAL)),
+            _ if self.watch.is_some() || self.shader_watch.is_some() => {
+                event_loop.set_control_flow(ControlFlow::WaitUntil(Instant::now() + POLL_INTERVAL))
+            }
             _ => event_loop.set_control_flow(ControlFlow::Wait),
         }
     }
 }
 
 impl WindowState {
-    fn new(event_loop: &ActiveEventLoop, options: &Options, size: (u32, u32), shader: &WgslSource) -> anyhow::Result<Self> {
+    fn new(
+        event_loop: &ActiveEventLoop,
+        options: &Options,
+        size: (u32, u32),
+        shader: &WgslSource,
+    ) -> anyhow::Result<Self> {
         let attributes = Window::default_attributes()
             .with_title("Bouncing spheres")
             .with_inner_size(LogicalSize::new(size.0, size.1));
@@ -439,7 +447,9 @@ impl WindowState {
                 "f" => self.toggle_fullscreen(),
                 // Only with SPHERES_TEST_KEYS=1: lose the device on purpose,
                 // so that the tests can check the recovery.
-                "l" if std::env::var_os("SPHERES_TEST_KEYS").is_some_and(|value| value == "1") => self.gpu.device.destroy(),
+                "l" if std::env::var_os("SPHERES_TEST_KEYS").is_some_and(|value| value == "1") => {
+                    self.gpu.device.destroy()
+                }
                 _ => {}
             },
             _ => {}
@@ -461,13 +471,13 @@ impl WindowState {
             "this window's surface cannot show the converging frame".to_string()
         } else if let Some(inputs) = self.last_inputs {
             let options = *self.renderer.options();
-            let accumulator = Accumulator::new(&self.gpu, &options, inputs.size).map_err(|error| error.to_string()).and_then(
-                |mut accumulator| {
+            let accumulator = Accumulator::new(&self.gpu, &options, inputs.size)
+                .map_err(|error| error.to_string())
+                .and_then(|mut accumulator| {
                     // The shader on screen, which may be a reloaded --shader file.
                     accumulator.renderer_mut().renderer.set_shader(&self.gpu.device, &self.shader)?;
                     Ok(accumulator)
-                },
-            );
+                });
             match accumulator {
                 Ok(accumulator) => {
                     self.converging = Some((accumulator, inputs, options));
@@ -526,9 +536,8 @@ impl WindowState {
     /// reported, and the window carries on.
     fn save_screenshot(&mut self) {
         let Some(inputs) = self.last_inputs else { return };
-        let seconds = std::time::SystemTime::now()
-            .duration_since(std::time::UNIX_EPOCH)
-            .map_or(0, |since| since.as_millis());
+        let seconds =
+            std::time::SystemTime::now().duration_since(std::time::UNIX_EPOCH).map_or(0, |since| since.as_millis());
         let path = std::path::PathBuf::from(format!("spheres-{seconds}.png"));
         let options = *self.renderer.options();
         let result = OffscreenRenderer::new(&self.gpu, &options, inputs.size)
@@ -614,10 +623,8 @@ impl WindowState {
             jitter: [0.0; 2],
         };
         if !self.show_converging(&frame, &inputs) {
-            let mut encoder = self
-                .gpu
-                .device
-                .create_command_encoder(&wgpu::CommandEncoderDescriptor { label: Some("window frame") });
+            let mut encoder =
+                self.gpu.device.create_command_encoder(&wgpu::CommandEncoderDescriptor { label: Some("window frame") });
             self.renderer.render(&self.gpu.queue, &mut encoder, &view, &inputs, None);
             self.gpu.queue.submit([encoder.finish()]);
         }

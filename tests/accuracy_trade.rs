@@ -53,7 +53,11 @@ fn accumulated_frames_converge_and_one_frame_is_the_ordinary_frame() {
 
     let target = converged(&options, 1.0);
     let single = image_compare::compare(&target, &ordinary, 2);
-    let many = image_compare::compare(&target, &accumulate::accumulate(&gpu, &options, SIZE, 1.0, [0.0; 4], 64, |_| {}).unwrap(), 2);
+    let many = image_compare::compare(
+        &target,
+        &accumulate::accumulate(&gpu, &options, SIZE, 1.0, [0.0; 4], 64, |_| {}).unwrap(),
+        2,
+    );
     eprintln!("1 frame: {single}\n64 accumulated frames: {many}");
     assert!(many.flip_mean < 0.5 * single.flip_mean, "64 frames: {many}; 1 frame: {single}");
 }

@@ -49,8 +49,17 @@ fn render_writes_a_png_that_says_how_to_render_it_again() {
     let dir = scratch_dir("render");
     let first = dir.join("first.png");
     let output = spheres(&[
-        "render", "--time", "2.5", "--mouse", "-120,40", "--size", "64x36", "--set", "DEPTH=2",
-        "--out", first.to_str().unwrap(),
+        "render",
+        "--time",
+        "2.5",
+        "--mouse",
+        "-120,40",
+        "--size",
+        "64x36",
+        "--set",
+        "DEPTH=2",
+        "--out",
+        first.to_str().unwrap(),
     ]);
     assert!(output.status.success(), "{}", stderr(&output));
     let image = image::open(&first).unwrap().to_rgba8();
@@ -150,7 +159,11 @@ fn bench_times_one_configuration_through_either_entry_point() {
             .and_then(|number| number.parse().ok())
             .unwrap_or_else(|| panic!("{entry}: last line is not median_ms_per_frame: {text}"));
         assert!(value > 0.0 && value.is_finite(), "{entry}: {text}");
-        assert!(text.contains("DEPTH=2") && text.contains(&format!("entry: {}", if entry == "fragment" { "Fragment" } else { "Compute" })), "{text}");
+        assert!(
+            text.contains("DEPTH=2")
+                && text.contains(&format!("entry: {}", if entry == "fragment" { "Fragment" } else { "Compute" })),
+            "{text}"
+        );
     }
 }
 
@@ -158,7 +171,16 @@ fn bench_times_one_configuration_through_either_entry_point() {
 fn bench_sweep_writes_table_csv_and_chart() {
     let dir = scratch_dir("sweep");
     let output = spheres(&[
-        "bench", "--sweep", "--size", "16x9", "--frames", "1", "--reference-grid", "2", "--out", dir.to_str().unwrap(),
+        "bench",
+        "--sweep",
+        "--size",
+        "16x9",
+        "--frames",
+        "1",
+        "--reference-grid",
+        "2",
+        "--out",
+        dir.to_str().unwrap(),
     ]);
     assert!(output.status.success(), "{}", stderr(&output));
     let table = std::fs::read_to_string(dir.join("results.md")).unwrap();
@@ -178,11 +200,23 @@ fn record_writes_every_frame_at_a_fixed_step() {
     let dir = scratch_dir("record");
     let frames = dir.join("frames");
     let output = spheres(&[
-        "record", "--from", "2", "--to", "2.5", "--fps", "8", "--size", "32x18", "--out", frames.to_str().unwrap(),
+        "record",
+        "--from",
+        "2",
+        "--to",
+        "2.5",
+        "--fps",
+        "8",
+        "--size",
+        "32x18",
+        "--out",
+        frames.to_str().unwrap(),
     ]);
     assert!(output.status.success(), "{}", stderr(&output));
-    let mut names: Vec<String> =
-        std::fs::read_dir(&frames).unwrap().map(|entry| entry.unwrap().file_name().to_string_lossy().into_owned()).collect();
+    let mut names: Vec<String> = std::fs::read_dir(&frames)
+        .unwrap()
+        .map(|entry| entry.unwrap().file_name().to_string_lossy().into_owned())
+        .collect();
     names.sort();
     assert_eq!(names, (0..4).map(|i| format!("frame-{i:06}.png")).collect::<Vec<_>>(), "0.5 s at 8 fps");
     // Frame 3 is at 2 + 3/8 s, and `spheres render` at that time draws it.
@@ -195,7 +229,19 @@ fn record_writes_every_frame_at_a_fixed_step() {
     assert_eq!(image::open(&third).unwrap().to_rgba8(), image::open(&single).unwrap().to_rgba8());
     // --to is not included, even where the step does not add up exactly.
     let tenths = dir.join("tenths");
-    let output = spheres(&["record", "--from", "0.1", "--to", "0.4", "--fps", "10", "--size", "8x8", "--out", tenths.to_str().unwrap()]);
+    let output = spheres(&[
+        "record",
+        "--from",
+        "0.1",
+        "--to",
+        "0.4",
+        "--fps",
+        "10",
+        "--size",
+        "8x8",
+        "--out",
+        tenths.to_str().unwrap(),
+    ]);
     assert!(output.status.success(), "{}", stderr(&output));
     assert_eq!(std::fs::read_dir(&tenths).unwrap().count(), 3, "0.1, 0.2 and 0.3, not 0.4");
     let output = spheres(&["record", "--from", "3", "--to", "1", "--out", frames.to_str().unwrap()]);
@@ -211,18 +257,23 @@ fn render_takes_a_shader_file_and_reports_its_errors_with_file_line_and_column()
     assert!(shipped.contains(background));
     // A variant whose room spheres all miss is the background colour alone.
     let variant = dir.join("variant.wgsl");
-    let no_walls = shipped.replace(background, "const BACKGROUND_COLOUR: vec3<f32> = vec3<f32>(1.0, 0.0, 1.0);")
-        .replace("fn sphere_intersect(sphere: Sphere, origin: vec3<f32>, direction: vec3<f32>) -> f32 {", "fn sphere_intersect(sphere: Sphere, origin: vec3<f32>, direction: vec3<f32>) -> f32 {\n    return NO_HIT;");
+    let no_walls =
+        shipped.replace(background, "const BACKGROUND_COLOUR: vec3<f32> = vec3<f32>(1.0, 0.0, 1.0);").replace(
+            "fn sphere_intersect(sphere: Sphere, origin: vec3<f32>, direction: vec3<f32>) -> f32 {",
+            "fn sphere_intersect(sphere: Sphere, origin: vec3<f32>, direction: vec3<f32>) -> f32 {\n    return NO_HIT;",
+        );
     std::fs::write(&variant, no_walls).unwrap();
     let out = dir.join("variant.png");
-    let output = spheres(&["render", "--size", "8x8", "--shader", variant.to_str().unwrap(), "--out", out.to_str().unwrap()]);
+    let output =
+        spheres(&["render", "--size", "8x8", "--shader", variant.to_str().unwrap(), "--out", out.to_str().unwrap()]);
     assert!(output.status.success(), "{}", stderr(&output));
     let image = image::open(&out).unwrap().to_rgba8();
     assert!(image.pixels().all(|pixel| pixel.0 == [255, 0, 255, 255]), "the variant shader was not used");
 
     let broken = dir.join("broken.wgsl");
     std::fs::write(&broken, shipped.replacen("fn trace(", "fn trace(;", 1)).unwrap();
-    let output = spheres(&["render", "--size", "8x8", "--shader", broken.to_str().unwrap(), "--out", out.to_str().unwrap()]);
+    let output =
+        spheres(&["render", "--size", "8x8", "--shader", broken.to_str().unwrap(), "--out", out.to_str().unwrap()]);
     let message = stderr(&output);
     assert_eq!(output.status.code(), Some(1), "{message}");
     let line = shipped.lines().position(|line| line.starts_with("fn trace(")).unwrap() + 1;

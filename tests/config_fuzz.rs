@@ -24,14 +24,62 @@ impl Random {
 }
 
 const VALUES: &[&str] = &[
-    "true", "false", "0", "1", "3", "16", "17", "-1", "90", "90.0", "1e3", "1e300", "-0.0", "nan", "inf", "-inf",
-    "0.05", "4.95", "179", "180", "\"robust\"", "\"textbook\"", "\"x\"", "''", "[1, 2]", "{ a = 1 }", "1979-05-27",
-    "0x10", "1_000", "=", "", "\"unterminated", "[", "9999999999999999999999", "3.", ".5", "+5", "tru",
+    "true",
+    "false",
+    "0",
+    "1",
+    "3",
+    "16",
+    "17",
+    "-1",
+    "90",
+    "90.0",
+    "1e3",
+    "1e300",
+    "-0.0",
+    "nan",
+    "inf",
+    "-inf",
+    "0.05",
+    "4.95",
+    "179",
+    "180",
+    "\"robust\"",
+    "\"textbook\"",
+    "\"x\"",
+    "''",
+    "[1, 2]",
+    "{ a = 1 }",
+    "1979-05-27",
+    "0x10",
+    "1_000",
+    "=",
+    "",
+    "\"unterminated",
+    "[",
+    "9999999999999999999999",
+    "3.",
+    ".5",
+    "+5",
+    "tru",
 ];
-const JUNK: &[&str] = &["[table]", "[[array]]", "# comment", "", "=", "KEY", "\"quoted key\" = 1", "a.b = 2", "\u{feff}", "\t", "DEPTH = 1 # ok"];
+const JUNK: &[&str] = &[
+    "[table]",
+    "[[array]]",
+    "# comment",
+    "",
+    "=",
+    "KEY",
+    "\"quoted key\" = 1",
+    "a.b = 2",
+    "\u{feff}",
+    "\t",
+    "DEPTH = 1 # ok",
+];
 
 fn generate(random: &mut Random) -> String {
-    let keys: Vec<&str> = OPTION_SPECS.iter().map(|spec| spec.key).chain(["depth", "DEPHT", "FOV", "", "ünï"]).collect();
+    let keys: Vec<&str> =
+        OPTION_SPECS.iter().map(|spec| spec.key).chain(["depth", "DEPHT", "FOV", "", "ünï"]).collect();
     let mut text = String::new();
     for _ in 0..random.below(6) {
         match random.below(4) {
@@ -72,10 +120,14 @@ fn thousands_of_generated_configs_never_panic_and_every_error_says_where() {
                     .and_then(|number| number.parse::<usize>().ok())
                     .unwrap_or_else(|| panic!("case {case}: no line in {:?} for {text:?}", error.location));
                 let lines: Vec<&str> = text.lines().collect();
-                assert!(line_number >= 1 && line_number <= lines.len().max(1), "case {case}: line {line_number} of {text:?}");
+                assert!(
+                    line_number >= 1 && line_number <= lines.len().max(1),
+                    "case {case}: line {line_number} of {text:?}"
+                );
                 if let Some(key) = &error.key {
                     let line = lines.get(line_number - 1).copied().unwrap_or_default();
-                    let blamed = if error.location.contains(" line ") { "START_FOV|VARIANCE_FOV" } else { key.as_str() };
+                    let blamed =
+                        if error.location.contains(" line ") { "START_FOV|VARIANCE_FOV" } else { key.as_str() };
                     assert!(
                         blamed.split('|').any(|name| line.contains(name)) || line.contains(&format!("[{key}")),
                         "case {case}: {error} points at line {line_number} {line:?}, which lacks {key}, in {text:?}"

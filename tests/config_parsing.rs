@@ -38,7 +38,11 @@ fn the_spec_defaults_are_the_struct_defaults() {
 #[test]
 fn the_shipped_example_is_current_and_gives_the_defaults() {
     let shipped = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/spheres.example.toml")).unwrap();
-    assert_eq!(shipped, config::example_config(), "regenerate with: cargo run -- example-config > spheres.example.toml");
+    assert_eq!(
+        shipped,
+        config::example_config(),
+        "regenerate with: cargo run -- example-config > spheres.example.toml"
+    );
     assert_eq!(from_toml(&shipped).unwrap(), Options::default());
 }
 

@@ -26,7 +26,9 @@ fn render_counting_nans(options: &Options, size: (u32, u32), time: f64, mouse_x:
     let pixels = renderer.render_linear(&gpu, time, [mouse_x, 0.0, 0.0, 0.0]).unwrap();
     assert!(gpu.take_errors().is_empty(), "wgpu reported errors");
     let nans = pixels.iter().flatten().filter(|value| !value.is_finite()).count();
-    let bytes = pixels.iter().flat_map(|pixel| [to_unorm8(pixel[0].into()), to_unorm8(pixel[1].into()), to_unorm8(pixel[2].into()), 255]);
+    let bytes = pixels
+        .iter()
+        .flat_map(|pixel| [to_unorm8(pixel[0].into()), to_unorm8(pixel[1].into()), to_unorm8(pixel[2].into()), 255]);
     (image::RgbaImage::from_raw(size.0, size.1, bytes.collect()).unwrap(), nans)
 }
 
@@ -92,7 +94,10 @@ fn reducing_time_by_the_period_leaves_the_frame_unchanged() {
     // And the GPU frames at both times are identical, because the host
     // reduces both to the same shader time.
     let gpu = gpu();
-    assert_eq!(render(&gpu, &options, (160, 90), 2.0, 0.0), render(&gpu, &options, (160, 90), 2.0 + 1000.0 * period, 0.0));
+    assert_eq!(
+        render(&gpu, &options, (160, 90), 2.0, 0.0),
+        render(&gpu, &options, (160, 90), 2.0 + 1000.0 * period, 0.0)
+    );
 }
 
 #[test]
@@ -110,9 +115,16 @@ fn tiny_and_lopsided_resolutions() {
 #[test]
 fn field_of_view_at_its_limits() {
     for (start, variance) in [(1.0, 0.0), (179.0, 0.0), (90.0, 89.0), (10.0, 9.0)] {
-        let options = Options { antialiasing_enabled: false, start_fov: start, variance_fov: variance, ..Options::default() };
+        let options =
+            Options { antialiasing_enabled: false, start_fov: start, variance_fov: variance, ..Options::default() };
         for time in [0.5, 2.0, 4.7] {
-            assert_matches_reference(&options, (320, 180), time, 0.0, &format!("fov {start} ± {variance}, time {time}"));
+            assert_matches_reference(
+                &options,
+                (320, 180),
+                time,
+                0.0,
+                &format!("fov {start} ± {variance}, time {time}"),
+            );
         }
     }
 }
@@ -133,7 +145,13 @@ fn grazing_rays_and_rays_from_huge_walls() {
     for radius in [9e3, 1e7] {
         let options = Options { antialiasing_enabled: false, wall_radius: radius, ..Options::default() };
         let quarter_orbit = std::f64::consts::FRAC_PI_2;
-        assert_matches_reference(&options, (320, 180), quarter_orbit, 0.0, &format!("camera on the right wall, radius {radius:e}"));
+        assert_matches_reference(
+            &options,
+            (320, 180),
+            quarter_orbit,
+            0.0,
+            &format!("camera on the right wall, radius {radius:e}"),
+        );
     }
 }
 
@@ -146,7 +164,11 @@ fn skipping_the_walls_in_shadow_rays_leaves_the_frame_unchanged() {
         for (time, antialiasing) in [(0.0, true), (1.0, false), (3.9, false)] {
             let fast = Options { antialiasing_enabled: antialiasing, wall_radius: radius, ..Options::default() };
             let full = Options { shadow_rays_test_walls: true, ..fast };
-            let difference = image_compare::compare(&render(&gpu, &full, (320, 180), time, 0.0), &render(&gpu, &fast, (320, 180), time, 0.0), 1);
+            let difference = image_compare::compare(
+                &render(&gpu, &full, (320, 180), time, 0.0),
+                &render(&gpu, &fast, (320, 180), time, 0.0),
+                1,
+            );
             assert!(difference.max_level_difference <= 1, "radius {radius:e}, time {time}: {difference}");
         }
     }

@@ -61,7 +61,8 @@ fn uniform_block_layout_matches_the_rust_struct() {
     ];
     let shader_offsets: Vec<(String, usize)> =
         members.iter().map(|member| (member.name.clone().unwrap_or_default(), member.offset as usize)).collect();
-    let rust_offsets: Vec<(String, usize)> = rust_offsets.iter().map(|(name, offset)| (name.to_string(), *offset)).collect();
+    let rust_offsets: Vec<(String, usize)> =
+        rust_offsets.iter().map(|(name, offset)| (name.to_string(), *offset)).collect();
     assert_eq!(shader_offsets, rust_offsets, "field names and offsets of FrameUniforms");
 }
 
@@ -69,7 +70,8 @@ fn uniform_block_layout_matches_the_rust_struct() {
 fn every_option_is_a_pipeline_constant_of_the_shader() {
     let (module, _) = parse_and_validate(shader::RAYTRACER_WGSL, shader::RAYTRACER_PATH);
     let mut overrides: Vec<String> = module.overrides.iter().filter_map(|(_, o)| o.name.clone()).collect();
-    let mut constants: Vec<String> = Options::default().pipeline_constants().iter().map(|(name, _)| name.to_string()).collect();
+    let mut constants: Vec<String> =
+        Options::default().pipeline_constants().iter().map(|(name, _)| name.to_string()).collect();
     overrides.sort();
     constants.sort();
     assert_eq!(overrides, constants, "the shader's overrides and the options the host sets");

@@ -23,7 +23,8 @@ fn three_thousand_frames_with_flat_memory() {
     let renderer = OffscreenRenderer::new(&gpu, &options, (32, 18)).unwrap();
     let mut checksum = 0u64;
     let mut render = |index: u32| {
-        let image = renderer.render(&gpu, f64::from(index) / 60.0, [f32::from(index as u16 % 500), 0.0, 0.0, 0.0]).unwrap();
+        let image =
+            renderer.render(&gpu, f64::from(index) / 60.0, [f32::from(index as u16 % 500), 0.0, 0.0, 0.0]).unwrap();
         checksum = checksum.wrapping_add(image.as_raw().iter().map(|&byte| u64::from(byte)).sum::<u64>());
     };
     // Warm up: allocators, driver caches and wgpu's pools settle.

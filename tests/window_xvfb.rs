@@ -34,7 +34,9 @@ impl Xvfb {
             .stdout(Stdio::piped())
             .stderr(Stdio::null())
             .spawn()
-            .unwrap_or_else(|error| panic!("cannot start Xvfb ({error}): install it with scripts/test.sh or apt-get install xvfb"));
+            .unwrap_or_else(|error| {
+                panic!("cannot start Xvfb ({error}): install it with scripts/test.sh or apt-get install xvfb")
+            });
         let mut stdout = child.stdout.take().unwrap();
         let mut number = String::new();
         let mut byte = [0u8; 1];
@@ -99,7 +101,11 @@ fn parse_xwd(bytes: &[u8]) -> image::RgbImage {
         let at = y as usize * bytes_per_line + x as usize * 4;
         let pixel = &data[at..at + 4];
         // LSB first: B, G, R, unused.
-        if byte_order == 0 { image::Rgb([pixel[2], pixel[1], pixel[0]]) } else { image::Rgb([pixel[1], pixel[2], pixel[3]]) }
+        if byte_order == 0 {
+            image::Rgb([pixel[2], pixel[1], pixel[0]])
+        } else {
+            image::Rgb([pixel[1], pixel[2], pixel[3]])
+        }
     })
 }
 
@@ -115,7 +121,11 @@ fn assert_shows_the_scene(screen: &image::RgbImage, width: u32, height: u32, whe
     if colours.len() < 200 || !(15.0..240.0).contains(&mean) {
         let path = std::env::temp_dir().join(format!("spheres-window-{when}.png"));
         screen.save(&path).ok();
-        panic!("{when}: the window does not show the scene ({} colours, mean {mean:.0}); screen in {}", colours.len(), path.display());
+        panic!(
+            "{when}: the window does not show the scene ({} colours, mean {mean:.0}); screen in {}",
+            colours.len(),
+            path.display()
+        );
     }
 }
 
@@ -130,32 +140,69 @@ fn wait_for_title(xvfb: &Xvfb, window: &str, text: &str) {
     });
 }
 
+/// The demo running under an Xvfb, with its window found.
+struct Demo {
+    app: Child,
+    window: String,
+}
+
+impl Demo {
+    /// Starts `spheres ARGS` in `dir` and waits until its window shows frames.
+    fn launch(xvfb: &Xvfb, args: &[&str], dir: &std::path::Path, env: &[(&str, &str)]) -> Self {
+        let mut app = xvfb
+            .command(env!("CARGO_BIN_EXE_spheres"))
+            .args(args)
+            .envs(env.iter().copied())
+            .env("XDG_RUNTIME_DIR", std::env::var("XDG_RUNTIME_DIR").unwrap_or_else(|_| "/tmp".into()))
+            .current_dir(dir)
+            .stdout(Stdio::null())
+            .stderr(Stdio::piped())
+            .spawn()
+            .expect("the spheres binary starts");
+        let mut window = String::new();
+        wait_until(Duration::from_secs(60), "the window to appear", || {
+            if app.try_wait().unwrap().is_some() {
+                let mut stderr = String::new();
+                app.stderr.take().unwrap().read_to_string(&mut stderr).unwrap();
+                panic!("spheres exited before its window appeared: {stderr}");
+            }
+            window = xvfb.xdotool(&["search", "--name", "Bouncing spheres"]).lines().next().unwrap_or("").to_string();
+            !window.is_empty()
+        });
+        // The title shows a frame time once frames have been presented.
+        wait_for_title(xvfb, &window, " ms ");
+        Self { app, window }
+    }
+
+    /// Presses Esc and returns stderr once the demo has exited with success.
+    fn quit(&mut self, xvfb: &Xvfb) -> String {
+        xvfb.xdotool(&["windowfocus", "--sync", &self.window, "key", "Escape"]);
+        let mut status = None;
+        wait_until(Duration::from_secs(20), "spheres to quit on Esc", || {
+            status = self.app.try_wait().unwrap();
+            status.is_some()
+        });
+        let mut stderr = String::new();
+        self.app.stderr.take().unwrap().read_to_string(&mut stderr).unwrap();
+        assert!(status.unwrap().success(), "spheres failed: {stderr}");
+        assert!(!stderr.contains("panicked"), "{stderr}");
+        stderr
+    }
+}
+
 #[test]
 fn the_keys_pause_steer_toggle_and_save_a_screenshot_that_reproduces() {
     let xvfb = Xvfb::start();
     let (width, height) = (320, 180);
     let dir = std::env::temp_dir().join(format!("spheres-window-keys-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
-    let mut app = xvfb
-        .command(env!("CARGO_BIN_EXE_spheres"))
-        .args(["--size", &format!("{width}x{height}"), "--set", "ANTIALIASING_ENABLED=false"])
-        .env("XDG_RUNTIME_DIR", std::env::var("XDG_RUNTIME_DIR").unwrap_or_else(|_| "/tmp".into()))
-        .current_dir(&dir)
-        .stdout(Stdio::null())
-        .stderr(Stdio::piped())
-        .spawn()
-        .expect("the spheres binary starts");
-    let mut window = String::new();
-    wait_until(Duration::from_secs(60), "the window to appear", || {
-        if app.try_wait().unwrap().is_some() {
-            let mut stderr = String::new();
-            app.stderr.take().unwrap().read_to_string(&mut stderr).unwrap();
-            panic!("spheres exited before its window appeared: {stderr}");
-        }
-        window = xvfb.xdotool(&["search", "--name", "Bouncing spheres"]).lines().next().unwrap_or("").to_string();
-        !window.is_empty()
-    });
-    wait_for_title(&xvfb, &window, " ms ");
+    let mut demo = Demo::launch(
+        &xvfb,
+        &["--size", &format!("{width}x{height}"), "--set", "ANTIALIASING_ENABLED=false"],
+        &dir,
+        &[],
+    );
+    let window = demo.window.clone();
     let key = |name: &str| {
         xvfb.xdotool(&["windowfocus", "--sync", &window, "key", name]);
     };
@@ -169,7 +216,27 @@ fn the_keys_pause_steer_toggle_and_save_a_screenshot_that_reproduces() {
     assert_eq!(paused, window_area(&xvfb.screenshot(), width, height), "a paused frame changes");
 
     // A drag while paused steers the camera: the still frame changes.
-    xvfb.xdotool(&["mousemove", "60", "90", "mousedown", "1", "mousemove", "150", "90", "sleep", "0.3", "mousemove", "260", "90", "sleep", "0.5", "mouseup", "1", "sleep", "0.7"]);
+    xvfb.xdotool(&[
+        "mousemove",
+        "60",
+        "90",
+        "mousedown",
+        "1",
+        "mousemove",
+        "150",
+        "90",
+        "sleep",
+        "0.3",
+        "mousemove",
+        "260",
+        "90",
+        "sleep",
+        "0.5",
+        "mouseup",
+        "1",
+        "sleep",
+        "0.7",
+    ]);
     let steered = window_area(&xvfb.screenshot(), width, height);
     assert_ne!(paused, steered, "dragging did not move the camera");
 
@@ -205,7 +272,10 @@ fn the_keys_pause_steer_toggle_and_save_a_screenshot_that_reproduces() {
     assert_eq!(image::open(&again).unwrap().to_rgb8(), saved, "the recorded command reproduces the screenshot");
     // And the screenshot is what the window shows (paused, so the same instant).
     let differing = saved.pixels().zip(on_screen.pixels()).filter(|(a, b)| a != b).count();
-    assert!(differing * 1000 <= (width * height) as usize, "{differing} pixels differ between the window and its screenshot");
+    assert!(
+        differing * 1000 <= (width * height) as usize,
+        "{differing} pixels differ between the window and its screenshot"
+    );
 
     // R restarts time at 0 (still paused): a new screenshot says so.
     std::fs::remove_file(&screenshot).unwrap();
@@ -213,14 +283,19 @@ fn the_keys_pause_steer_toggle_and_save_a_screenshot_that_reproduces() {
     std::thread::sleep(Duration::from_millis(300));
     key("s");
     wait_until(Duration::from_secs(20), "a second screenshot", || {
-        std::fs::read_dir(&dir).unwrap().filter_map(|e| e.ok()).any(|e| e.file_name().to_string_lossy().starts_with("spheres-"))
+        std::fs::read_dir(&dir)
+            .unwrap()
+            .filter_map(|e| e.ok())
+            .any(|e| e.file_name().to_string_lossy().starts_with("spheres-"))
     });
     let restarted = std::fs::read_dir(&dir)
         .unwrap()
         .filter_map(|entry| entry.ok().map(|entry| entry.path()))
         .find(|path| path.file_name().is_some_and(|name| name.to_string_lossy().starts_with("spheres-")))
         .unwrap();
-    wait_until(Duration::from_secs(10), "the screenshot to be written", || spheres::provenance::read_png_text(&restarted).is_ok());
+    wait_until(Duration::from_secs(10), "the screenshot to be written", || {
+        spheres::provenance::read_png_text(&restarted).is_ok()
+    });
     let chunks = spheres::provenance::read_png_text(&restarted).unwrap();
     assert!(chunks.iter().any(|(k, v)| k == "spheres.time" && v == "0"), "after R: {chunks:?}");
 
@@ -229,15 +304,7 @@ fn the_keys_pause_steer_toggle_and_save_a_screenshot_that_reproduces() {
     std::thread::sleep(Duration::from_millis(1500));
     assert_ne!(on_screen, window_area(&xvfb.screenshot(), width, height), "resuming did not animate");
 
-    xvfb.xdotool(&["windowfocus", "--sync", &window, "key", "Escape"]);
-    let mut status = None;
-    wait_until(Duration::from_secs(20), "spheres to quit on Esc", || {
-        status = app.try_wait().unwrap();
-        status.is_some()
-    });
-    let mut stderr = String::new();
-    app.stderr.take().unwrap().read_to_string(&mut stderr).unwrap();
-    assert!(status.unwrap().success(), "spheres failed: {stderr}");
+    demo.quit(&xvfb);
     std::fs::remove_dir_all(dir).ok();
 }
 
@@ -245,32 +312,28 @@ fn the_keys_pause_steer_toggle_and_save_a_screenshot_that_reproduces() {
 fn the_window_shows_the_scene_and_survives_drag_resize_and_minimize() {
     let xvfb = Xvfb::start();
     let (width, height) = (320, 180);
-    let mut app = xvfb
-        .command(env!("CARGO_BIN_EXE_spheres"))
-        .args(["--size", &format!("{width}x{height}")])
-        .env("XDG_RUNTIME_DIR", std::env::var("XDG_RUNTIME_DIR").unwrap_or_else(|_| "/tmp".into()))
-        .current_dir(std::env::temp_dir())
-        .stdout(Stdio::null())
-        .stderr(Stdio::piped())
-        .spawn()
-        .expect("the spheres binary starts");
-
-    let mut window = String::new();
-    wait_until(Duration::from_secs(60), "the window to appear", || {
-        if app.try_wait().unwrap().is_some() {
-            let mut stderr = String::new();
-            app.stderr.take().unwrap().read_to_string(&mut stderr).unwrap();
-            panic!("spheres exited before its window appeared: {stderr}");
-        }
-        window = xvfb.xdotool(&["search", "--name", "Bouncing spheres"]).lines().next().unwrap_or("").to_string();
-        !window.is_empty()
-    });
-    // The title shows a frame time once frames have been presented.
-    wait_until(Duration::from_secs(60), "the first frames", || xvfb.xdotool(&["getwindowname", &window]).contains(" ms "));
+    let mut demo = Demo::launch(&xvfb, &["--size", &format!("{width}x{height}")], &std::env::temp_dir(), &[]);
+    let window = demo.window.clone();
     assert_shows_the_scene(&xvfb.screenshot(), width, height, "after-start");
 
     // A drag with the left button, as a user steers the camera.
-    xvfb.xdotool(&["mousemove", "100", "90", "mousedown", "1", "mousemove", "160", "95", "sleep", "0.3", "mousemove", "220", "100", "mouseup", "1"]);
+    xvfb.xdotool(&[
+        "mousemove",
+        "100",
+        "90",
+        "mousedown",
+        "1",
+        "mousemove",
+        "160",
+        "95",
+        "sleep",
+        "0.3",
+        "mousemove",
+        "220",
+        "100",
+        "mouseup",
+        "1",
+    ]);
     // A sliver, then a storm of sizes, then an unmap/map as a minimize does.
     xvfb.xdotool(&["windowsize", &window, "1", "1", "sleep", "0.5"]);
     for (w, h) in [(2, 300), (300, 2), (640, 480), (17, 33), (1, 1), (500, 90)] {
@@ -279,7 +342,7 @@ fn the_window_shows_the_scene_and_survives_drag_resize_and_minimize() {
     xvfb.xdotool(&["windowminimize", &window, "sleep", "0.3"]);
     xvfb.xdotool(&["windowunmap", &window, "sleep", "1", "windowmap", &window]);
     xvfb.xdotool(&["windowsize", &window, &width.to_string(), &height.to_string(), "sleep", "2"]);
-    assert!(app.try_wait().unwrap().is_none(), "spheres died during resizing and minimizing");
+    assert!(demo.app.try_wait().unwrap().is_none(), "spheres died during resizing and minimizing");
     assert!(
         xvfb.xdotool(&["getwindowname", &window]).contains(&format!("{width}×{height}")),
         "the title reports the restored size"
@@ -287,16 +350,7 @@ fn the_window_shows_the_scene_and_survives_drag_resize_and_minimize() {
     assert_shows_the_scene(&xvfb.screenshot(), width, height, "after-resize");
 
     // Esc quits with success.
-    xvfb.xdotool(&["windowfocus", "--sync", &window, "key", "Escape"]);
-    let mut status = None;
-    wait_until(Duration::from_secs(20), "spheres to quit on Esc", || {
-        status = app.try_wait().unwrap();
-        status.is_some()
-    });
-    let mut stderr = String::new();
-    app.stderr.take().unwrap().read_to_string(&mut stderr).unwrap();
-    assert!(status.unwrap().success(), "spheres failed: {stderr}");
-    assert!(!stderr.contains("panicked"), "{stderr}");
+    demo.quit(&xvfb);
 }
 
 #[test]
@@ -306,20 +360,9 @@ fn a_config_edit_applies_live_and_a_broken_one_is_reported_and_survived() {
     std::fs::create_dir_all(&dir).unwrap();
     let config = dir.join("live.toml");
     std::fs::write(&config, "ANTIALIASING_ENABLED = false\nDEPTH = 3\n").unwrap();
-    let mut app = xvfb
-        .command(env!("CARGO_BIN_EXE_spheres"))
-        .args(["--size", "160x90", "--config", config.to_str().unwrap()])
-        .env("XDG_RUNTIME_DIR", std::env::var("XDG_RUNTIME_DIR").unwrap_or_else(|_| "/tmp".into()))
-        .stdout(Stdio::null())
-        .stderr(Stdio::piped())
-        .spawn()
-        .expect("the spheres binary starts");
-    let mut window = String::new();
-    wait_until(Duration::from_secs(60), "the window to appear", || {
-        assert!(app.try_wait().unwrap().is_none(), "spheres exited before its window appeared");
-        window = xvfb.xdotool(&["search", "--name", "Bouncing spheres"]).lines().next().unwrap_or("").to_string();
-        !window.is_empty()
-    });
+    let mut demo =
+        Demo::launch(&xvfb, &["--size", "160x90", "--config", config.to_str().unwrap()], &std::env::temp_dir(), &[]);
+    let window = demo.window.clone();
     wait_for_title(&xvfb, &window, "DEPTH 3");
 
     std::fs::write(&config, "ANTIALIASING_ENABLED = false\nDEPTH = 0\n").unwrap();
@@ -327,21 +370,13 @@ fn a_config_edit_applies_live_and_a_broken_one_is_reported_and_survived() {
     let title = xvfb.xdotool(&["getwindowname", &window]);
     assert!(title.contains("DEPTH = 0 is out of range") && title.contains("DEPTH 3"), "{title}");
     std::thread::sleep(Duration::from_millis(500));
-    assert!(app.try_wait().unwrap().is_none(), "a broken edit stopped spheres");
+    assert!(demo.app.try_wait().unwrap().is_none(), "a broken edit stopped spheres");
 
     std::fs::write(&config, "ANTIALIASING_ENABLED = false\nDEPTH = 6\n").unwrap();
     wait_for_title(&xvfb, &window, "DEPTH 6");
     assert!(!xvfb.xdotool(&["getwindowname", &window]).contains("config error"));
 
-    xvfb.xdotool(&["windowfocus", "--sync", &window, "key", "Escape"]);
-    let mut status = None;
-    wait_until(Duration::from_secs(20), "spheres to quit on Esc", || {
-        status = app.try_wait().unwrap();
-        status.is_some()
-    });
-    let mut stderr = String::new();
-    app.stderr.take().unwrap().read_to_string(&mut stderr).unwrap();
-    assert!(status.unwrap().success(), "{stderr}");
+    let stderr = demo.quit(&xvfb);
     assert!(stderr.contains("live.toml:2:1: DEPTH = 0 is out of range"), "the error is on stderr too: {stderr}");
     std::fs::remove_dir_all(dir).ok();
 }
@@ -354,32 +389,29 @@ fn a_shader_file_reloads_on_save_and_a_broken_one_keeps_the_last_good() {
     let shader = dir.join("live.wgsl");
     let shipped = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/shaders/raytracer.wgsl")).unwrap();
     std::fs::write(&shader, &shipped).unwrap();
-    let mut app = xvfb
-        .command(env!("CARGO_BIN_EXE_spheres"))
-        .args(["--size", "160x90", "--set", "ANTIALIASING_ENABLED=false", "--shader", shader.to_str().unwrap()])
-        .current_dir(&dir)
-        .env("XDG_RUNTIME_DIR", std::env::var("XDG_RUNTIME_DIR").unwrap_or_else(|_| "/tmp".into()))
-        .stdout(Stdio::null())
-        .stderr(Stdio::piped())
-        .spawn()
-        .expect("the spheres binary starts");
-    let mut window = String::new();
-    wait_until(Duration::from_secs(60), "the window to appear", || {
-        assert!(app.try_wait().unwrap().is_none(), "spheres exited before its window appeared");
-        window = xvfb.xdotool(&["search", "--name", "Bouncing spheres"]).lines().next().unwrap_or("").to_string();
-        !window.is_empty()
-    });
-    wait_for_title(&xvfb, &window, " ms ");
+    let mut demo = Demo::launch(
+        &xvfb,
+        &["--size", "160x90", "--set", "ANTIALIASING_ENABLED=false", "--shader", shader.to_str().unwrap()],
+        &dir,
+        &[],
+    );
+    let window = demo.window.clone();
 
     std::fs::write(&shader, shipped.replacen("fn trace(", "fn trace(;", 1)).unwrap();
     wait_for_title(&xvfb, &window, "shader error");
-    assert!(app.try_wait().unwrap().is_none(), "a broken shader stopped spheres");
+    assert!(demo.app.try_wait().unwrap().is_none(), "a broken shader stopped spheres");
     assert_shows_the_scene(&xvfb.screenshot(), 160, 90, "broken-shader");
 
     // A shader that draws only the background: the window turns magenta.
     let magenta = shipped
-        .replace("const BACKGROUND_COLOUR: vec3<f32> = vec3<f32>(0.2, 0.2, 0.2);", "const BACKGROUND_COLOUR: vec3<f32> = vec3<f32>(1.0, 0.0, 1.0);")
-        .replace("fn sphere_intersect(sphere: Sphere, origin: vec3<f32>, direction: vec3<f32>) -> f32 {", "fn sphere_intersect(sphere: Sphere, origin: vec3<f32>, direction: vec3<f32>) -> f32 {\n    return NO_HIT;");
+        .replace(
+            "const BACKGROUND_COLOUR: vec3<f32> = vec3<f32>(0.2, 0.2, 0.2);",
+            "const BACKGROUND_COLOUR: vec3<f32> = vec3<f32>(1.0, 0.0, 1.0);",
+        )
+        .replace(
+            "fn sphere_intersect(sphere: Sphere, origin: vec3<f32>, direction: vec3<f32>) -> f32 {",
+            "fn sphere_intersect(sphere: Sphere, origin: vec3<f32>, direction: vec3<f32>) -> f32 {\n    return NO_HIT;",
+        );
     std::fs::write(&shader, magenta).unwrap();
     wait_for_title(&xvfb, &window, "reloaded");
     std::thread::sleep(Duration::from_millis(300));
@@ -398,15 +430,7 @@ fn a_shader_file_reloads_on_save_and_a_broken_one_keeps_the_last_good() {
     let chunks = spheres::provenance::read_png_text(&saved).unwrap();
     assert!(chunks.iter().any(|(k, v)| k == "spheres.shader" && v.ends_with("live.wgsl")), "{chunks:?}");
 
-    xvfb.xdotool(&["windowfocus", "--sync", &window, "key", "Escape"]);
-    let mut status = None;
-    wait_until(Duration::from_secs(20), "spheres to quit on Esc", || {
-        status = app.try_wait().unwrap();
-        status.is_some()
-    });
-    let mut stderr = String::new();
-    app.stderr.take().unwrap().read_to_string(&mut stderr).unwrap();
-    assert!(status.unwrap().success(), "{stderr}");
+    let stderr = demo.quit(&xvfb);
     let line = shipped.lines().position(|line| line.starts_with("fn trace(")).unwrap() + 1;
     assert!(stderr.contains(&format!("live.wgsl:{line}:10")), "naga's diagnostic on stderr: {stderr}");
     std::fs::remove_dir_all(dir).ok();
@@ -415,40 +439,21 @@ fn a_shader_file_reloads_on_save_and_a_broken_one_keeps_the_last_good() {
 #[test]
 fn a_lost_device_is_recovered_and_the_scene_comes_back() {
     let xvfb = Xvfb::start();
-    let mut app = xvfb
-        .command(env!("CARGO_BIN_EXE_spheres"))
-        .args(["--size", "160x90", "--set", "ANTIALIASING_ENABLED=false"])
-        .env("XDG_RUNTIME_DIR", std::env::var("XDG_RUNTIME_DIR").unwrap_or_else(|_| "/tmp".into()))
-        .env("SPHERES_TEST_KEYS", "1")
-        .current_dir(std::env::temp_dir())
-        .stdout(Stdio::null())
-        .stderr(Stdio::piped())
-        .spawn()
-        .expect("the spheres binary starts");
-    let mut window = String::new();
-    wait_until(Duration::from_secs(60), "the window to appear", || {
-        assert!(app.try_wait().unwrap().is_none(), "spheres exited before its window appeared");
-        window = xvfb.xdotool(&["search", "--name", "Bouncing spheres"]).lines().next().unwrap_or("").to_string();
-        !window.is_empty()
-    });
-    wait_for_title(&xvfb, &window, " ms ");
+    let mut demo = Demo::launch(
+        &xvfb,
+        &["--size", "160x90", "--set", "ANTIALIASING_ENABLED=false"],
+        &std::env::temp_dir(),
+        &[("SPHERES_TEST_KEYS", "1")],
+    );
+    let window = demo.window.clone();
     // L (test builds only, through SPHERES_TEST_KEYS) destroys the device.
     xvfb.xdotool(&["windowfocus", "--sync", &window, "key", "l"]);
     wait_for_title(&xvfb, &window, "device was lost");
     std::thread::sleep(Duration::from_millis(1000));
-    assert!(app.try_wait().unwrap().is_none(), "spheres died with its device");
+    assert!(demo.app.try_wait().unwrap().is_none(), "spheres died with its device");
     assert_shows_the_scene(&xvfb.screenshot(), 160, 90, "after-device-loss");
 
-    xvfb.xdotool(&["windowfocus", "--sync", &window, "key", "Escape"]);
-    let mut status = None;
-    wait_until(Duration::from_secs(20), "spheres to quit on Esc", || {
-        status = app.try_wait().unwrap();
-        status.is_some()
-    });
-    let mut stderr = String::new();
-    app.stderr.take().unwrap().read_to_string(&mut stderr).unwrap();
-    assert!(status.unwrap().success(), "{stderr}");
-    assert!(!stderr.contains("panicked"), "{stderr}");
+    demo.quit(&xvfb);
 }
 
 #[test]
@@ -457,22 +462,13 @@ fn c_while_paused_converges_to_what_render_accumulate_draws() {
     let (width, height) = (160, 90);
     let dir = std::env::temp_dir().join(format!("spheres-window-converge-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
-    let mut app = xvfb
-        .command(env!("CARGO_BIN_EXE_spheres"))
-        .args(["--size", &format!("{width}x{height}"), "--set", "ANTIALIASING_ENABLED=false"])
-        .env("XDG_RUNTIME_DIR", std::env::var("XDG_RUNTIME_DIR").unwrap_or_else(|_| "/tmp".into()))
-        .current_dir(&dir)
-        .stdout(Stdio::null())
-        .stderr(Stdio::piped())
-        .spawn()
-        .expect("the spheres binary starts");
-    let mut window = String::new();
-    wait_until(Duration::from_secs(60), "the window to appear", || {
-        assert!(app.try_wait().unwrap().is_none(), "spheres exited before its window appeared");
-        window = xvfb.xdotool(&["search", "--name", "Bouncing spheres"]).lines().next().unwrap_or("").to_string();
-        !window.is_empty()
-    });
-    wait_for_title(&xvfb, &window, " ms ");
+    let mut demo = Demo::launch(
+        &xvfb,
+        &["--size", &format!("{width}x{height}"), "--set", "ANTIALIASING_ENABLED=false"],
+        &dir,
+        &[],
+    );
+    let window = demo.window.clone();
     let key = |name: &str| {
         xvfb.xdotool(&["windowfocus", "--sync", &window, "key", name]);
     };
@@ -515,12 +511,6 @@ fn c_while_paused_converges_to_what_render_accumulate_draws() {
     // Space resumes and ends the converging.
     key("space");
     wait_for_title(&xvfb, &window, "drag to steer");
-    xvfb.xdotool(&["windowfocus", "--sync", &window, "key", "Escape"]);
-    let mut status = None;
-    wait_until(Duration::from_secs(20), "spheres to quit on Esc", || {
-        status = app.try_wait().unwrap();
-        status.is_some()
-    });
-    assert!(status.unwrap().success());
+    demo.quit(&xvfb);
     std::fs::remove_dir_all(dir).ok();
 }

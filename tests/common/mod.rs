@@ -20,7 +20,8 @@ pub fn gpu() -> MutexGuard<'static, Gpu> {
     static GPU: OnceLock<Mutex<Gpu>> = OnceLock::new();
     GPU.get_or_init(|| {
         std::env::set_var("XDG_RUNTIME_DIR", std::env::var("XDG_RUNTIME_DIR").unwrap_or_else(|_| "/tmp".into()));
-        let gpu = Gpu::new().unwrap_or_else(|error| panic!("the tests need a Vulkan adapter (lavapipe will do): {error}"));
+        let gpu =
+            Gpu::new().unwrap_or_else(|error| panic!("the tests need a Vulkan adapter (lavapipe will do): {error}"));
         eprintln!("testing on {}", gpu.adapter_description());
         Mutex::new(gpu)
     })
@@ -76,13 +77,16 @@ pub fn check_golden(name: &str, actual: &image::RgbaImage, thresholds: Threshold
     };
     assert_eq!(golden.dimensions(), actual.dimensions(), "{name}: size differs from the golden image");
     let difference = image_compare::compare(&golden, actual, thresholds.tolerance);
-    let passed = difference.flip_mean <= thresholds.flip_mean && difference.differing_fraction <= thresholds.differing_fraction;
+    let passed =
+        difference.flip_mean <= thresholds.flip_mean && difference.differing_fraction <= thresholds.differing_fraction;
     if passed {
         let _ = std::fs::remove_file(&actual_path);
         let _ = std::fs::remove_file(&difference_path);
     } else {
         actual.save(&actual_path).expect("cannot write the actual image");
-        image_compare::difference_image(&golden, actual).save(&difference_path).expect("cannot write the difference image");
+        image_compare::difference_image(&golden, actual)
+            .save(&difference_path)
+            .expect("cannot write the difference image");
         panic!(
             "{name}: {difference}, allowed FLIP mean {} and {:.3} % of pixels off by more than {} levels.\n\
              Wrote {} and {}.\nIf the change is intended: {BLESS_VARIABLE}=1 cargo test --test golden_frames, then look at every image.",
