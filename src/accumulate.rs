@@ -11,7 +11,7 @@
 use crate::config::Options;
 use crate::gpu::Gpu;
 use crate::offscreen::{OffscreenError, OffscreenRenderer, LINEAR_FORMAT};
-use crate::reference::to_unorm8;
+use crate::reference::linear_to_rgba8;
 
 /// The `index`-th element of the van der Corput sequence in `base`.
 fn radical_inverse(mut index: u32, base: u32) -> f64 {
@@ -73,12 +73,8 @@ impl Accumulator {
 
     /// The average so far, as a UNORM target would store it.
     pub fn image(&self) -> image::RgbaImage {
-        let (width, height) = self.renderer.size();
         let count = f64::from(self.frames.max(1));
-        let bytes = self.sum.iter().flat_map(|total| {
-            [to_unorm8(total[0] / count), to_unorm8(total[1] / count), to_unorm8(total[2] / count), 255]
-        });
-        image::RgbaImage::from_raw(width, height, bytes.collect()).expect("one RGBA pixel per sum")
+        linear_to_rgba8(self.renderer.size(), self.sum.iter().map(|total| total.map(|channel| channel / count)))
     }
 }
 

@@ -236,16 +236,15 @@ impl Frame {
     /// Renders the frame into 8-bit RGBA the way a UNORM target stores it:
     /// clamped to [0, 1], scaled to 255 and rounded to nearest.
     pub fn render_rgba8(&self) -> image::RgbaImage {
-        let linear = self.render_linear();
-        let mut bytes = Vec::with_capacity(linear.len() * 4);
-        for colour in linear {
-            for channel in colour.to_array() {
-                bytes.push(to_unorm8(channel));
-            }
-            bytes.push(255);
-        }
-        image::RgbaImage::from_raw(self.size.0, self.size.1, bytes).expect("one RGBA pixel per colour")
+        linear_to_rgba8(self.size, self.render_linear().iter().map(DVec3::to_array))
     }
+}
+
+/// Linear RGB colours, top row first, as an 8-bit UNORM target stores them
+/// (see [`to_unorm8`]), with alpha 1.
+pub fn linear_to_rgba8(size: (u32, u32), colours: impl Iterator<Item = [f64; 3]>) -> image::RgbaImage {
+    let bytes: Vec<u8> = colours.flat_map(|[r, g, b]| [to_unorm8(r), to_unorm8(g), to_unorm8(b), 255]).collect();
+    image::RgbaImage::from_raw(size.0, size.1, bytes).expect("one colour per pixel")
 }
 
 /// The 8-bit value a UNORM target stores for `value`; NaN stores 0.

@@ -19,7 +19,7 @@ use crate::config::{Intersection, Options};
 use crate::gpu::Gpu;
 use crate::image_compare;
 use crate::offscreen::{OffscreenRenderer, LINEAR_FORMAT};
-use crate::reference::{to_unorm8, Frame};
+use crate::reference::{linear_to_rgba8, Frame};
 
 /// The instant whose frame the errors are measured on.
 pub const ERROR_TIME: f64 = 1.0;
@@ -123,9 +123,7 @@ pub fn measure_error(gpu: &Gpu, case: &SweepCase, reference: &image::RgbaImage) 
     let renderer = OffscreenRenderer::with_format(gpu, &case.options, case.size, LINEAR_FORMAT)?;
     let pixels = renderer.render_linear(gpu, ERROR_TIME, [0.0; 4])?;
     let nan_count = pixels.iter().flatten().filter(|value| !value.is_finite()).count();
-    let bytes =
-        pixels.iter().flat_map(|p| [to_unorm8(p[0].into()), to_unorm8(p[1].into()), to_unorm8(p[2].into()), 255]);
-    let frame = image::RgbaImage::from_raw(case.size.0, case.size.1, bytes.collect()).expect("one pixel each");
+    let frame = linear_to_rgba8(case.size, pixels.iter().map(|p| [p[0].into(), p[1].into(), p[2].into()]));
     let difference = image_compare::compare(reference, &frame, 0);
     Ok(ErrorStats {
         flip_mean: difference.flip_mean,

@@ -9,7 +9,7 @@ use common::{gpu, render};
 use spheres::config::{Intersection, Options};
 use spheres::image_compare::{self, Difference};
 use spheres::offscreen::{OffscreenRenderer, LINEAR_FORMAT};
-use spheres::reference::{to_unorm8, Frame};
+use spheres::reference::{linear_to_rgba8, Frame};
 
 /// Measured on lavapipe (Mesa 22.3.6) at 320×180 with the robust
 /// intersection: 0.00 % to 0.06 % of pixels off by more than 2 levels at every
@@ -26,10 +26,7 @@ fn render_counting_nans(options: &Options, size: (u32, u32), time: f64, mouse_x:
     let pixels = renderer.render_linear(&gpu, time, [mouse_x, 0.0, 0.0, 0.0]).unwrap();
     assert!(gpu.take_errors().is_empty(), "wgpu reported errors");
     let nans = pixels.iter().flatten().filter(|value| !value.is_finite()).count();
-    let bytes = pixels
-        .iter()
-        .flat_map(|pixel| [to_unorm8(pixel[0].into()), to_unorm8(pixel[1].into()), to_unorm8(pixel[2].into()), 255]);
-    (image::RgbaImage::from_raw(size.0, size.1, bytes.collect()).unwrap(), nans)
+    (linear_to_rgba8(size, pixels.iter().map(|p| [p[0].into(), p[1].into(), p[2].into()])), nans)
 }
 
 /// The frame against the f64 reference; fails on any NaN or infinity.
