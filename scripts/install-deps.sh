@@ -4,6 +4,8 @@
 #   fonts-dejavu-core    the font of `spheres bench --sweep`'s chart
 #   xvfb, xdotool, x11-apps  a virtual X server, input injection and xwd,
 #                        for the window tests (only with --tests)
+#   chromium             headless Chromium with WebGPU on SwiftShader, for
+#                        the browser page's test (only with --tests)
 set -euo pipefail
 
 packages=()
@@ -15,6 +17,7 @@ if [ "${1:-}" = "--tests" ]; then
   command -v Xvfb >/dev/null 2>&1 || packages+=(xvfb)
   command -v xdotool >/dev/null 2>&1 || packages+=(xdotool)
   command -v xwd >/dev/null 2>&1 || packages+=(x11-apps)
+  command -v chromium >/dev/null 2>&1 || [ -n "${SPHERES_CHROMIUM:-}" ] || packages+=(chromium)
 fi
 [ ${#packages[@]} -eq 0 ] && exit 0
 

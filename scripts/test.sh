@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # The test command: installs what the tests need when it is missing
-# (lavapipe, Xvfb, xdotool, xwd), then runs every test on lavapipe.
+# (lavapipe, Xvfb, xdotool, xwd, Chromium), then runs every test on lavapipe
+# (and the browser page's test on Chromium's SwiftShader).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 scripts/install-deps.sh --tests

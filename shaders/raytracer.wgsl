@@ -100,10 +100,72 @@ const HALF_LEVEL: f32 = 0.5 / 255.0;
 /// What `sphere_intersect` returns for a miss (the document's −1).
 const NO_HIT: f32 = -1.0;
 
+// ---------------------------------------------------------------------------
+// Sine and cosine with the same value on every device.
+// ---------------------------------------------------------------------------
+//
+// WGSL leaves the precision of sin, cos and tan to the implementation, and
+// they differ: SwiftShader's (Chromium's software WebGPU) moved the camera
+// and the spheres enough that 0.5 % of a frame's pixels changed by more than
+// two levels, where lavapipe's matched the f64 reference to 0.007 %. These
+// use only +, − and ×, so every device computes the frame's camera and sphere
+// positions to within an ulp or two. They run once per pixel, not per ray.
+
+/// π/2 in three parts for the range reduction (Cody and Waite): the first
+/// has 8 significant bits and the second 11, so that k times each is exact in
+/// f32 for |k| < 2¹³, that is for |x| up to about 12 800; the third is the rest.
+const HALF_PI_HIGH: f32 = 1.5703125;
+const HALF_PI_MIDDLE: f32 = 4.837512969970703e-4;
+const HALF_PI_LOW: f32 = 7.549790126404332e-8;
+const TWO_OVER_PI: f32 = 0.63661975;
+
+/// x = quarter_turns · π/2 + rest, with |rest| ≤ π/4.
+struct QuarterTurns {
+    rest: f32,
+    /// quarter_turns modulo 4 (two's complement makes −1 & 3 = 3).
+    quadrant: i32,
+}
+
+fn reduce_to_quarter_turns(x: f32) -> QuarterTurns {
+    let turns = round(x * TWO_OVER_PI);
+    let rest = ((x - turns * HALF_PI_HIGH) - turns * HALF_PI_MIDDLE) - turns * HALF_PI_LOW;
+    return QuarterTurns(rest, i32(turns) & 3);
+}
+
+/// Taylor series to x⁹ and x¹⁰: on |x| ≤ π/4 the first term left out is
+/// below 2·10⁻⁹, far under half an ulp of the result.
+fn sin_near_zero(x: f32) -> f32 {
+    let x2 = x * x;
+    return x + x * x2 * (-1.0 / 6.0 + x2 * (1.0 / 120.0 + x2 * (-1.0 / 5040.0 + x2 * (1.0 / 362880.0))));
+}
+
+fn cos_near_zero(x: f32) -> f32 {
+    let x2 = x * x;
+    return 1.0 + x2 * (-0.5 + x2 * (1.0 / 24.0 + x2 * (-1.0 / 720.0 + x2 * (1.0 / 40320.0 + x2 * (-1.0 / 3628800.0)))));
+}
+
+fn portable_sin(x: f32) -> f32 {
+    let reduced = reduce_to_quarter_turns(x);
+    let odd_quadrant = (reduced.quadrant & 1) == 1;
+    let value = select(sin_near_zero(reduced.rest), cos_near_zero(reduced.rest), odd_quadrant);
+    return select(value, -value, reduced.quadrant >= 2);
+}
+
+fn portable_cos(x: f32) -> f32 {
+    let reduced = reduce_to_quarter_turns(x);
+    let odd_quadrant = (reduced.quadrant & 1) == 1;
+    let value = select(cos_near_zero(reduced.rest), sin_near_zero(reduced.rest), odd_quadrant);
+    return select(value, -value, reduced.quadrant == 1 || reduced.quadrant == 2);
+}
+
+fn portable_tan(x: f32) -> f32 {
+    return portable_sin(x) / portable_cos(x);
+}
+
 /// Height of a bouncing sphere's centre: Formel 24 plus the radius, so that
 /// the sphere rests on the floor instead of sinking to its middle.
 fn bounce_height(time: f32, frequency: f32, radius: f32) -> f32 {
-    return abs(JUMP_HEIGHT * sin(time * frequency)) + radius;
+    return abs(JUMP_HEIGHT * portable_sin(time * frequency)) + radius;
 }
 
 /// A bouncing sphere resting on its centre; its anchor is its top.
@@ -167,17 +229,17 @@ struct Camera {
 fn rotation_matrix(pitch: f32, yaw: f32, roll: f32) -> mat3x3<f32> {
     let around_x = mat3x3<f32>(
         vec3<f32>(1.0, 0.0, 0.0),
-        vec3<f32>(0.0, cos(pitch), -sin(pitch)),
-        vec3<f32>(0.0, sin(pitch), cos(pitch)),
+        vec3<f32>(0.0, portable_cos(pitch), -portable_sin(pitch)),
+        vec3<f32>(0.0, portable_sin(pitch), portable_cos(pitch)),
     );
     let around_y = mat3x3<f32>(
-        vec3<f32>(cos(yaw), 0.0, sin(yaw)),
+        vec3<f32>(portable_cos(yaw), 0.0, portable_sin(yaw)),
         vec3<f32>(0.0, 1.0, 0.0),
-        vec3<f32>(-sin(yaw), 0.0, cos(yaw)),
+        vec3<f32>(-portable_sin(yaw), 0.0, portable_cos(yaw)),
     );
     let around_z = mat3x3<f32>(
-        vec3<f32>(cos(roll), -sin(roll), 0.0),
-        vec3<f32>(sin(roll), cos(roll), 0.0),
+        vec3<f32>(portable_cos(roll), -portable_sin(roll), 0.0),
+        vec3<f32>(portable_sin(roll), portable_cos(roll), 0.0),
         vec3<f32>(0.0, 0.0, 1.0),
     );
     return around_x * around_y * around_z;
@@ -188,19 +250,19 @@ fn rotation_matrix(pitch: f32, yaw: f32, roll: f32) -> mat3x3<f32> {
 fn build_camera(time: f32, mouse_x: f32, resolution: vec2<f32>) -> Camera {
     let mouse_input = mouse_x / 100.0;
     let angle = time - mouse_input;
-    let fov = START_FOV + sin(angle) * VARIANCE_FOV;
+    let fov = START_FOV + portable_sin(angle) * VARIANCE_FOV;
     // The original's "window ratio" is height / width (the document's
     // Formel 4); the plane's width is its inverse, its height 1. Formel 3:
     // half the width over the tangent of half the field of view.
     let window_ratio = resolution.y / resolution.x;
     let plane_width = 1.0 / window_ratio;
-    let distance = abs((plane_width / 2.0) / tan(radians(fov / 2.0)));
+    let distance = abs((plane_width / 2.0) / portable_tan(radians(fov / 2.0)));
     let position = vec3<f32>(
-        sin(angle) * RADIUS_OF_CAMERA_ORBIT,
-        CAMERA_HEIGHT + 0.01 * cos(time),
-        cos(angle) * RADIUS_OF_CAMERA_ORBIT,
+        portable_sin(angle) * RADIUS_OF_CAMERA_ORBIT,
+        CAMERA_HEIGHT + 0.01 * portable_cos(time),
+        portable_cos(angle) * RADIUS_OF_CAMERA_ORBIT,
     );
-    let rotation = rotation_matrix(0.1 * sin(angle), angle, 0.2 * sin(angle));
+    let rotation = rotation_matrix(0.1 * portable_sin(angle), angle, 0.2 * portable_sin(angle));
     return Camera(position, rotation, distance);
 }
 

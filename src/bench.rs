@@ -12,6 +12,8 @@ use crate::compute::{ComputeTracer, COMPUTE_FORMAT};
 use crate::config::Options;
 use crate::gpu::Gpu;
 use crate::renderer::{FrameInputs, Renderer};
+use crate::shader::WgslSource;
+use crate::shadertoy_host::ShadertoyHost;
 
 /// Which entry point traces the frame.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
@@ -20,6 +22,9 @@ pub enum Entry {
     Fragment,
     /// The same functions from `cs_main`, into a storage texture.
     Compute,
+    /// Not the port: the original's algorithm in GLSL (`shaders/original.glsl`)
+    /// through a Shadertoy-style host, the yardstick for the port's speed.
+    Glsl,
 }
 
 /// How the frame times were taken.
@@ -57,7 +62,26 @@ pub fn measure(
     frames: usize,
     entry: Entry,
 ) -> anyhow::Result<Measurement> {
+    let mut measurements = measure_side_by_side(gpu, options, size, frames, &[entry], &WgslSource::embedded())?;
+    Ok(measurements.remove(0))
+}
+
+/// Times several entries side by side: each frame time is rendered by every
+/// entry in turn before the clock moves on, so that all of them see the same
+/// frames under the same conditions (a CPU device's load, a GPU's clocks).
+/// One measurement per entry, in the order given. The fragment and compute
+/// entries take their WGSL from `source`, which must have passed
+/// [`WgslSource::check`].
+pub fn measure_side_by_side(
+    gpu: &Gpu,
+    options: &Options,
+    size: (u32, u32),
+    frames: usize,
+    entries: &[Entry],
+    source: &WgslSource,
+) -> anyhow::Result<Vec<Measurement>> {
     anyhow::ensure!(frames >= 1, "--frames must be at least 1");
+    anyhow::ensure!(!entries.is_empty(), "name at least one --entry");
     let max = gpu.max_texture_size();
     anyhow::ensure!(
         size.0 >= 1 && size.1 >= 1 && size.0 <= max && size.1 <= max,
@@ -77,64 +101,79 @@ pub fn measure(
         view_formats: &[],
     });
     let view = texture.create_view(&wgpu::TextureViewDescriptor::default());
-    let tracer = match entry {
-        Entry::Fragment => Tracer::Fragment(Renderer::new(device, COMPUTE_FORMAT, options)),
-        Entry::Compute => Tracer::Compute(ComputeTracer::new(device, options, &view)),
-    };
+    let tracers: Vec<Tracer> = entries
+        .iter()
+        .map(|entry| match entry {
+            Entry::Fragment => Tracer::Fragment(Renderer::with_source(device, COMPUTE_FORMAT, options, source)),
+            Entry::Compute => Tracer::Compute(ComputeTracer::new(device, options, &view, source)),
+            Entry::Glsl => Tracer::Glsl(ShadertoyHost::original(device, COMPUTE_FORMAT, options)),
+        })
+        .collect();
     let timestamps = device.features().contains(wgpu::Features::TIMESTAMP_QUERY).then(|| Timestamps::new(device));
-    let mut times = Vec::with_capacity(frames);
+    let mut times = vec![Vec::with_capacity(frames); entries.len()];
     for index in 0..WARM_UP_FRAMES + frames {
         let inputs =
             FrameInputs { time: START_TIME + index as f64 * TIME_STEP, size, mouse: [0.0; 4], jitter: [0.0; 2] };
-        let mut encoder = device.create_command_encoder(&wgpu::CommandEncoderDescriptor { label: Some("bench frame") });
-        match &tracer {
-            Tracer::Fragment(renderer) => renderer.render(
-                &gpu.queue,
-                &mut encoder,
-                &view,
-                &inputs,
-                timestamps.as_ref().map(|t| wgpu::RenderPassTimestampWrites {
-                    query_set: &t.query_set,
-                    beginning_of_pass_write_index: Some(0),
-                    end_of_pass_write_index: Some(1),
-                }),
-            ),
-            Tracer::Compute(compute) => compute.render(
-                &gpu.queue,
-                &mut encoder,
-                &inputs,
-                timestamps.as_ref().map(|t| wgpu::ComputePassTimestampWrites {
-                    query_set: &t.query_set,
-                    beginning_of_pass_write_index: Some(0),
-                    end_of_pass_write_index: Some(1),
-                }),
-            ),
-        }
-        if let Some(timestamps) = &timestamps {
-            timestamps.resolve(&mut encoder);
-        }
-        let submitted = Instant::now();
-        gpu.queue.submit([encoder.finish()]);
-        device.poll(wgpu::PollType::wait_indefinitely())?;
-        let wall_ms = submitted.elapsed().as_secs_f64() * 1000.0;
-        let frame_ms = match &timestamps {
-            Some(timestamps) => timestamps.read_ms(gpu)?,
-            None => wall_ms,
-        };
-        if index >= WARM_UP_FRAMES {
-            times.push(frame_ms);
+        for (tracer, times) in tracers.iter().zip(&mut times) {
+            let frame_ms = time_frame(gpu, tracer, &view, &inputs, timestamps.as_ref())?;
+            if index >= WARM_UP_FRAMES {
+                times.push(frame_ms);
+            }
         }
     }
     let errors = gpu.take_errors();
     anyhow::ensure!(errors.is_empty(), "wgpu reported errors while benchmarking: {}", errors.join("; "));
-    times.sort_by(f64::total_cmp);
-    Ok(Measurement {
-        median_ms: median(&times),
-        min_ms: times[0],
-        max_ms: times[times.len() - 1],
-        frames,
-        source: if timestamps.is_some() { TimingSource::GpuTimestamps } else { TimingSource::WallClock },
-    })
+    let source = if timestamps.is_some() { TimingSource::GpuTimestamps } else { TimingSource::WallClock };
+    Ok(times
+        .into_iter()
+        .map(|mut times| {
+            times.sort_by(f64::total_cmp);
+            Measurement { median_ms: median(&times), min_ms: times[0], max_ms: times[times.len() - 1], frames, source }
+        })
+        .collect())
+}
+
+/// Renders one frame through `tracer` and returns its time in milliseconds.
+fn time_frame(
+    gpu: &Gpu,
+    tracer: &Tracer,
+    view: &wgpu::TextureView,
+    inputs: &FrameInputs,
+    timestamps: Option<&Timestamps>,
+) -> anyhow::Result<f64> {
+    let render_pass_writes = || {
+        timestamps.map(|t| wgpu::RenderPassTimestampWrites {
+            query_set: &t.query_set,
+            beginning_of_pass_write_index: Some(0),
+            end_of_pass_write_index: Some(1),
+        })
+    };
+    let mut encoder = gpu.device.create_command_encoder(&wgpu::CommandEncoderDescriptor { label: Some("bench frame") });
+    match tracer {
+        Tracer::Fragment(renderer) => renderer.render(&gpu.queue, &mut encoder, view, inputs, render_pass_writes()),
+        Tracer::Glsl(host) => host.render(&gpu.queue, &mut encoder, view, inputs, render_pass_writes()),
+        Tracer::Compute(compute) => compute.render(
+            &gpu.queue,
+            &mut encoder,
+            inputs,
+            timestamps.map(|t| wgpu::ComputePassTimestampWrites {
+                query_set: &t.query_set,
+                beginning_of_pass_write_index: Some(0),
+                end_of_pass_write_index: Some(1),
+            }),
+        ),
+    }
+    if let Some(timestamps) = timestamps {
+        timestamps.resolve(&mut encoder);
+    }
+    let submitted = Instant::now();
+    gpu.queue.submit([encoder.finish()]);
+    gpu.device.poll(wgpu::PollType::wait_indefinitely())?;
+    let wall_ms = submitted.elapsed().as_secs_f64() * 1000.0;
+    match timestamps {
+        Some(timestamps) => timestamps.read_ms(gpu),
+        None => Ok(wall_ms),
+    }
 }
 
 /// Median of sorted values.
@@ -150,6 +189,7 @@ pub fn median(sorted: &[f64]) -> f64 {
 enum Tracer {
     Fragment(Renderer),
     Compute(ComputeTracer),
+    Glsl(ShadertoyHost),
 }
 
 /// Two timestamps per frame and the buffers to read them back.

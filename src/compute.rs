@@ -8,7 +8,7 @@
 
 use crate::config::Options;
 use crate::renderer::FrameInputs;
-use crate::shader;
+use crate::shader::{self, WgslSource};
 use crate::uniforms::FrameUniforms;
 
 /// The storage format `cs_main` writes (WGSL `rgba8unorm`).
@@ -24,10 +24,11 @@ pub struct ComputeTracer {
 impl ComputeTracer {
     /// `target` must be an [`COMPUTE_FORMAT`] view of a texture with
     /// `STORAGE_BINDING` usage.
-    pub fn new(device: &wgpu::Device, options: &Options, target: &wgpu::TextureView) -> Self {
+    /// `source` must have passed [`WgslSource::check`].
+    pub fn new(device: &wgpu::Device, options: &Options, target: &wgpu::TextureView, source: &WgslSource) -> Self {
         let module = device.create_shader_module(wgpu::ShaderModuleDescriptor {
-            label: Some(shader::RAYTRACER_PATH),
-            source: wgpu::ShaderSource::Wgsl(shader::RAYTRACER_WGSL.into()),
+            label: Some(&source.path),
+            source: wgpu::ShaderSource::Wgsl(source.code.as_str().into()),
         });
         let layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
             label: Some("compute tracer layout"),

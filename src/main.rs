@@ -1,6 +1,7 @@
 //! The `spheres` command line: the demo window, offscreen renders and the
 //! example config. Parsing and error reporting only; the work is in the library.
 
+use std::io::Write as _;
 use std::path::PathBuf;
 use std::process::ExitCode;
 
@@ -10,6 +11,7 @@ use clap::{Args, Parser, Subcommand};
 use spheres::accumulate;
 use spheres::bench;
 use spheres::config::{self, OPTION_SPECS};
+use spheres::frame_values;
 use spheres::gpu::Gpu;
 use spheres::offscreen;
 use spheres::provenance::{self, Provenance};
@@ -49,8 +51,21 @@ enum Command {
     /// Render a deterministic PNG sequence: a fixed time step, every frame written, none dropped.
     #[command(after_help = RECORD_HELP)]
     Record(RecordArgs),
+    /// Serve the browser page (web/, WebGPU) and the shader on http://127.0.0.1; options come from its URL,
+    /// for example /web/index.html?DEPTH=5&time=1&mouse=250,0.
+    Serve(ServeArgs),
     /// Print the commented example config (all keys with their defaults and ranges).
     ExampleConfig,
+}
+
+#[derive(Args)]
+struct ServeArgs {
+    /// The port on 127.0.0.1; 0 takes a free one.
+    #[arg(long, default_value_t = 8000)]
+    port: u16,
+    /// The folder that holds web/ and shaders/ (default: the repository this binary was built from).
+    #[arg(long, value_name = "DIR")]
+    root: Option<PathBuf>,
 }
 
 /// Where the options come from; shared by every command that renders.
@@ -80,7 +95,7 @@ impl OptionArgs {
 #[derive(Args, Clone, Default)]
 struct WindowArgs {
     /// Initial window size in logical pixels.
-    #[arg(long, value_name = "WxH", value_parser = parse_size)]
+    #[arg(long, value_name = "WxH", value_parser = frame_values::parse_size)]
     size: Option<(u32, u32)>,
     #[command(flatten)]
     options: OptionArgs,
@@ -89,13 +104,13 @@ struct WindowArgs {
 #[derive(Args)]
 struct RenderArgs {
     /// Shadertoy's iTime in seconds.
-    #[arg(long, default_value_t = 0.0, value_parser = parse_time, allow_negative_numbers = true)]
+    #[arg(long, default_value_t = 0.0, value_parser = frame_values::parse_time, allow_negative_numbers = true)]
     time: f64,
     /// Shadertoy's iMouse in pixels, origin bottom-left: X,Y (or X,Y,Z,W). Only X steers the camera.
-    #[arg(long, default_value = "0,0", value_parser = parse_mouse, allow_hyphen_values = true)]
+    #[arg(long, default_value = "0,0", value_parser = frame_values::parse_mouse, allow_hyphen_values = true)]
     mouse: [f32; 4],
     /// Frame size in pixels.
-    #[arg(long, default_value = "1000x563", value_name = "WxH", value_parser = parse_size)]
+    #[arg(long, default_value = "1000x563", value_name = "WxH", value_parser = frame_values::parse_size)]
     size: (u32, u32),
     /// Where to write the PNG.
     #[arg(long, value_name = "FILE.png")]
@@ -115,19 +130,19 @@ ffmpeg -framerate 30 -i DIR/frame-%06d.png -c:v libx264 -pix_fmt yuv420p clip.mp
 #[derive(Args)]
 struct RecordArgs {
     /// Time of the first frame in seconds.
-    #[arg(long, default_value_t = 0.0, value_parser = parse_time, allow_negative_numbers = true)]
+    #[arg(long, default_value_t = 0.0, value_parser = frame_values::parse_time, allow_negative_numbers = true)]
     from: f64,
     /// Time of the end of the clip in seconds (not included).
-    #[arg(long, value_parser = parse_time, allow_negative_numbers = true)]
+    #[arg(long, value_parser = frame_values::parse_time, allow_negative_numbers = true)]
     to: f64,
     /// Frames per second of animation time.
     #[arg(long, default_value_t = 30, value_parser = clap::value_parser!(u32).range(1..=1000))]
     fps: u32,
     /// Frame size in pixels.
-    #[arg(long, default_value = "1000x563", value_name = "WxH", value_parser = parse_size)]
+    #[arg(long, default_value = "1000x563", value_name = "WxH", value_parser = frame_values::parse_size)]
     size: (u32, u32),
     /// Shadertoy's iMouse for every frame: X,Y (or X,Y,Z,W).
-    #[arg(long, default_value = "0,0", value_parser = parse_mouse, allow_hyphen_values = true)]
+    #[arg(long, default_value = "0,0", value_parser = frame_values::parse_mouse, allow_hyphen_values = true)]
     mouse: [f32; 4],
     /// The folder for the frames (created when missing).
     #[arg(long, value_name = "DIR")]
@@ -139,14 +154,16 @@ struct RecordArgs {
 #[derive(Args)]
 struct BenchArgs {
     /// Frame size in pixels.
-    #[arg(long, default_value = "640x360", value_name = "WxH", value_parser = parse_size)]
+    #[arg(long, default_value = "640x360", value_name = "WxH", value_parser = frame_values::parse_size)]
     size: (u32, u32),
     /// Frames to time after the warm-up; the median of their times is reported.
     #[arg(long, default_value_t = 30, value_parser = clap::value_parser!(u32).range(1..=100_000))]
     frames: u32,
-    /// Which entry point traces the frame: the product's fragment pass, or the same functions from compute.
-    #[arg(long, value_enum, default_value_t = bench::Entry::Fragment)]
-    entry: bench::Entry,
+    /// Which entry point traces the frame: the product's fragment pass, the same functions from compute,
+    /// or the original's GLSL through a Shadertoy host. Repeat it to time several side by side, frame by
+    /// frame in one run; the last line is then the first entry's median.
+    #[arg(long, value_enum, default_values_t = [bench::Entry::Fragment])]
+    entry: Vec<bench::Entry>,
     /// Sweep samples per pixel, DEPTH 1 to 8, both intersections and resolution at --size, with
     /// errors against a converged f64 reference; writes results.md, results.csv and tradeoff.png.
     #[arg(long, requires = "out")]
@@ -180,38 +197,6 @@ fn config_help() -> String {
     text
 }
 
-fn parse_size(text: &str) -> Result<(u32, u32), String> {
-    let bad = || format!("`{text}` is not a size: write WIDTHxHEIGHT in pixels, for example 1000x563");
-    let (width, height) = text.split_once(['x', 'X', '×']).ok_or_else(bad)?;
-    let width: u32 = width.trim().parse().map_err(|_| bad())?;
-    let height: u32 = height.trim().parse().map_err(|_| bad())?;
-    if width == 0 || height == 0 {
-        return Err(format!("`{text}` has no area: width and height must each be at least 1"));
-    }
-    Ok((width, height))
-}
-
-fn parse_mouse(text: &str) -> Result<[f32; 4], String> {
-    let bad = || format!("`{text}` is not a mouse position: write X,Y (or X,Y,Z,W) in pixels, for example 300,200");
-    let values: Vec<f32> =
-        text.split(',').map(|part| part.trim().parse::<f32>().map_err(|_| bad())).collect::<Result<_, _>>()?;
-    if values.iter().any(|value| !value.is_finite()) {
-        return Err(bad());
-    }
-    match values[..] {
-        [x, y] => Ok([x, y, 0.0, 0.0]),
-        [x, y, z, w] => Ok([x, y, z, w]),
-        _ => Err(bad()),
-    }
-}
-
-fn parse_time(text: &str) -> Result<f64, String> {
-    match text.trim().parse::<f64>() {
-        Ok(time) if time.is_finite() => Ok(time),
-        _ => Err(format!("`{text}` is not a time: write seconds as a number, for example 12.5")),
-    }
-}
-
 /// wgpu_hal is silenced by default: with no Vulkan driver, its loader
 /// messages would bury the one line that says what to install (RUST_LOG
 /// brings them back).
@@ -224,6 +209,7 @@ fn main() -> ExitCode {
         Some(Command::Render(args)) => run_render(&args),
         Some(Command::Bench(args)) => run_bench(&args),
         Some(Command::Record(args)) => run_record(&args),
+        Some(Command::Serve(args)) => run_serve(&args),
         Some(Command::ExampleConfig) => {
             print!("{}", config::example_config());
             Ok(())
@@ -301,23 +287,58 @@ fn run_render(args: &RenderArgs) -> anyhow::Result<()> {
 }
 
 fn run_bench(args: &BenchArgs) -> anyhow::Result<()> {
-    anyhow::ensure!(args.options.shader.is_none(), "bench measures the built-in shader; leave out --shader");
+    anyhow::ensure!(
+        args.options.shader.is_none() || !args.sweep,
+        "the sweep measures the built-in shader; leave out --shader, or time one file without --sweep"
+    );
     let options = load_options(&args.options)?;
+    let shader = args.options.shader_source()?;
     let gpu = Gpu::new()?;
     if args.sweep {
         return run_sweep(args, &gpu);
     }
-    let measurement = bench::measure(&gpu, &options, args.size, args.frames as usize, args.entry)?;
+    let measurements =
+        bench::measure_side_by_side(&gpu, &options, args.size, args.frames as usize, &args.entry, &shader)?;
     let settings: Vec<String> = options.key_values().iter().map(|(key, value)| format!("{key}={value}")).collect();
+    let entries: Vec<String> = args.entry.iter().map(|entry| format!("{entry:?}")).collect();
     println!("device: {}", gpu.adapter_description());
-    println!("size: {}x{}, entry: {:?}, {}", args.size.0, args.size.1, args.entry, settings.join(" "));
-    let source = match measurement.source {
+    println!("size: {}x{}, entry: {}, {}", args.size.0, args.size.1, entries.join(" + "), settings.join(" "));
+    println!("shader: {}", shader.path);
+    let first = &measurements[0];
+    let source = match first.source {
         bench::TimingSource::GpuTimestamps => "GPU timestamps around the pass",
         bench::TimingSource::WallClock => "wall time from submit to idle (no timestamp queries on this adapter)",
     };
-    println!("frames: {} after {} warm-up, timed by {source}", measurement.frames, bench::WARM_UP_FRAMES);
-    println!("min_ms: {:.3}, max_ms: {:.3}", measurement.min_ms, measurement.max_ms);
-    println!("median_ms_per_frame: {:.3}", measurement.median_ms);
+    println!("frames: {} after {} warm-up, timed by {source}", first.frames, bench::WARM_UP_FRAMES);
+    for (entry, measurement) in args.entry.iter().zip(&measurements) {
+        println!(
+            "{:<8} median_ms: {:.3}, min_ms: {:.3}, max_ms: {:.3}",
+            format!("{entry:?}:").to_lowercase(),
+            measurement.median_ms,
+            measurement.min_ms,
+            measurement.max_ms
+        );
+    }
+    for (entry, measurement) in args.entry.iter().zip(&measurements).skip(1) {
+        println!("ratio {:?}/{:?}: {:.2}", entry, args.entry[0], measurement.median_ms / first.median_ms);
+    }
+    println!("median_ms_per_frame: {:.3}", first.median_ms);
+    Ok(())
+}
+
+fn run_serve(args: &ServeArgs) -> anyhow::Result<()> {
+    let root = args.root.clone().unwrap_or_else(spheres::serve::default_root);
+    let server = spheres::serve::PageServer::bind(&root, args.port)?;
+    // The first line is the address, for people and for scripts. A reader
+    // that stops reading must not stop the server, so write errors are ignored.
+    let mut out = std::io::stdout();
+    let _ = writeln!(out, "serving {}", server.url());
+    let _ = writeln!(
+        out,
+        "from {}; Ctrl+C stops it. Options go in the URL, for example ?DEPTH=5&ANTIALIASING_ENABLED=false",
+        root.display()
+    );
+    server.run();
     Ok(())
 }
 

@@ -98,9 +98,20 @@ impl OffscreenRenderer {
     /// Renders one frame at `time` with `mouse` into the 8-bit target and
     /// returns its pixels.
     pub fn render(&self, gpu: &Gpu, time: f64, mouse: [f32; 4]) -> Result<image::RgbaImage, OffscreenError> {
-        assert_eq!(self.format, OFFSCREEN_FORMAT, "render() reads an 8-bit target");
+        let inputs = FrameInputs { time, size: self.size, mouse, jitter: [0.0; 2] };
+        self.render_drawn_by(gpu, |encoder, view| self.renderer.render(&gpu.queue, encoder, view, &inputs, None))
+    }
+
+    /// Lets `draw` record a frame into the 8-bit target, then reads it back:
+    /// for other pipelines that draw the same frames (the Shadertoy host).
+    pub fn render_drawn_by(
+        &self,
+        gpu: &Gpu,
+        draw: impl FnOnce(&mut wgpu::CommandEncoder, &wgpu::TextureView),
+    ) -> Result<image::RgbaImage, OffscreenError> {
+        assert_eq!(self.format, OFFSCREEN_FORMAT, "an 8-bit image is read from an 8-bit target");
         let (width, height) = self.size;
-        let pixels = self.render_bytes(gpu, time, mouse, [0.0; 2])?;
+        let pixels = self.render_bytes(gpu, draw)?;
         Ok(image::RgbaImage::from_raw(width, height, pixels).expect("the readback holds exactly width × height pixels"))
     }
 
@@ -119,19 +130,25 @@ impl OffscreenRenderer {
         jitter: [f32; 2],
     ) -> Result<Vec<[f32; 4]>, OffscreenError> {
         assert_eq!(self.format, LINEAR_FORMAT, "render_linear() reads a float target");
-        let bytes = self.render_bytes(gpu, time, mouse, jitter)?;
+        let inputs = FrameInputs { time, size: self.size, mouse, jitter };
+        let bytes =
+            self.render_bytes(gpu, |encoder, view| self.renderer.render(&gpu.queue, encoder, view, &inputs, None))?;
         // The byte vector is not aligned for f32, so copy rather than cast.
         Ok(bytemuck::pod_collect_to_vec::<u8, [f32; 4]>(&bytes))
     }
 
-    /// Renders and reads back the target's bytes without row padding.
-    fn render_bytes(&self, gpu: &Gpu, time: f64, mouse: [f32; 4], jitter: [f32; 2]) -> Result<Vec<u8>, OffscreenError> {
+    /// Lets `draw` record the frame, then reads back the target's bytes
+    /// without row padding.
+    fn render_bytes(
+        &self,
+        gpu: &Gpu,
+        draw: impl FnOnce(&mut wgpu::CommandEncoder, &wgpu::TextureView),
+    ) -> Result<Vec<u8>, OffscreenError> {
         let (width, height) = self.size;
         let row_bytes = (width * self.format.block_copy_size(None).expect("a colour format")) as usize;
-        let inputs = FrameInputs { time, size: self.size, mouse, jitter };
         let mut encoder =
             gpu.device.create_command_encoder(&wgpu::CommandEncoderDescriptor { label: Some("offscreen frame") });
-        self.renderer.render(&gpu.queue, &mut encoder, &self.view, &inputs, None);
+        draw(&mut encoder, &self.view);
         encoder.copy_texture_to_buffer(
             self.texture.as_image_copy(),
             wgpu::TexelCopyBufferInfo {

@@ -33,6 +33,7 @@ fn every_command_has_help() {
         &["window", "--help"],
         &["bench", "--help"],
         &["record", "--help"],
+        &["serve", "--help"],
         &["example-config", "--help"],
     ] {
         let output = spheres(args);
@@ -145,6 +146,62 @@ fn the_window_without_a_display_points_to_render() {
     let message = stderr(&output);
     assert_eq!(output.status.code(), Some(1), "{message}");
     assert!(message.contains("no display") && message.contains("spheres render"), "{message}");
+}
+
+#[test]
+fn bench_times_the_port_and_the_original_glsl_side_by_side() {
+    let output = spheres(&["bench", "--size", "32x18", "--frames", "3", "--entry", "fragment", "--entry", "glsl"]);
+    assert!(output.status.success(), "{}", stderr(&output));
+    let text = String::from_utf8_lossy(&output.stdout).into_owned();
+    let ratio_line =
+        text.lines().find(|line| line.starts_with("ratio Glsl/Fragment: ")).unwrap_or_else(|| panic!("{text}"));
+    let ratio: f64 = ratio_line.trim_start_matches("ratio Glsl/Fragment: ").parse().unwrap();
+    assert!(ratio > 0.0 && ratio.is_finite(), "{text}");
+    assert!(text.contains("fragment: median_ms: ") && text.contains("glsl:    median_ms: "), "{text}");
+    assert!(
+        text.lines().last().unwrap().starts_with("median_ms_per_frame: "),
+        "the last line stays for scripts: {text}"
+    );
+}
+
+#[test]
+fn serve_prints_its_address_and_answers_it() {
+    use std::io::{BufRead, BufReader, Read, Write};
+    let mut child = Command::new(env!("CARGO_BIN_EXE_spheres"))
+        .args(["serve", "--port", "0"])
+        .stdout(std::process::Stdio::piped())
+        .spawn()
+        .expect("spheres serve starts");
+    let mut first_line = String::new();
+    let mut output = BufReader::new(child.stdout.take().unwrap());
+    output.read_line(&mut first_line).unwrap();
+    let get = |url: &str, path: &str| {
+        let address = url.trim_start_matches("http://").split('/').next().unwrap().to_string();
+        let mut stream = std::net::TcpStream::connect(address).expect("the server accepts connections");
+        write!(stream, "GET {path} HTTP/1.0\r\n\r\n").unwrap();
+        let mut answer = String::new();
+        stream.read_to_string(&mut answer).unwrap();
+        answer
+    };
+    let url =
+        first_line.trim().strip_prefix("serving ").unwrap_or_else(|| panic!("first line: {first_line}")).to_string();
+    let page = get(&url, "/web/index.html");
+    let settings = get(&url, "/settings?DEPTH=5&time=2");
+    let refused = get(&url, "/settings?DEPTH=50");
+    child.kill().ok();
+    child.wait().ok();
+    assert!(url.starts_with("http://127.0.0.1:") && url.ends_with("/web/index.html"), "{url}");
+    assert!(page.starts_with("HTTP/1.0 200") && page.contains("spheres.js"), "{page}");
+    assert!(settings.contains("\"DEPTH\":5.0") && settings.contains("\"time\":2.0"), "{settings}");
+    assert!(refused.starts_with("HTTP/1.0 400") && refused.contains("URL parameter DEPTH=50"), "{refused}");
+}
+
+#[test]
+fn serve_without_the_page_says_where_to_run_it() {
+    let output = spheres(&["serve", "--port", "0", "--root", "/nonexistent"]);
+    let message = stderr(&output);
+    assert_eq!(output.status.code(), Some(1), "{message}");
+    assert!(message.contains("web/index.html") && message.contains("--root"), "{message}");
 }
 
 #[test]

@@ -7,24 +7,15 @@
 
 mod common;
 
-use common::{check_golden, gpu, render, Thresholds};
+use common::{check_golden, gpu, render, GOLDEN_SIZE, LAVAPIPE};
 use spheres::config::{Intersection, Options};
-
-/// Measured on lavapipe (Mesa 22.3.6, LLVM 15, Vulkan 1.3, x86-64, 2 cores):
-/// a frame matches its golden exactly on the machine that blessed it. The
-/// bound allows for llvmpipe's approximate sin/pow/sqrt, which differ by a
-/// level or two between CPU models, and for the few edge pixels that such a
-/// difference flips from one object to the other.
-const LAVAPIPE: Thresholds = Thresholds { flip_mean: 0.01, differing_fraction: 0.005, tolerance: 2 };
-
-const SIZE: (u32, u32) = (320, 180);
 
 fn options(antialiasing: bool, depth: u32) -> Options {
     Options { antialiasing_enabled: antialiasing, depth, ..Options::default() }
 }
 
 fn golden(name: &str, options: Options, time: f64, mouse_x: f32) {
-    let frame = render(&gpu(), &options, SIZE, time, mouse_x);
+    let frame = render(&gpu(), &options, GOLDEN_SIZE, time, mouse_x);
     let difference = check_golden(name, &frame, LAVAPIPE);
     eprintln!("{name}: {difference}");
 }

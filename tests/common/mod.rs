@@ -51,18 +51,37 @@ pub struct Thresholds {
     pub tolerance: u8,
 }
 
+/// Measured on lavapipe (Mesa 22.3.6, LLVM 15, Vulkan 1.3, x86-64, 2 cores):
+/// a frame matches its golden exactly on the machine that blessed it. The
+/// bound allows for llvmpipe's approximate sin/pow/sqrt, which differ by a
+/// level or two between CPU models, and for the few edge pixels that such a
+/// difference flips from one object to the other.
+pub const LAVAPIPE: Thresholds = Thresholds { flip_mean: 0.01, differing_fraction: 0.005, tolerance: 2 };
+
+/// The size of every golden frame.
+pub const GOLDEN_SIZE: (u32, u32) = (320, 180);
+
 /// Compares `actual` with `tests/golden/NAME.png`. A missing golden fails.
 /// On failure writes NAME.actual.png and NAME.difference.png beside it and
 /// says how to re-bless; with SPHERES_BLESS=1 writes the golden instead.
 pub fn check_golden(name: &str, actual: &image::RgbaImage, thresholds: Thresholds) -> Difference {
-    let dir = golden_dir();
-    let golden_path = dir.join(format!("{name}.png"));
-    let actual_path = dir.join(format!("{name}.actual.png"));
-    let difference_path = dir.join(format!("{name}.difference.png"));
     if std::env::var_os(BLESS_VARIABLE).is_some_and(|value| value == "1") {
+        let golden_path = golden_dir().join(format!("{name}.png"));
         actual.save(&golden_path).expect("cannot write the golden image");
         eprintln!("blessed {} — look at it before committing", golden_path.display());
     }
+    compare_with_golden(name, name, actual, thresholds)
+}
+
+/// Compares `actual`, a frame drawn by something other than the native
+/// renderer (the GLSL host, the browser page), with `tests/golden/NAME.png`;
+/// never blesses. On failure writes LABEL.actual.png and LABEL.difference.png
+/// beside the golden.
+pub fn compare_with_golden(name: &str, label: &str, actual: &image::RgbaImage, thresholds: Thresholds) -> Difference {
+    let dir = golden_dir();
+    let golden_path = dir.join(format!("{name}.png"));
+    let actual_path = dir.join(format!("{label}.actual.png"));
+    let difference_path = dir.join(format!("{label}.difference.png"));
     let golden = match image::open(&golden_path) {
         Ok(golden) => golden.to_rgba8(),
         Err(error) => {
@@ -88,7 +107,7 @@ pub fn check_golden(name: &str, actual: &image::RgbaImage, thresholds: Threshold
             .save(&difference_path)
             .expect("cannot write the difference image");
         panic!(
-            "{name}: {difference}, allowed FLIP mean {} and {:.3} % of pixels off by more than {} levels.\n\
+            "{label} against golden {name}: {difference}, allowed FLIP mean {} and {:.3} % of pixels off by more than {} levels.\n\
              Wrote {} and {}.\nIf the change is intended: {BLESS_VARIABLE}=1 cargo test --test golden_frames, then look at every image.",
             thresholds.flip_mean,
             thresholds.differing_fraction * 100.0,

@@ -1,0 +1,30 @@
+#!/usr/bin/env bash
+# The GPU benchmark matrix behind the README's "On a real GPU" table: the
+# fragment pass, the compute entry point and the original's GLSL through the
+# Shadertoy host, side by side in one run, at 1920×1080 and 3840×2160 with
+# antialiasing on and off at the seed's DEPTH 3; then the speed/accuracy
+# sweep at 1920×1080.
+#
+#   scripts/gpu-bench.sh OUT_DIR [SPHERES_BINARY]
+#
+# Every line of every run goes to OUT_DIR/bench.log; the sweep writes its
+# table, CSV and chart into OUT_DIR/sweep. The binary defaults to the release
+# build, so the script runs where cargo is missing, given the binary.
+set -uo pipefail
+out=${1:?usage: scripts/gpu-bench.sh OUT_DIR [SPHERES_BINARY]}
+spheres=${2:-target/release/spheres}
+mkdir -p "$out"
+export XDG_RUNTIME_DIR="${XDG_RUNTIME_DIR:-/tmp}"
+log="$out/bench.log"
+: >"$log"
+
+for size in 1920x1080 3840x2160; do
+  for aa in true false; do
+    echo "== bench --size $size --set ANTIALIASING_ENABLED=$aa" | tee -a "$log"
+    "$spheres" bench --size "$size" --frames 30 --entry fragment --entry compute --entry glsl \
+      --set "ANTIALIASING_ENABLED=$aa" 2>&1 | tee -a "$log"
+  done
+done
+# The sweep comes last: it is the longest, and the table above matters most.
+echo "== bench --sweep --size 1920x1080" | tee -a "$log"
+"$spheres" bench --sweep --size 1920x1080 --frames 15 --reference-grid "${SWEEP_REFERENCE_GRID:-6}" --out "$out/sweep" 2>&1 | tee -a "$log"

@@ -1,0 +1,248 @@
+//! `spheres serve`: the browser page over HTTP on localhost.
+//!
+//! The page (`web/`) runs the very WGSL file the native app is built from
+//! (`shaders/raytracer.wgsl`), read from disk on every request so that an
+//! edit shows on reload. What the page must agree on with the native app,
+//! the options, is not restated in JavaScript: the page sends its URL's query
+//! to `/settings`, and this server answers with the pipeline constants that
+//! `config` makes of it, or with the same error message `--set` would give.
+//!
+//! Only `web/` and `shaders/` are served, only files directly inside them,
+//! and only to 127.0.0.1.
+
+use std::path::{Path, PathBuf};
+
+use crate::config::{ConfigBuilder, Options};
+use crate::frame_values;
+
+/// The folders the page may load files from, relative to the root.
+const SERVED_FOLDERS: [&str; 2] = ["web", "shaders"];
+
+/// Where the page lives, relative to the root.
+pub const PAGE_PATH: &str = "/web/index.html";
+
+/// The query keys that are not config keys.
+const TIME_KEY: &str = "time";
+const MOUSE_KEY: &str = "mouse";
+
+/// A bound server; [`PageServer::run`] answers requests until the process ends.
+pub struct PageServer {
+    server: tiny_http::Server,
+    root: PathBuf,
+    port: u16,
+}
+
+impl PageServer {
+    /// Binds 127.0.0.1:`port` (0 picks a free port) and serves from `root`,
+    /// which must hold `web/index.html`.
+    pub fn bind(root: &Path, port: u16) -> anyhow::Result<Self> {
+        anyhow::ensure!(
+            root.join("web/index.html").is_file() && root.join(crate::shader::RAYTRACER_PATH).is_file(),
+            "{} holds no web/index.html and shaders/raytracer.wgsl: run `spheres serve` from the repository, \
+             or name it with --root",
+            root.display()
+        );
+        let server = tiny_http::Server::http(("127.0.0.1", port)).map_err(|error| {
+            anyhow::anyhow!("cannot listen on 127.0.0.1:{port}: {error}; pick another --port (0 takes a free one)")
+        })?;
+        let port = server.server_addr().to_ip().map(|address| address.port()).unwrap_or(port);
+        Ok(Self { server, root: root.to_path_buf(), port })
+    }
+
+    pub fn port(&self) -> u16 {
+        self.port
+    }
+
+    /// The page's address.
+    pub fn url(&self) -> String {
+        format!("http://127.0.0.1:{}{PAGE_PATH}", self.port)
+    }
+
+    /// Answers requests, one at a time, until the process ends.
+    pub fn run(self) {
+        for request in self.server.incoming_requests() {
+            let response = respond(&self.root, request.method(), request.url());
+            // A client that went away is no concern of the server's.
+            let _ = request.respond(response);
+        }
+    }
+}
+
+/// The repository root this binary was built from, when it still exists:
+/// the default root of `spheres serve`.
+pub fn default_root() -> PathBuf {
+    let built_from = PathBuf::from(env!("CARGO_MANIFEST_DIR"));
+    if built_from.join("web/index.html").is_file() {
+        built_from
+    } else {
+        PathBuf::from(".")
+    }
+}
+
+type Response = tiny_http::Response<std::io::Cursor<Vec<u8>>>;
+
+fn respond(root: &Path, method: &tiny_http::Method, url: &str) -> Response {
+    if *method != tiny_http::Method::Get {
+        return text(405, "only GET is served");
+    }
+    let (path, query) = url.split_once('?').unwrap_or((url, ""));
+    match path {
+        "/" => redirect(&format!("{PAGE_PATH}{}{query}", if query.is_empty() { "" } else { "?" })),
+        "/settings" => settings_response(query),
+        _ => file_response(root, path),
+    }
+}
+
+/// `/web/NAME` or `/shaders/NAME`, NAME without any path separator.
+fn file_response(root: &Path, path: &str) -> Response {
+    let Some((folder, name)) = path.trim_start_matches('/').split_once('/') else {
+        return text(404, "not found");
+    };
+    let plain_name = !name.is_empty()
+        && !name.starts_with('.')
+        && name.chars().all(|c| c.is_ascii_alphanumeric() || matches!(c, '.' | '_' | '-'));
+    if !SERVED_FOLDERS.contains(&folder) || !plain_name {
+        return text(404, "not found");
+    }
+    match std::fs::read(root.join(folder).join(name)) {
+        Ok(bytes) => with_type(tiny_http::Response::from_data(bytes), content_type(name)),
+        Err(_) => text(404, &format!("{folder}/{name} not found")),
+    }
+}
+
+fn content_type(name: &str) -> &'static str {
+    match name.rsplit_once('.').map(|(_, extension)| extension) {
+        Some("html") => "text/html; charset=utf-8",
+        Some("js") => "text/javascript; charset=utf-8",
+        Some("css") => "text/css; charset=utf-8",
+        Some("png") => "image/png",
+        _ => "text/plain; charset=utf-8",
+    }
+}
+
+/// What the page's URL asks for, checked as the command line checks it.
+#[derive(Debug, Clone, PartialEq)]
+pub struct PageSettings {
+    pub options: Options,
+    /// `time=T`: draw this one frame and stop.
+    pub time: Option<f64>,
+    /// `mouse=X,Y` or `mouse=X,Y,Z,W`.
+    pub mouse: Option<[f32; 4]>,
+}
+
+/// Parses a URL query such as `time=1&mouse=250,0&DEPTH=5`. Every other key
+/// is a config key, with `--set`'s spelling, ranges and messages.
+pub fn parse_query(query: &str) -> Result<PageSettings, String> {
+    let mut builder = ConfigBuilder::new();
+    let mut settings = PageSettings { options: Options::default(), time: None, mouse: None };
+    for (key, value) in form_urlencoded::parse(query.as_bytes()) {
+        match key.as_ref() {
+            TIME_KEY => settings.time = Some(frame_values::parse_time(&value).map_err(|e| format!("time: {e}"))?),
+            MOUSE_KEY => settings.mouse = Some(frame_values::parse_mouse(&value).map_err(|e| format!("mouse: {e}"))?),
+            _ => builder.apply_override(&format!("{key}={value}")).map_err(as_url_error)?,
+        }
+    }
+    settings.options = builder.finish().map_err(as_url_error)?;
+    Ok(settings)
+}
+
+/// The config's message, with the URL named where the command line's
+/// `--set` would be.
+fn as_url_error(error: crate::config::ConfigError) -> String {
+    let message = error.to_string();
+    match message.strip_prefix("--set ") {
+        Some(rest) => format!("URL parameter {rest}"),
+        None => message,
+    }
+}
+
+/// The JSON the page reads: the pipeline constants, the still frame's time
+/// and mouse, and the options for display; or `{"error": …}` with 400.
+fn settings_response(query: &str) -> Response {
+    match parse_query(query) {
+        Ok(settings) => {
+            let constants: serde_json::Map<String, serde_json::Value> = settings
+                .options
+                .pipeline_constants()
+                .into_iter()
+                .map(|(name, value)| (name.to_string(), serde_json::Value::from(value)))
+                .collect();
+            let described: Vec<String> =
+                settings.options.key_values().iter().map(|(key, value)| format!("{key}={value}")).collect();
+            let body = serde_json::json!({
+                "constants": constants,
+                "time": settings.time,
+                "mouse": settings.mouse,
+                "mouseMode": settings.options.mouse_mode.name(),
+                "options": described.join(" "),
+            });
+            with_type(tiny_http::Response::from_data(body.to_string().into_bytes()), "application/json")
+        }
+        Err(message) => with_type(
+            tiny_http::Response::from_data(serde_json::json!({ "error": message }).to_string().into_bytes())
+                .with_status_code(400),
+            "application/json",
+        ),
+    }
+}
+
+fn text(status: u16, message: &str) -> Response {
+    with_type(tiny_http::Response::from_data(message.as_bytes().to_vec()).with_status_code(status), "text/plain")
+}
+
+fn redirect(location: &str) -> Response {
+    let mut response = text(302, "");
+    response.add_header(tiny_http::Header::from_bytes("Location", location).expect("an ASCII header"));
+    response
+}
+
+fn with_type(response: Response, content_type: &str) -> Response {
+    // No caching: the page and the shader are edited and reloaded.
+    response
+        .with_header(tiny_http::Header::from_bytes("Content-Type", content_type).expect("an ASCII header"))
+        .with_header(tiny_http::Header::from_bytes("Cache-Control", "no-store").expect("an ASCII header"))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_query_becomes_options_time_and_mouse() {
+        let settings = parse_query("time=7.3&mouse=250,0&ANTIALIASING_ENABLED=false&DEPTH=5").unwrap();
+        assert_eq!(settings.time, Some(7.3));
+        assert_eq!(settings.mouse, Some([250.0, 0.0, 0.0, 0.0]));
+        assert!(!settings.options.antialiasing_enabled);
+        assert_eq!(settings.options.depth, 5);
+        assert_eq!(
+            parse_query("INTERSECTION=textbook").unwrap().options.intersection,
+            crate::config::Intersection::Textbook
+        );
+        assert_eq!(parse_query("").unwrap(), PageSettings { options: Options::default(), time: None, mouse: None });
+    }
+
+    #[test]
+    fn a_bad_query_is_refused_with_the_command_lines_message() {
+        let depth = parse_query("DEPTH=99").unwrap_err();
+        assert!(depth.starts_with("URL parameter DEPTH=99") && depth.contains("16"), "{depth}");
+        let typo = parse_query("DEPHT=3").unwrap_err();
+        assert!(typo.contains("DEPTH"), "suggests the right key: {typo}");
+        assert!(parse_query("time=soon").unwrap_err().starts_with("time:"));
+        assert!(parse_query("mouse=1").unwrap_err().starts_with("mouse:"));
+    }
+
+    #[test]
+    fn only_plain_files_in_the_two_folders_are_served() {
+        let root = default_root();
+        let get = |path: &str| respond(&root, &tiny_http::Method::Get, path).status_code().0;
+        assert_eq!(get("/web/index.html"), 200);
+        assert_eq!(get("/shaders/raytracer.wgsl"), 200);
+        assert_eq!(get("/"), 302);
+        for refused in ["/src/main.rs", "/web/../Cargo.toml", "/shaders/..%2FCargo.toml", "/web/.hidden", "/web/"] {
+            assert_eq!(get(refused), 404, "{refused}");
+        }
+        assert_eq!(respond(&root, &tiny_http::Method::Post, "/web/index.html").status_code().0, 405);
+        assert_eq!(get("/settings?DEPTH=0"), 400);
+        assert_eq!(get("/settings?DEPTH=2"), 200);
+    }
+}

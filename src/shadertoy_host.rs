@@ -1,0 +1,214 @@
+//! A Shadertoy-style host on wgpu: runs a GLSL `mainImage` shader the way
+//! Shadertoy and the seed's WebGL2 page do, one full-screen pass with
+//! `iResolution`, `iTime` and `iMouse`.
+//!
+//! It exists as the yardstick for `spheres bench --entry glsl`: the original
+//! algorithm, restated in GLSL (`shaders/original.glsl`), compiled by naga's
+//! GLSL front end and drawn through the same wgpu device, target and
+//! timestamps as the port, so that the two can be timed side by side.
+
+use std::borrow::Cow;
+
+use bytemuck::{Pod, Zeroable};
+
+use crate::config::Options;
+use crate::renderer::FrameInputs;
+
+/// Path of the original's GLSL relative to the repository root, for messages.
+pub const ORIGINAL_GLSL_PATH: &str = "shaders/original.glsl";
+
+/// The original's algorithm in GLSL, embedded at build time.
+pub const ORIGINAL_GLSL: &str = include_str!("../shaders/original.glsl");
+
+/// What the host puts before the user's shader: Shadertoy's uniforms and
+/// the colour output.
+const FRAGMENT_PRELUDE: &str = "#version 450
+layout(set = 0, binding = 0) uniform ShadertoyInputs {
+    vec3 iResolution;
+    float iTime;
+    vec4 iMouse;
+};
+layout(location = 0) out vec4 shadertoyColour;
+";
+
+/// What the host puts after it. wgpu's fragment position has its origin at
+/// the top-left corner; Shadertoy's `fragCoord` at the bottom-left.
+const FRAGMENT_EPILOGUE: &str = "
+void main() {
+    mainImage(shadertoyColour, vec2(gl_FragCoord.x, iResolution.y - gl_FragCoord.y));
+}
+";
+
+/// One triangle over the whole target, from the vertex index alone.
+const VERTEX_GLSL: &str = "#version 450
+void main() {
+    vec2 corner = vec2(float((gl_VertexIndex << 1) & 2), float(gl_VertexIndex & 2));
+    gl_Position = vec4(corner * 2.0 - 1.0, 0.0, 1.0);
+}
+";
+
+/// Shadertoy's uniform block in std140 layout: `iResolution` (a vec3) and
+/// `iTime` share the first 16 bytes.
+#[repr(C)]
+#[derive(Debug, Clone, Copy, PartialEq, Pod, Zeroable)]
+struct ShadertoyInputs {
+    resolution: [f32; 3],
+    time: f32,
+    mouse: [f32; 4],
+}
+
+/// A compiled Shadertoy shader for one target format.
+pub struct ShadertoyHost {
+    pipeline: wgpu::RenderPipeline,
+    uniform_buffer: wgpu::Buffer,
+    bind_group: wgpu::BindGroup,
+}
+
+impl ShadertoyHost {
+    /// Compiles the original's GLSL with the two options it takes from the
+    /// config, `ANTIALIASING_ENABLED` and `DEPTH`, as preprocessor defines;
+    /// the others keep the seed's values there.
+    pub fn original(device: &wgpu::Device, target_format: wgpu::TextureFormat, options: &Options) -> Self {
+        let antialiasing = if options.antialiasing_enabled { "1" } else { "0" };
+        let depth = options.depth.to_string();
+        Self::new(
+            device,
+            target_format,
+            ORIGINAL_GLSL,
+            &[("ANTIALIASING_ENABLED", antialiasing), ("DEPTH", depth.as_str())],
+        )
+        .expect("shaders/original.glsl compiles (tests/shadertoy_host.rs checks it)")
+    }
+
+    /// Compiles a Shadertoy shader (a GLSL file that defines `mainImage`).
+    /// naga checks it first, so a shader it cannot take comes back as its
+    /// diagnostic instead of a wgpu validation panic.
+    pub fn new(
+        device: &wgpu::Device,
+        target_format: wgpu::TextureFormat,
+        mainimage_source: &str,
+        defines: &[(&str, &str)],
+    ) -> Result<Self, String> {
+        let fragment_source = format!("{FRAGMENT_PRELUDE}{mainimage_source}{FRAGMENT_EPILOGUE}");
+        check_glsl(&fragment_source, naga::ShaderStage::Fragment, defines)?;
+        let vertex = device.create_shader_module(wgpu::ShaderModuleDescriptor {
+            label: Some("shadertoy host vertex"),
+            source: wgpu::ShaderSource::Glsl {
+                shader: Cow::Borrowed(VERTEX_GLSL),
+                stage: naga::ShaderStage::Vertex,
+                defines: &[],
+            },
+        });
+        let fragment = device.create_shader_module(wgpu::ShaderModuleDescriptor {
+            label: Some(ORIGINAL_GLSL_PATH),
+            source: wgpu::ShaderSource::Glsl {
+                shader: Cow::Owned(fragment_source),
+                stage: naga::ShaderStage::Fragment,
+                defines,
+            },
+        });
+        let bind_group_layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
+            label: Some("shadertoy inputs layout"),
+            entries: &[wgpu::BindGroupLayoutEntry {
+                binding: 0,
+                visibility: wgpu::ShaderStages::FRAGMENT,
+                ty: wgpu::BindingType::Buffer {
+                    ty: wgpu::BufferBindingType::Uniform,
+                    has_dynamic_offset: false,
+                    min_binding_size: wgpu::BufferSize::new(std::mem::size_of::<ShadertoyInputs>() as u64),
+                },
+                count: None,
+            }],
+        });
+        let layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
+            label: Some("shadertoy host pipeline layout"),
+            bind_group_layouts: &[Some(&bind_group_layout)],
+            immediate_size: 0,
+        });
+        let uniform_buffer = device.create_buffer(&wgpu::BufferDescriptor {
+            label: Some("shadertoy inputs"),
+            size: std::mem::size_of::<ShadertoyInputs>() as u64,
+            usage: wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
+            mapped_at_creation: false,
+        });
+        let bind_group = device.create_bind_group(&wgpu::BindGroupDescriptor {
+            label: Some("shadertoy inputs"),
+            layout: &bind_group_layout,
+            entries: &[wgpu::BindGroupEntry { binding: 0, resource: uniform_buffer.as_entire_binding() }],
+        });
+        let pipeline = device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
+            label: Some("shadertoy host pipeline"),
+            layout: Some(&layout),
+            vertex: wgpu::VertexState {
+                module: &vertex,
+                entry_point: Some("main"),
+                compilation_options: wgpu::PipelineCompilationOptions::default(),
+                buffers: &[],
+            },
+            primitive: wgpu::PrimitiveState::default(),
+            depth_stencil: None,
+            multisample: wgpu::MultisampleState::default(),
+            fragment: Some(wgpu::FragmentState {
+                module: &fragment,
+                entry_point: Some("main"),
+                compilation_options: wgpu::PipelineCompilationOptions::default(),
+                targets: &[Some(wgpu::ColorTargetState {
+                    format: target_format,
+                    blend: None,
+                    write_mask: wgpu::ColorWrites::ALL,
+                })],
+            }),
+            multiview_mask: None,
+            cache: None,
+        });
+        Ok(Self { pipeline, uniform_buffer, bind_group })
+    }
+
+    /// Records one frame into `encoder`. Like Shadertoy, the host hands the
+    /// shader the raw time as an f32 (no reduction) and the mouse as given.
+    pub fn render(
+        &self,
+        queue: &wgpu::Queue,
+        encoder: &mut wgpu::CommandEncoder,
+        target: &wgpu::TextureView,
+        inputs: &FrameInputs,
+        timestamp_writes: Option<wgpu::RenderPassTimestampWrites<'_>>,
+    ) {
+        let uniforms = ShadertoyInputs {
+            resolution: [inputs.size.0 as f32, inputs.size.1 as f32, 1.0],
+            time: inputs.time as f32,
+            mouse: inputs.mouse,
+        };
+        queue.write_buffer(&self.uniform_buffer, 0, bytemuck::bytes_of(&uniforms));
+        let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
+            label: Some("shadertoy host pass"),
+            color_attachments: &[Some(wgpu::RenderPassColorAttachment {
+                view: target,
+                depth_slice: None,
+                resolve_target: None,
+                ops: wgpu::Operations { load: wgpu::LoadOp::Clear(wgpu::Color::BLACK), store: wgpu::StoreOp::Store },
+            })],
+            depth_stencil_attachment: None,
+            timestamp_writes,
+            occlusion_query_set: None,
+            multiview_mask: None,
+        });
+        pass.set_pipeline(&self.pipeline);
+        pass.set_bind_group(0, &self.bind_group, &[]);
+        pass.draw(0..3, 0..1);
+    }
+}
+
+/// Parses and validates GLSL with naga, as wgpu will, and returns naga's
+/// diagnostic (source lines included) when it fails.
+fn check_glsl(source: &str, stage: naga::ShaderStage, defines: &[(&str, &str)]) -> Result<(), String> {
+    let mut options = naga::front::glsl::Options::from(stage);
+    options.defines = defines.iter().map(|(key, value)| (key.to_string(), value.to_string())).collect();
+    let module = naga::front::glsl::Frontend::default()
+        .parse(&options, source)
+        .map_err(|errors| errors.emit_to_string(source))?;
+    naga::valid::Validator::new(naga::valid::ValidationFlags::all(), naga::valid::Capabilities::all())
+        .validate(&module)
+        .map_err(|error| error.emit_to_string(source))?;
+    Ok(())
+}

@@ -1,0 +1,364 @@
+// Bouncing spheres in the browser: the native app's shader, unchanged,
+// through WebGPU.
+//
+// The page loads ../shaders/raytracer.wgsl (the file the native app is built
+// from), asks the server's /settings for the pipeline constants that its URL
+// means (so the options are checked by the same code as `--set`), and draws
+// the shader's full-screen triangle with Shadertoy's inputs fed as the native
+// host feeds them: resolution in physical pixels, time reduced modulo 2π,
+// iMouse with Shadertoy's signs.
+//
+// ?time=T draws that one frame and stops: rendered into a texture, read back
+// and put into the canvas through a 2D context, so that what the canvas shows
+// is exactly the 8-bit frame (and so that headless browsers, whose WebGPU
+// canvas may stay black, show it too). document.title becomes "rendered"
+// then, or "error: …" when something failed.
+
+// Every frame repeats after 2π seconds (see ANIMATION_PERIOD in src/renderer.rs).
+const ANIMATION_PERIOD = 2 * Math.PI;
+// FrameUniforms in shaders/raytracer.wgsl: resolution, time, padding, mouse, jitter, padding.
+const UNIFORM_FLOATS = 12;
+// WebGPU copies rows of a texture to a buffer in multiples of this many bytes.
+const ROW_ALIGNMENT = 256;
+// Frame times shown as the median of this many frames.
+const TIMING_WINDOW = 60;
+
+const canvas = document.getElementById('frame');
+const status = document.getElementById('status');
+
+function show(text) {
+  status.textContent = text;
+  status.className = '';
+  status.hidden = false;
+}
+
+function fail(message) {
+  status.textContent = message;
+  status.className = 'error';
+  status.hidden = false;
+  document.title = `error: ${message}`;
+  console.error(message);
+}
+
+// The time the shader sees: the f64 time reduced into [0, 2π), as
+// FrameInputs::shader_time does with rem_euclid, then rounded to f32 by the
+// Float32Array.
+function shaderTime(time) {
+  const reduced = time % ANIMATION_PERIOD;
+  return reduced < 0 ? reduced + ANIMATION_PERIOD : reduced;
+}
+
+// The canvas's size in physical pixels, at least 1 × 1.
+function physicalSize() {
+  const ratio = window.devicePixelRatio || 1;
+  return [
+    Math.max(1, Math.round(canvas.clientWidth * ratio)),
+    Math.max(1, Math.round(canvas.clientHeight * ratio)),
+  ];
+}
+
+// Shadertoy's iMouse from pointer events, as src/mouse.rs builds it: xy the
+// drag position, z the click's x (negative once released), w the click's y
+// (positive only in the click's frame). In "continue" mode a new drag starts
+// where the last one left the camera instead of jumping to the cursor.
+class ShadertoyMouse {
+  constructor(mode, initial) {
+    this.mode = mode;
+    this.offsetX = 0;
+    this.drag = [initial[0], initial[1]];
+    this.click = [initial[2], initial[3]];
+    this.down = false;
+    this.clickFrame = false;
+  }
+
+  // Physical pixels with the origin bottom-left.
+  static position(event) {
+    const ratio = window.devicePixelRatio || 1;
+    const box = canvas.getBoundingClientRect();
+    return [(event.clientX - box.left) * ratio, (box.height - (event.clientY - box.top)) * ratio];
+  }
+
+  press(position) {
+    if (this.mode === 'continue') {
+      this.offsetX = this.drag[0] + this.offsetX - position[0];
+    }
+    this.down = true;
+    this.clickFrame = true;
+    this.click = position;
+    this.drag = position;
+  }
+
+  move(position) {
+    if (this.down) {
+      this.drag = position;
+    }
+  }
+
+  release() {
+    this.down = false;
+  }
+
+  uniform() {
+    const clickX = this.click[0] + this.offsetX;
+    return [
+      this.drag[0] + this.offsetX,
+      this.drag[1],
+      this.down ? Math.abs(clickX) : -Math.abs(clickX),
+      this.clickFrame ? Math.abs(this.click[1]) : -Math.abs(this.click[1]),
+    ];
+  }
+
+  frameDrawn() {
+    this.clickFrame = false;
+  }
+}
+
+// GPU time of a pass from two timestamps, read back without stalling: a
+// frame whose readback buffer is still busy is simply not timed.
+class PassTimer {
+  constructor(device) {
+    this.device = device;
+    this.querySet = device.createQuerySet({ type: 'timestamp', count: 2 });
+    this.resolve = device.createBuffer({ size: 16, usage: GPUBufferUsage.QUERY_RESOLVE | GPUBufferUsage.COPY_SRC });
+    this.readback = device.createBuffer({ size: 16, usage: GPUBufferUsage.COPY_DST | GPUBufferUsage.MAP_READ });
+    this.times = [];
+  }
+
+  passWrites() {
+    return { querySet: this.querySet, beginningOfPassWriteIndex: 0, endOfPassWriteIndex: 1 };
+  }
+
+  // Records the copy; returns whether this frame is being timed.
+  record(encoder) {
+    if (this.readback.mapState !== 'unmapped') {
+      return false;
+    }
+    encoder.resolveQuerySet(this.querySet, 0, 2, this.resolve, 0);
+    encoder.copyBufferToBuffer(this.resolve, 0, this.readback, 0, 16);
+    return true;
+  }
+
+  async collect() {
+    await this.readback.mapAsync(GPUMapMode.READ);
+    const [begin, end] = new BigUint64Array(this.readback.getMappedRange());
+    this.readback.unmap();
+    if (end > begin) {
+      this.times.push(Number(end - begin) / 1e6);
+      if (this.times.length > TIMING_WINDOW) {
+        this.times.shift();
+      }
+    }
+  }
+
+  medianMs() {
+    if (this.times.length === 0) {
+      return null;
+    }
+    const sorted = [...this.times].sort((a, b) => a - b);
+    return sorted[Math.floor(sorted.length / 2)];
+  }
+}
+
+async function fetchSettings() {
+  let response;
+  try {
+    response = await fetch(`/settings${location.search}`, { cache: 'no-store' });
+  } catch (error) {
+    throw new Error(`cannot reach the server (${error.message}): open the page through \`spheres serve\``);
+  }
+  const settings = await response.json();
+  if (settings.error) {
+    throw new Error(settings.error);
+  }
+  return settings;
+}
+
+async function createDevice() {
+  if (!navigator.gpu) {
+    throw new Error('This browser has no WebGPU (navigator.gpu is missing). Open the page in a browser with WebGPU ' +
+      'enabled (Chrome or Edge 113+, Firefox 141+, Safari 26+), over http://127.0.0.1 or https.');
+  }
+  const adapter = await navigator.gpu.requestAdapter();
+  if (!adapter) {
+    throw new Error('WebGPU is present but offers no adapter: the GPU may be blocked for this browser ' +
+      '(see chrome://gpu), or no driver is installed.');
+  }
+  const timestamps = adapter.features.has('timestamp-query');
+  const device = await adapter.requestDevice({ requiredFeatures: timestamps ? ['timestamp-query'] : [] });
+  device.lost.then((info) => {
+    if (info.reason !== 'destroyed') {
+      fail(`The GPU device was lost (${info.message || info.reason}); reload the page.`);
+    }
+  });
+  return { device, timestamps };
+}
+
+async function createPipeline(device, constants, format) {
+  const shaderUrl = new URL('../shaders/raytracer.wgsl', location.href);
+  const response = await fetch(shaderUrl, { cache: 'no-store' });
+  if (!response.ok) {
+    throw new Error(`cannot load shaders/raytracer.wgsl (HTTP ${response.status})`);
+  }
+  const module = device.createShaderModule({ label: 'shaders/raytracer.wgsl', code: await response.text() });
+  const errors = (await module.getCompilationInfo()).messages.filter((message) => message.type === 'error');
+  if (errors.length > 0) {
+    throw new Error('shaders/raytracer.wgsl does not compile:\n' +
+      errors.map((message) => `${message.lineNum}:${message.linePos}: ${message.message}`).join('\n'));
+  }
+  device.pushErrorScope('validation');
+  const pipeline = device.createRenderPipeline({
+    label: 'raytracer',
+    layout: 'auto',
+    vertex: { module, entryPoint: 'vs_main' },
+    fragment: { module, entryPoint: 'fs_main', constants, targets: [{ format }] },
+    primitive: { topology: 'triangle-list' },
+  });
+  const error = await device.popErrorScope();
+  if (error) {
+    throw new Error(`WebGPU refused the pipeline: ${error.message}`);
+  }
+  return pipeline;
+}
+
+// Everything one frame needs besides its target.
+class Raytracer {
+  constructor(device, pipeline, timer) {
+    this.device = device;
+    this.pipeline = pipeline;
+    this.timer = timer;
+    this.uniforms = device.createBuffer({
+      size: UNIFORM_FLOATS * 4,
+      usage: GPUBufferUsage.UNIFORM | GPUBufferUsage.COPY_DST,
+    });
+    this.bindGroup = device.createBindGroup({
+      layout: pipeline.getBindGroupLayout(0),
+      entries: [{ binding: 0, resource: { buffer: this.uniforms } }],
+    });
+  }
+
+  // Records one frame into `view`; returns whether it is being timed.
+  encode(encoder, view, [width, height], time, mouse) {
+    const data = new Float32Array(UNIFORM_FLOATS);
+    data.set([width, height, shaderTime(time), 0, ...mouse, 0, 0, 0, 0]);
+    this.device.queue.writeBuffer(this.uniforms, 0, data);
+    const pass = encoder.beginRenderPass({
+      colorAttachments: [{ view, loadOp: 'clear', storeOp: 'store', clearValue: [0, 0, 0, 1] }],
+      timestampWrites: this.timer ? this.timer.passWrites() : undefined,
+    });
+    pass.setPipeline(this.pipeline);
+    pass.setBindGroup(0, this.bindGroup);
+    pass.draw(3);
+    pass.end();
+    return this.timer ? this.timer.record(encoder) : false;
+  }
+}
+
+// ?time=T: one frame, read back and shown through a 2D canvas.
+async function drawStill(device, raytracer, time, mouse) {
+  const size = physicalSize();
+  const [width, height] = size;
+  canvas.width = width;
+  canvas.height = height;
+  const texture = device.createTexture({
+    size,
+    format: 'rgba8unorm',
+    usage: GPUTextureUsage.RENDER_ATTACHMENT | GPUTextureUsage.COPY_SRC,
+  });
+  const bytesPerRow = Math.ceil((width * 4) / ROW_ALIGNMENT) * ROW_ALIGNMENT;
+  const readback = device.createBuffer({
+    size: bytesPerRow * height,
+    usage: GPUBufferUsage.COPY_DST | GPUBufferUsage.MAP_READ,
+  });
+  device.pushErrorScope('validation');
+  const encoder = device.createCommandEncoder();
+  const timed = raytracer.encode(encoder, texture.createView(), size, time, mouse);
+  encoder.copyTextureToBuffer({ texture }, { buffer: readback, bytesPerRow }, size);
+  device.queue.submit([encoder.finish()]);
+  const error = await device.popErrorScope();
+  if (error) {
+    throw new Error(`WebGPU refused the frame: ${error.message}`);
+  }
+  await readback.mapAsync(GPUMapMode.READ);
+  const padded = new Uint8Array(readback.getMappedRange());
+  const pixels = new ImageData(width, height);
+  for (let row = 0; row < height; row += 1) {
+    pixels.data.set(padded.subarray(row * bytesPerRow, row * bytesPerRow + width * 4), row * width * 4);
+  }
+  readback.unmap();
+  canvas.getContext('2d').putImageData(pixels, 0, 0);
+  if (timed) {
+    await raytracer.timer.collect();
+  }
+  // Nothing over the frame: a screenshot of the window is exactly the frame.
+  status.hidden = true;
+  window.spheresFrameMs = raytracer.timer ? raytracer.timer.medianMs() : null;
+  document.title = 'rendered';
+}
+
+// No time given: the animation, steered by dragging, with the frame time shown.
+function animate(device, raytracer, format, settings) {
+  const context = canvas.getContext('webgpu');
+  context.configure({ device, format, alphaMode: 'opaque' });
+  const mouse = new ShadertoyMouse(settings.mouseMode, settings.mouse || [0, 0, 0, 0]);
+  canvas.addEventListener('pointerdown', (event) => {
+    if (event.button === 0) {
+      canvas.setPointerCapture(event.pointerId);
+      mouse.press(ShadertoyMouse.position(event));
+    }
+  });
+  canvas.addEventListener('pointermove', (event) => mouse.move(ShadertoyMouse.position(event)));
+  canvas.addEventListener('pointerup', () => mouse.release());
+  canvas.addEventListener('pointercancel', () => mouse.release());
+
+  const start = performance.now();
+  const intervals = [];
+  let last = start;
+  let shownAt = 0;
+  const frame = (now) => {
+    const size = physicalSize();
+    if (canvas.width !== size[0] || canvas.height !== size[1]) {
+      [canvas.width, canvas.height] = size;
+    }
+    const encoder = device.createCommandEncoder();
+    const timed = raytracer.encode(encoder, context.getCurrentTexture().createView(), size,
+      (now - start) / 1000, mouse.uniform());
+    device.queue.submit([encoder.finish()]);
+    if (timed) {
+      raytracer.timer.collect();
+    }
+    mouse.frameDrawn();
+    intervals.push(now - last);
+    if (intervals.length > TIMING_WINDOW) {
+      intervals.shift();
+    }
+    last = now;
+    if (now - shownAt > 500) {
+      shownAt = now;
+      const gpuMs = raytracer.timer ? raytracer.timer.medianMs() : null;
+      const sorted = [...intervals].sort((a, b) => a - b);
+      const intervalMs = sorted[Math.floor(sorted.length / 2)];
+      const timing = gpuMs === null
+        ? `${intervalMs.toFixed(1)} ms per frame (time between frames; this browser has no GPU timestamps)`
+        : `${gpuMs.toFixed(2)} ms GPU per frame, ${intervalMs.toFixed(1)} ms between frames`;
+      show(`${timing}\n${size[0]}×${size[1]} · ${settings.options}\ndrag to steer the camera`);
+    }
+    requestAnimationFrame(frame);
+  };
+  requestAnimationFrame(frame);
+}
+
+async function main() {
+  const settings = await fetchSettings();
+  const { device, timestamps } = await createDevice();
+  const still = settings.time !== null;
+  const format = still ? 'rgba8unorm' : navigator.gpu.getPreferredCanvasFormat();
+  const pipeline = await createPipeline(device, settings.constants, format);
+  const raytracer = new Raytracer(device, pipeline, timestamps ? new PassTimer(device) : null);
+  if (still) {
+    await drawStill(device, raytracer, settings.time, settings.mouse || [0, 0, 0, 0]);
+  } else {
+    animate(device, raytracer, format, settings);
+  }
+}
+
+main().catch((error) => fail(error.message));
