@@ -9,7 +9,7 @@
 use crate::config::Options;
 use crate::renderer::FrameInputs;
 use crate::shader::{self, WgslSource};
-use crate::uniforms::FrameUniforms;
+use crate::uniforms::{uniform_layout_entry, FrameUniforms};
 
 /// The storage format `cs_main` writes (WGSL `rgba8unorm`).
 pub const COMPUTE_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba8Unorm;
@@ -33,16 +33,7 @@ impl ComputeTracer {
         let layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
             label: Some("compute tracer layout"),
             entries: &[
-                wgpu::BindGroupLayoutEntry {
-                    binding: 0,
-                    visibility: wgpu::ShaderStages::COMPUTE,
-                    ty: wgpu::BindingType::Buffer {
-                        ty: wgpu::BufferBindingType::Uniform,
-                        has_dynamic_offset: false,
-                        min_binding_size: wgpu::BufferSize::new(std::mem::size_of::<FrameUniforms>() as u64),
-                    },
-                    count: None,
-                },
+                uniform_layout_entry(wgpu::ShaderStages::COMPUTE, std::mem::size_of::<FrameUniforms>()),
                 wgpu::BindGroupLayoutEntry {
                     binding: 1,
                     visibility: wgpu::ShaderStages::COMPUTE,

@@ -7,7 +7,7 @@
 
 use crate::config::Options;
 use crate::shader::{self, WgslSource};
-use crate::uniforms::FrameUniforms;
+use crate::uniforms::{FrameUniforms, UniformBinding};
 
 /// What changes from frame to frame.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -82,32 +82,23 @@ impl Renderer {
     ) -> Self {
         debug_assert!(!target_format.is_srgb(), "an sRGB target would encode the colours a second time");
         let shader_module = create_module(device, source);
-        let bind_group_layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
-            label: Some("frame uniforms layout"),
-            entries: &[wgpu::BindGroupLayoutEntry {
-                binding: 0,
-                visibility: wgpu::ShaderStages::FRAGMENT,
-                ty: wgpu::BindingType::Buffer {
-                    ty: wgpu::BufferBindingType::Uniform,
-                    has_dynamic_offset: false,
-                    min_binding_size: wgpu::BufferSize::new(std::mem::size_of::<FrameUniforms>() as u64),
-                },
-                count: None,
-            }],
-        });
-        let pipeline_layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
-            label: Some("raytracer pipeline layout"),
-            bind_group_layouts: &[Some(&bind_group_layout)],
-            immediate_size: 0,
-        });
-        let uniform_buffer = FrameUniforms::create_buffer(device, "frame uniforms");
-        let bind_group = device.create_bind_group(&wgpu::BindGroupDescriptor {
-            label: Some("frame uniforms"),
-            layout: &bind_group_layout,
-            entries: &[wgpu::BindGroupEntry { binding: 0, resource: uniform_buffer.as_entire_binding() }],
-        });
+        let uniforms = UniformBinding::new(
+            device,
+            "frame uniforms",
+            wgpu::ShaderStages::FRAGMENT,
+            std::mem::size_of::<FrameUniforms>(),
+        );
+        let pipeline_layout = uniforms.pipeline_layout(device, "raytracer pipeline layout");
         let pipeline = create_pipeline(device, &shader_module, &pipeline_layout, target_format, options);
-        Self { shader_module, pipeline_layout, pipeline, uniform_buffer, bind_group, target_format, options: *options }
+        Self {
+            shader_module,
+            pipeline_layout,
+            pipeline,
+            uniform_buffer: uniforms.buffer,
+            bind_group: uniforms.bind_group,
+            target_format,
+            options: *options,
+        }
     }
 
     /// The options the current pipeline was built with.
@@ -152,24 +143,36 @@ impl Renderer {
         timestamp_writes: Option<wgpu::RenderPassTimestampWrites<'_>>,
     ) {
         queue.write_buffer(&self.uniform_buffer, 0, bytemuck::bytes_of(&inputs.uniforms()));
-        let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
-            label: Some("raytracer pass"),
-            color_attachments: &[Some(wgpu::RenderPassColorAttachment {
-                view: target,
-                depth_slice: None,
-                resolve_target: None,
-                // Every pixel is written, so the old contents need not be loaded.
-                ops: wgpu::Operations { load: wgpu::LoadOp::Clear(wgpu::Color::BLACK), store: wgpu::StoreOp::Store },
-            })],
-            depth_stencil_attachment: None,
-            timestamp_writes,
-            occlusion_query_set: None,
-            multiview_mask: None,
-        });
-        pass.set_pipeline(&self.pipeline);
-        pass.set_bind_group(0, &self.bind_group, &[]);
-        pass.draw(0..3, 0..1);
+        draw_full_screen(encoder, target, &self.pipeline, &self.bind_group, timestamp_writes);
     }
+}
+
+/// One render pass that draws the full-screen triangle of `pipeline` over
+/// all of `target`.
+pub(crate) fn draw_full_screen(
+    encoder: &mut wgpu::CommandEncoder,
+    target: &wgpu::TextureView,
+    pipeline: &wgpu::RenderPipeline,
+    bind_group: &wgpu::BindGroup,
+    timestamp_writes: Option<wgpu::RenderPassTimestampWrites<'_>>,
+) {
+    let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
+        label: Some("full-screen pass"),
+        color_attachments: &[Some(wgpu::RenderPassColorAttachment {
+            view: target,
+            depth_slice: None,
+            resolve_target: None,
+            // Every pixel is written, so the old contents need not be loaded.
+            ops: wgpu::Operations { load: wgpu::LoadOp::Clear(wgpu::Color::BLACK), store: wgpu::StoreOp::Store },
+        })],
+        depth_stencil_attachment: None,
+        timestamp_writes,
+        occlusion_query_set: None,
+        multiview_mask: None,
+    });
+    pass.set_pipeline(pipeline);
+    pass.set_bind_group(0, bind_group, &[]);
+    pass.draw(0..3, 0..1);
 }
 
 fn create_module(device: &wgpu::Device, source: &WgslSource) -> wgpu::ShaderModule {
@@ -187,12 +190,32 @@ fn create_pipeline(
     options: &Options,
 ) -> wgpu::RenderPipeline {
     let constants = options.pipeline_constants();
+    full_screen_pipeline(
+        device,
+        layout,
+        (module, shader::VERTEX_ENTRY),
+        (module, shader::FRAGMENT_ENTRY),
+        &constants,
+        target_format,
+    )
+}
+
+/// A pipeline that draws one full-screen triangle (no vertex buffers, no
+/// blending) with the fragment stage's pipeline constants `constants`.
+pub(crate) fn full_screen_pipeline(
+    device: &wgpu::Device,
+    layout: &wgpu::PipelineLayout,
+    (vertex_module, vertex_entry): (&wgpu::ShaderModule, &str),
+    (fragment_module, fragment_entry): (&wgpu::ShaderModule, &str),
+    constants: &[(&str, f64)],
+    target_format: wgpu::TextureFormat,
+) -> wgpu::RenderPipeline {
     device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
-        label: Some("raytracer pipeline"),
+        label: Some(fragment_entry),
         layout: Some(layout),
         vertex: wgpu::VertexState {
-            module,
-            entry_point: Some(shader::VERTEX_ENTRY),
+            module: vertex_module,
+            entry_point: Some(vertex_entry),
             compilation_options: wgpu::PipelineCompilationOptions::default(),
             buffers: &[],
         },
@@ -200,9 +223,9 @@ fn create_pipeline(
         depth_stencil: None,
         multisample: wgpu::MultisampleState::default(),
         fragment: Some(wgpu::FragmentState {
-            module,
-            entry_point: Some(shader::FRAGMENT_ENTRY),
-            compilation_options: wgpu::PipelineCompilationOptions { constants: &constants, ..Default::default() },
+            module: fragment_module,
+            entry_point: Some(fragment_entry),
+            compilation_options: wgpu::PipelineCompilationOptions { constants, ..Default::default() },
             targets: &[Some(wgpu::ColorTargetState {
                 format: target_format,
                 blend: None,

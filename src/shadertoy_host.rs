@@ -12,7 +12,8 @@ use std::borrow::Cow;
 use bytemuck::{Pod, Zeroable};
 
 use crate::config::Options;
-use crate::renderer::FrameInputs;
+use crate::renderer::{draw_full_screen, full_screen_pipeline, FrameInputs};
+use crate::uniforms::UniformBinding;
 
 /// Path of the original's GLSL relative to the repository root, for messages.
 pub const ORIGINAL_GLSL_PATH: &str = "shaders/original.glsl";
@@ -107,61 +108,16 @@ impl ShadertoyHost {
                 defines,
             },
         });
-        let bind_group_layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
-            label: Some("shadertoy inputs layout"),
-            entries: &[wgpu::BindGroupLayoutEntry {
-                binding: 0,
-                visibility: wgpu::ShaderStages::FRAGMENT,
-                ty: wgpu::BindingType::Buffer {
-                    ty: wgpu::BufferBindingType::Uniform,
-                    has_dynamic_offset: false,
-                    min_binding_size: wgpu::BufferSize::new(std::mem::size_of::<ShadertoyInputs>() as u64),
-                },
-                count: None,
-            }],
-        });
-        let layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
-            label: Some("shadertoy host pipeline layout"),
-            bind_group_layouts: &[Some(&bind_group_layout)],
-            immediate_size: 0,
-        });
-        let uniform_buffer = device.create_buffer(&wgpu::BufferDescriptor {
-            label: Some("shadertoy inputs"),
-            size: std::mem::size_of::<ShadertoyInputs>() as u64,
-            usage: wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
-            mapped_at_creation: false,
-        });
-        let bind_group = device.create_bind_group(&wgpu::BindGroupDescriptor {
-            label: Some("shadertoy inputs"),
-            layout: &bind_group_layout,
-            entries: &[wgpu::BindGroupEntry { binding: 0, resource: uniform_buffer.as_entire_binding() }],
-        });
-        let pipeline = device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
-            label: Some("shadertoy host pipeline"),
-            layout: Some(&layout),
-            vertex: wgpu::VertexState {
-                module: &vertex,
-                entry_point: Some("main"),
-                compilation_options: wgpu::PipelineCompilationOptions::default(),
-                buffers: &[],
-            },
-            primitive: wgpu::PrimitiveState::default(),
-            depth_stencil: None,
-            multisample: wgpu::MultisampleState::default(),
-            fragment: Some(wgpu::FragmentState {
-                module: &fragment,
-                entry_point: Some("main"),
-                compilation_options: wgpu::PipelineCompilationOptions::default(),
-                targets: &[Some(wgpu::ColorTargetState {
-                    format: target_format,
-                    blend: None,
-                    write_mask: wgpu::ColorWrites::ALL,
-                })],
-            }),
-            multiview_mask: None,
-            cache: None,
-        });
-        Ok(Self { pipeline, uniform_buffer, bind_group })
+        let uniforms = UniformBinding::new(
+            device,
+            "shadertoy inputs",
+            wgpu::ShaderStages::FRAGMENT,
+            std::mem::size_of::<ShadertoyInputs>(),
+        );
+        let layout = uniforms.pipeline_layout(device, "shadertoy host pipeline layout");
+        let pipeline =
+            full_screen_pipeline(device, &layout, (&vertex, "main"), (&fragment, "main"), &[], target_format);
+        Ok(Self { pipeline, uniform_buffer: uniforms.buffer, bind_group: uniforms.bind_group })
     }
 
     /// Records one frame into `encoder`. Like Shadertoy, the host hands the
@@ -180,22 +136,7 @@ impl ShadertoyHost {
             mouse: inputs.mouse,
         };
         queue.write_buffer(&self.uniform_buffer, 0, bytemuck::bytes_of(&uniforms));
-        let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
-            label: Some("shadertoy host pass"),
-            color_attachments: &[Some(wgpu::RenderPassColorAttachment {
-                view: target,
-                depth_slice: None,
-                resolve_target: None,
-                ops: wgpu::Operations { load: wgpu::LoadOp::Clear(wgpu::Color::BLACK), store: wgpu::StoreOp::Store },
-            })],
-            depth_stencil_attachment: None,
-            timestamp_writes,
-            occlusion_query_set: None,
-            multiview_mask: None,
-        });
-        pass.set_pipeline(&self.pipeline);
-        pass.set_bind_group(0, &self.bind_group, &[]);
-        pass.draw(0..3, 0..1);
+        draw_full_screen(encoder, target, &self.pipeline, &self.bind_group, timestamp_writes);
     }
 }
 
