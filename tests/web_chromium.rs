@@ -182,18 +182,24 @@ impl Chromium {
     /// returns that title.
     fn open(&mut self, url: &str) -> String {
         self.page("Page.navigate", json!({ "url": url }));
+        self.wait_for(url, "document.title", |title| title == "rendered" || title.starts_with("error"))
+    }
+
+    /// Evaluates `expression` (a string) in the page at `url` until `done`
+    /// accepts it; returns the accepted value.
+    fn wait_for(&mut self, url: &str, expression: &str, done: impl Fn(&str) -> bool) -> String {
         let started = Instant::now();
         loop {
             let evaluated = self.page(
                 "Runtime.evaluate",
-                json!({ "expression": "[location.href, document.title]", "returnByValue": true }),
+                json!({ "expression": format!("[location.href, String({expression})]"), "returnByValue": true }),
             );
             let value = &evaluated["result"]["value"];
-            let title = value[1].as_str().unwrap_or_default();
-            if value[0] == json!(url) && (title == "rendered" || title.starts_with("error")) {
-                return title.to_string();
+            let text = value[1].as_str().unwrap_or_default();
+            if value[0] == json!(url) && done(text) {
+                return text.to_string();
             }
-            assert!(started.elapsed() < PAGE_TIMEOUT, "{url}: no frame after {PAGE_TIMEOUT:?}; title {title:?}");
+            assert!(started.elapsed() < PAGE_TIMEOUT, "{url}: {expression} still {text:?} after {PAGE_TIMEOUT:?}");
             std::thread::sleep(Duration::from_millis(100));
         }
     }
@@ -266,4 +272,19 @@ fn the_page_says_what_is_wrong() {
     );
     let title = browser.open(&format!("{}?time=2", page_url()));
     assert!(title.starts_with("error: This browser has no WebGPU"), "{title}");
+}
+
+#[test]
+fn the_animated_page_runs_and_shows_its_frame_time() {
+    let _one_browser = BROWSER_LOCK.lock().unwrap_or_else(|poisoned| poisoned.into_inner());
+    let mut browser = Chromium::launch();
+    let url = format!("{}?DEPTH=2&ANTIALIASING_ENABLED=false", page_url());
+    browser.page("Page.navigate", json!({ "url": url }));
+    // Headless Chromium's WebGPU canvas stays black (see the module's notes),
+    // so this checks the loop and its overlay, not the pixels.
+    let status = browser.wait_for(&url, "document.getElementById('status').textContent", |text| {
+        text.contains("per frame") || text.contains("rror")
+    });
+    assert!(status.contains("per frame") && status.contains("DEPTH=2"), "{status}");
+    assert!(!browser.wait_for(&url, "document.title", |_| true).starts_with("error"), "{status}");
 }
