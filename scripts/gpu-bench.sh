@@ -31,5 +31,7 @@ for size in 1920x1080 3840x2160; do
   done
 done
 # The sweep comes last: it is the longest, and the table above matters most.
-echo "== bench --sweep --size 1920x1080" | tee -a "$log"
-"$spheres" bench --sweep --size 1920x1080 --frames 15 --reference-grid "${SWEEP_REFERENCE_GRID:-6}" --out "$out/sweep" 2>&1 | tee -a "$log"
+sweep_size=${SWEEP_SIZE:-1920x1080}
+echo "== bench --sweep --size $sweep_size" | tee -a "$log"
+"$spheres" bench --sweep --size "$sweep_size" --frames "${SWEEP_FRAMES:-15}" \
+  --reference-grid "${SWEEP_REFERENCE_GRID:-6}" --out "$out/sweep" 2>&1 | tee -a "$log"
