@@ -24,6 +24,7 @@ pub const PAGE_PATH: &str = "/web/index.html";
 /// The query keys that are not config keys.
 const TIME_KEY: &str = "time";
 const MOUSE_KEY: &str = "mouse";
+const PRESENT_KEY: &str = "present";
 
 /// A bound server; [`PageServer::run`] answers requests until the process ends.
 pub struct PageServer {
@@ -128,17 +129,31 @@ pub struct PageSettings {
     pub time: Option<f64>,
     /// `mouse=X,Y` or `mouse=X,Y,Z,W`.
     pub mouse: Option<[f32; 4]>,
+    /// `present=copy`: show animated frames by reading each back into a 2D
+    /// canvas, for browsers whose WebGPU canvas stays black (headless ones).
+    pub present_by_copy: bool,
 }
 
 /// Parses a URL query such as `time=1&mouse=250,0&DEPTH=5`. Every other key
 /// is a config key, with `--set`'s spelling, ranges and messages.
 pub fn parse_query(query: &str) -> Result<PageSettings, String> {
     let mut builder = ConfigBuilder::new();
-    let mut settings = PageSettings { options: Options::default(), time: None, mouse: None };
+    let mut settings = PageSettings { options: Options::default(), time: None, mouse: None, present_by_copy: false };
     for (key, value) in form_urlencoded::parse(query.as_bytes()) {
         match key.as_ref() {
             TIME_KEY => settings.time = Some(frame_values::parse_time(&value).map_err(|e| format!("time: {e}"))?),
             MOUSE_KEY => settings.mouse = Some(frame_values::parse_mouse(&value).map_err(|e| format!("mouse: {e}"))?),
+            PRESENT_KEY => {
+                settings.present_by_copy = match value.as_ref() {
+                    "canvas" => false,
+                    "copy" => true,
+                    other => {
+                        return Err(format!(
+                            "present: `{other}` is not a way to show frames: write canvas (the default) or copy"
+                        ))
+                    }
+                }
+            }
             _ => builder.apply_override(&format!("{key}={value}")).map_err(as_url_error)?,
         }
     }
@@ -174,6 +189,7 @@ fn settings_response(query: &str) -> Response {
                 "time": settings.time,
                 "mouse": settings.mouse,
                 "mouseMode": settings.options.mouse_mode.name(),
+                "present": if settings.present_by_copy { "copy" } else { "canvas" },
                 "options": described.join(" "),
             });
             with_type(tiny_http::Response::from_data(body.to_string().into_bytes()), "application/json")
@@ -218,7 +234,11 @@ mod tests {
             parse_query("INTERSECTION=textbook").unwrap().options.intersection,
             crate::config::Intersection::Textbook
         );
-        assert_eq!(parse_query("").unwrap(), PageSettings { options: Options::default(), time: None, mouse: None });
+        assert_eq!(
+            parse_query("").unwrap(),
+            PageSettings { options: Options::default(), time: None, mouse: None, present_by_copy: false }
+        );
+        assert!(parse_query("present=copy").unwrap().present_by_copy);
     }
 
     #[test]
@@ -229,6 +249,7 @@ mod tests {
         assert!(typo.contains("DEPTH"), "suggests the right key: {typo}");
         assert!(parse_query("time=soon").unwrap_err().starts_with("time:"));
         assert!(parse_query("mouse=1").unwrap_err().starts_with("mouse:"));
+        assert!(parse_query("present=screen").unwrap_err().starts_with("present:"));
     }
 
     #[test]

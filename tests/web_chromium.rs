@@ -275,16 +275,29 @@ fn the_page_says_what_is_wrong() {
 }
 
 #[test]
-fn the_animated_page_runs_and_shows_its_frame_time() {
+fn the_animated_page_moves_and_shows_its_frame_time() {
     let _one_browser = BROWSER_LOCK.lock().unwrap_or_else(|poisoned| poisoned.into_inner());
     let mut browser = Chromium::launch();
-    let url = format!("{}?DEPTH=2&ANTIALIASING_ENABLED=false", page_url());
+    // present=copy: headless Chromium's WebGPU canvas stays black (see the
+    // module's notes), so the frames go through a 2D canvas, as stills do.
+    let url = format!("{}?DEPTH=2&ANTIALIASING_ENABLED=false&present=copy", page_url());
     browser.page("Page.navigate", json!({ "url": url }));
-    // Headless Chromium's WebGPU canvas stays black (see the module's notes),
-    // so this checks the loop and its overlay, not the pixels.
     let status = browser.wait_for(&url, "document.getElementById('status').textContent", |text| {
         text.contains("per frame") || text.contains("rror")
     });
     assert!(status.contains("per frame") && status.contains("DEPTH=2"), "{status}");
-    assert!(!browser.wait_for(&url, "document.title", |_| true).starts_with("error"), "{status}");
+    browser.wait_for(&url, "window.spheresFramesDrawn", |drawn| drawn.parse::<u32>().is_ok_and(|n| n >= 3));
+    let first = browser.screenshot();
+    let drawn = browser.wait_for(&url, "window.spheresFramesDrawn", |_| true);
+    browser.wait_for(&url, "window.spheresFramesDrawn", |now| {
+        now.parse::<u32>().ok() > drawn.parse::<u32>().ok().map(|n| n + 2)
+    });
+    let later = browser.screenshot();
+    let title = browser.wait_for(&url, "document.title", |_| true);
+    assert!(!title.starts_with("error"), "{title}");
+    let lit = |frame: &image::RgbaImage| frame.pixels().filter(|p| p[0] > 40 || p[1] > 40 || p[2] > 40).count();
+    assert!(lit(&first) > first.pixels().len() / 2, "the animated frame shows the room");
+    // Below the frame-time overlay, which changes on its own.
+    let bottom = |frame: &image::RgbaImage| image::imageops::crop_imm(frame, 0, 120, 320, 60).to_image();
+    assert_ne!(bottom(&first), bottom(&later), "the animation moves between frames");
 }

@@ -12,7 +12,7 @@
 // and put into the canvas through a 2D context, so that what the canvas shows
 // is exactly the 8-bit frame (and so that headless browsers, whose WebGPU
 // canvas may stay black, show it too). document.title becomes "rendered"
-// then, or "error: …" when something failed.
+// then, or "error: …" when something failed. ?present=copy animates that way.
 
 // Every frame repeats after 2π seconds (see ANIMATION_PERIOD in src/renderer.rs).
 const ANIMATION_PERIOD = 2 * Math.PI;
@@ -253,52 +253,95 @@ class Raytracer {
   }
 }
 
-// ?time=T: one frame, read back and shown through a 2D canvas.
+// Frames rendered into a texture, read back and put into the canvas through
+// a 2D context: exact 8-bit pixels, and it works where presenting a WebGPU
+// canvas does not (headless browsers). Used for ?time=T and ?present=copy.
+class CopyPresenter {
+  constructor(device) {
+    this.device = device;
+    this.size = [0, 0];
+    this.context = canvas.getContext('2d');
+  }
+
+  // Texture and readback buffer for `size`, made again when it changes.
+  resize(size) {
+    if (size[0] === this.size[0] && size[1] === this.size[1]) {
+      return;
+    }
+    this.size = size;
+    [canvas.width, canvas.height] = size;
+    this.texture = this.device.createTexture({
+      size,
+      format: 'rgba8unorm',
+      usage: GPUTextureUsage.RENDER_ATTACHMENT | GPUTextureUsage.COPY_SRC,
+    });
+    this.bytesPerRow = Math.ceil((size[0] * 4) / ROW_ALIGNMENT) * ROW_ALIGNMENT;
+    this.readback = this.device.createBuffer({
+      size: this.bytesPerRow * size[1],
+      usage: GPUBufferUsage.COPY_DST | GPUBufferUsage.MAP_READ,
+    });
+    this.pixels = new ImageData(size[0], size[1]);
+  }
+
+  // Draws one frame and shows it; resolves once it is on the canvas.
+  async present(raytracer, size, time, mouse) {
+    this.resize(size);
+    const [width, height] = size;
+    this.device.pushErrorScope('validation');
+    const encoder = this.device.createCommandEncoder();
+    const timed = raytracer.encode(encoder, this.texture.createView(), size, time, mouse);
+    encoder.copyTextureToBuffer({ texture: this.texture }, { buffer: this.readback, bytesPerRow: this.bytesPerRow }, size);
+    this.device.queue.submit([encoder.finish()]);
+    const error = await this.device.popErrorScope();
+    if (error) {
+      throw new Error(`WebGPU refused the frame: ${error.message}`);
+    }
+    await this.readback.mapAsync(GPUMapMode.READ);
+    const padded = new Uint8Array(this.readback.getMappedRange());
+    for (let row = 0; row < height; row += 1) {
+      const start = row * this.bytesPerRow;
+      this.pixels.data.set(padded.subarray(start, start + width * 4), row * width * 4);
+    }
+    this.readback.unmap();
+    this.context.putImageData(this.pixels, 0, 0);
+    if (timed) {
+      await raytracer.timer.collect();
+    }
+  }
+}
+
+// ?time=T: one frame, and the page says it is done.
 async function drawStill(device, raytracer, time, mouse) {
-  const size = physicalSize();
-  const [width, height] = size;
-  canvas.width = width;
-  canvas.height = height;
-  const texture = device.createTexture({
-    size,
-    format: 'rgba8unorm',
-    usage: GPUTextureUsage.RENDER_ATTACHMENT | GPUTextureUsage.COPY_SRC,
-  });
-  const bytesPerRow = Math.ceil((width * 4) / ROW_ALIGNMENT) * ROW_ALIGNMENT;
-  const readback = device.createBuffer({
-    size: bytesPerRow * height,
-    usage: GPUBufferUsage.COPY_DST | GPUBufferUsage.MAP_READ,
-  });
-  device.pushErrorScope('validation');
-  const encoder = device.createCommandEncoder();
-  const timed = raytracer.encode(encoder, texture.createView(), size, time, mouse);
-  encoder.copyTextureToBuffer({ texture }, { buffer: readback, bytesPerRow }, size);
-  device.queue.submit([encoder.finish()]);
-  const error = await device.popErrorScope();
-  if (error) {
-    throw new Error(`WebGPU refused the frame: ${error.message}`);
-  }
-  await readback.mapAsync(GPUMapMode.READ);
-  const padded = new Uint8Array(readback.getMappedRange());
-  const pixels = new ImageData(width, height);
-  for (let row = 0; row < height; row += 1) {
-    pixels.data.set(padded.subarray(row * bytesPerRow, row * bytesPerRow + width * 4), row * width * 4);
-  }
-  readback.unmap();
-  canvas.getContext('2d').putImageData(pixels, 0, 0);
-  if (timed) {
-    await raytracer.timer.collect();
-  }
+  await new CopyPresenter(device).present(raytracer, physicalSize(), time, mouse);
   // Nothing over the frame: a screenshot of the window is exactly the frame.
   status.hidden = true;
   window.spheresFrameMs = raytracer.timer ? raytracer.timer.medianMs() : null;
   document.title = 'rendered';
 }
 
-// No time given: the animation, steered by dragging, with the frame time shown.
+// No time given: the animation, steered by dragging, with the frame time
+// shown; presented through the WebGPU canvas, or with ?present=copy through
+// a 2D canvas.
 function animate(device, raytracer, format, settings) {
-  const context = canvas.getContext('webgpu');
-  context.configure({ device, format, alphaMode: 'opaque' });
+  let presentFrame;
+  if (settings.present === 'copy') {
+    const presenter = new CopyPresenter(device);
+    presentFrame = (size, time, mouse) => presenter.present(raytracer, size, time, mouse);
+  } else {
+    const context = canvas.getContext('webgpu');
+    context.configure({ device, format, alphaMode: 'opaque' });
+    presentFrame = (size, time, mouse) => {
+      if (canvas.width !== size[0] || canvas.height !== size[1]) {
+        [canvas.width, canvas.height] = size;
+      }
+      const encoder = device.createCommandEncoder();
+      const timed = raytracer.encode(encoder, context.getCurrentTexture().createView(), size, time, mouse);
+      device.queue.submit([encoder.finish()]);
+      if (timed) {
+        raytracer.timer.collect();
+      }
+    };
+  }
   const mouse = new ShadertoyMouse(settings.mouseMode, settings.mouse || [0, 0, 0, 0]);
   canvas.addEventListener('pointerdown', (event) => {
     if (event.button === 0) {
@@ -314,19 +357,16 @@ function animate(device, raytracer, format, settings) {
   const intervals = [];
   let last = start;
   let shownAt = 0;
-  const frame = (now) => {
+  const frame = async (now) => {
     const size = physicalSize();
-    if (canvas.width !== size[0] || canvas.height !== size[1]) {
-      [canvas.width, canvas.height] = size;
-    }
-    const encoder = device.createCommandEncoder();
-    const timed = raytracer.encode(encoder, context.getCurrentTexture().createView(), size,
-      (now - start) / 1000, mouse.uniform());
-    device.queue.submit([encoder.finish()]);
-    if (timed) {
-      raytracer.timer.collect();
+    try {
+      await presentFrame(size, (now - start) / 1000, mouse.uniform());
+    } catch (error) {
+      fail(error.message);
+      return;
     }
     mouse.frameDrawn();
+    window.spheresFramesDrawn = (window.spheresFramesDrawn || 0) + 1;
     intervals.push(now - last);
     if (intervals.length > TIMING_WINDOW) {
       intervals.shift();
@@ -351,7 +391,7 @@ async function main() {
   const settings = await fetchSettings();
   const { device, timestamps } = await createDevice();
   const still = settings.time !== null;
-  const format = still ? 'rgba8unorm' : navigator.gpu.getPreferredCanvasFormat();
+  const format = still || settings.present === 'copy' ? 'rgba8unorm' : navigator.gpu.getPreferredCanvasFormat();
   const pipeline = await createPipeline(device, settings.constants, format);
   const raytracer = new Raytracer(device, pipeline, timestamps ? new PassTimer(device) : null);
   if (still) {
