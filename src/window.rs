@@ -99,14 +99,8 @@ struct App {
 /// Everything that exists while the window is open.
 struct WindowState {
     window: Arc<Window>,
-    surface: wgpu::Surface<'static>,
-    surface_config: wgpu::SurfaceConfiguration,
-    /// The non-sRGB view format the pipeline renders into.
-    view_format: wgpu::TextureFormat,
-    gpu: Gpu,
-    renderer: Renderer,
-    /// Set by wgpu's device-lost callback.
-    device_lost: Arc<AtomicBool>,
+    /// Surface, device and pipeline: replaced as a whole after a lost device.
+    parts: GpuParts,
     /// The shader in force, to rebuild with after a lost device.
     shader: WgslSource,
     mouse: ShadertoyMouse,
@@ -127,8 +121,6 @@ struct WindowState {
     /// While paused, after C: jittered frames of the paused instant being
     /// averaged, with the inputs and options they belong to.
     converging: Option<(Accumulator, FrameInputs, Options)>,
-    /// Whether the surface accepts copies, which showing the average needs.
-    surface_accepts_copies: bool,
 }
 
 /// What the window needs from the GPU, built at start and again after a
@@ -136,10 +128,13 @@ struct WindowState {
 struct GpuParts {
     surface: wgpu::Surface<'static>,
     surface_config: wgpu::SurfaceConfiguration,
+    /// The non-sRGB view format the pipeline renders into.
     view_format: wgpu::TextureFormat,
     gpu: Gpu,
     renderer: Renderer,
+    /// Set by wgpu's device-lost callback.
     device_lost: Arc<AtomicBool>,
+    /// Whether the surface accepts copies, which showing the average needs.
     surface_accepts_copies: bool,
 }
 
@@ -230,7 +225,7 @@ impl ApplicationHandler for App {
                 state.resize(size.width, size.height);
             }
             WindowEvent::Occluded(occluded) => {
-                state.set_visible(!occluded && state.surface_config.width > 0);
+                state.set_visible(!occluded && state.parts.surface_config.width > 0);
             }
             WindowEvent::CursorMoved { position, .. } => {
                 let height = state.window.inner_size().height;
@@ -295,12 +290,7 @@ impl WindowState {
         let physical = window.inner_size();
         let mut state = Self {
             window,
-            surface: parts.surface,
-            surface_config: parts.surface_config,
-            view_format: parts.view_format,
-            gpu: parts.gpu,
-            renderer: parts.renderer,
-            device_lost: parts.device_lost,
+            parts,
             shader: shader.clone(),
             mouse: ShadertoyMouse::new(options.mouse_mode),
             clock: AnimationClock::new(Instant::now()),
@@ -312,7 +302,6 @@ impl WindowState {
             config_error: None,
             shader_error: None,
             converging: None,
-            surface_accepts_copies: parts.surface_accepts_copies,
         };
         state.resize(physical.width, physical.height);
         Ok(state)
@@ -321,16 +310,11 @@ impl WindowState {
     /// After a lost device: a new instance, adapter, device, surface and
     /// pipeline for the same window, with the options and shader in force.
     fn recover_from_device_loss(&mut self) -> anyhow::Result<()> {
-        let options = *self.renderer.options();
+        let options = *self.parts.renderer.options();
         let parts = GpuParts::new(&self.window, &options, &self.shader)?;
-        let (width, height) = (self.surface_config.width, self.surface_config.height);
-        self.surface = parts.surface;
-        self.surface_config = parts.surface_config;
-        self.view_format = parts.view_format;
-        self.gpu = parts.gpu;
-        self.renderer = parts.renderer;
-        self.device_lost = parts.device_lost;
-        self.surface_accepts_copies = parts.surface_accepts_copies;
+        let (width, height) = (self.parts.surface_config.width, self.parts.surface_config.height);
+        // The old surface goes first (field order), before its instance.
+        self.parts = parts;
         self.converging = None;
         self.resize(width, height);
         let message = "the GPU device was lost; recovered with a new one".to_string();
@@ -341,7 +325,8 @@ impl WindowState {
 
     /// After a lost surface: a new surface on the same device.
     fn recreate_surface(&mut self) -> anyhow::Result<()> {
-        self.surface = self
+        self.parts.surface = self
+            .parts
             .gpu
             .instance
             .create_surface(Arc::clone(&self.window))
@@ -358,9 +343,9 @@ impl WindowState {
             self.set_visible(false);
             return;
         }
-        self.surface_config.width = width;
-        self.surface_config.height = height;
-        self.surface.configure(&self.gpu.device, &self.surface_config);
+        self.parts.surface_config.width = width;
+        self.parts.surface_config.height = height;
+        self.parts.surface.configure(&self.parts.gpu.device, &self.parts.surface_config);
         self.set_visible(true);
     }
 
@@ -382,7 +367,7 @@ impl WindowState {
 
     /// A good edit of the config file: rebuild the pipeline with it.
     fn apply_config(&mut self, options: Options, watch: &ConfigWatcher) {
-        self.renderer.set_options(&self.gpu.device, &options);
+        self.parts.renderer.set_options(&self.parts.gpu.device, &options);
         self.mouse.set_mode(options.mouse_mode);
         self.config_error = None;
         let message = format!("applied {}", watch.path().display());
@@ -396,7 +381,7 @@ impl WindowState {
         let result = match contents {
             Some(code) => {
                 let source = WgslSource { path: path.to_string(), code };
-                let result = self.renderer.set_shader(&self.gpu.device, &source);
+                let result = self.parts.renderer.set_shader(&self.parts.gpu.device, &source);
                 if result.is_ok() {
                     self.shader = source;
                 }
@@ -430,7 +415,7 @@ impl WindowState {
 
     fn key_pressed(&mut self, key: &Key) {
         let now = Instant::now();
-        let mut options = *self.renderer.options();
+        let mut options = *self.parts.renderer.options();
         match key {
             Key::Named(NamedKey::Space) => self.clock.toggle_pause(now),
             Key::Named(NamedKey::ArrowUp) => options.depth = (options.depth + 1).min(16),
@@ -448,13 +433,13 @@ impl WindowState {
                 // Only with SPHERES_TEST_KEYS=1: lose the device on purpose,
                 // so that the tests can check the recovery.
                 "l" if std::env::var_os("SPHERES_TEST_KEYS").is_some_and(|value| value == "1") => {
-                    self.gpu.device.destroy()
+                    self.parts.gpu.device.destroy()
                 }
                 _ => {}
             },
             _ => {}
         }
-        self.renderer.set_options(&self.gpu.device, &options);
+        self.parts.renderer.set_options(&self.parts.gpu.device, &options);
         self.frame_times.last_title = now - TITLE_REFRESH;
     }
 
@@ -467,15 +452,15 @@ impl WindowState {
         }
         let message = if !self.clock.is_paused() {
             "converging works on a still frame: pause with Space first".to_string()
-        } else if !self.surface_accepts_copies {
+        } else if !self.parts.surface_accepts_copies {
             "this window's surface cannot show the converging frame".to_string()
         } else if let Some(inputs) = self.last_inputs {
-            let options = *self.renderer.options();
-            let accumulator = Accumulator::new(&self.gpu, &options, inputs.size)
+            let options = *self.parts.renderer.options();
+            let accumulator = Accumulator::new(&self.parts.gpu, &options, inputs.size)
                 .map_err(|error| error.to_string())
                 .and_then(|mut accumulator| {
                     // The shader on screen, which may be a reloaded --shader file.
-                    accumulator.renderer_mut().renderer.set_shader(&self.gpu.device, &self.shader)?;
+                    accumulator.renderer_mut().renderer.set_shader(&self.parts.gpu.device, &self.shader)?;
                     Ok(accumulator)
                 });
             match accumulator {
@@ -494,27 +479,27 @@ impl WindowState {
     /// Adds a frame to the converging average and copies it to `frame`;
     /// false when the inputs moved on, which ends the converging.
     fn show_converging(&mut self, frame: &wgpu::SurfaceTexture, inputs: &FrameInputs) -> bool {
-        let options = *self.renderer.options();
+        let options = *self.parts.renderer.options();
         let Some((accumulator, started, started_options)) = self.converging.as_mut() else { return false };
         if *started != *inputs || *started_options != options || !self.clock.is_paused() {
             self.converging = None;
             return false;
         }
         if accumulator.frames() < CONVERGE_FRAMES {
-            if let Err(error) = accumulator.add_frame(&self.gpu, inputs.time, inputs.mouse) {
+            if let Err(error) = accumulator.add_frame(&self.parts.gpu, inputs.time, inputs.mouse) {
                 log::error!("converging stopped: {error}");
                 self.converging = None;
                 return false;
             }
         }
         let mut bytes = accumulator.image().into_raw();
-        if matches!(self.surface_config.format.remove_srgb_suffix(), wgpu::TextureFormat::Bgra8Unorm) {
+        if matches!(self.parts.surface_config.format.remove_srgb_suffix(), wgpu::TextureFormat::Bgra8Unorm) {
             for pixel in bytes.chunks_exact_mut(4) {
                 pixel.swap(0, 2);
             }
         }
         let (width, height) = inputs.size;
-        self.gpu.queue.write_texture(
+        self.parts.gpu.queue.write_texture(
             frame.texture.as_image_copy(),
             &bytes,
             wgpu::TexelCopyBufferLayout { offset: 0, bytes_per_row: Some(width * 4), rows_per_image: Some(height) },
@@ -539,13 +524,13 @@ impl WindowState {
         let seconds =
             std::time::SystemTime::now().duration_since(std::time::UNIX_EPOCH).map_or(0, |since| since.as_millis());
         let path = std::path::PathBuf::from(format!("spheres-{seconds}.png"));
-        let options = *self.renderer.options();
-        let result = OffscreenRenderer::new(&self.gpu, &options, inputs.size)
+        let options = *self.parts.renderer.options();
+        let result = OffscreenRenderer::new(&self.parts.gpu, &options, inputs.size)
             .map_err(anyhow::Error::from)
             .and_then(|mut renderer| {
                 // The shader on screen, which may be a reloaded --shader file.
-                renderer.renderer.set_shader(&self.gpu.device, &self.shader).map_err(anyhow::Error::msg)?;
-                Ok(renderer.render(&self.gpu, inputs.time, inputs.mouse)?)
+                renderer.renderer.set_shader(&self.parts.gpu.device, &self.shader).map_err(anyhow::Error::msg)?;
+                Ok(renderer.render(&self.parts.gpu, inputs.time, inputs.mouse)?)
             })
             .and_then(|image| {
                 let provenance = Provenance {
@@ -553,7 +538,7 @@ impl WindowState {
                     mouse: inputs.mouse,
                     size: inputs.size,
                     options,
-                    adapter: self.gpu.adapter_description(),
+                    adapter: self.parts.gpu.adapter_description(),
                     accumulated_frames: 1,
                     shader: (self.shader.path != crate::shader::RAYTRACER_PATH).then(|| self.shader.path.clone()),
                 };
@@ -568,13 +553,13 @@ impl WindowState {
     }
 
     fn draw(&mut self) -> anyhow::Result<()> {
-        if self.device_lost.load(Ordering::SeqCst) {
+        if self.parts.device_lost.load(Ordering::SeqCst) {
             self.recover_from_device_loss()?;
         }
         if !self.visible {
             return Ok(());
         }
-        let frame = match self.surface.get_current_texture() {
+        let frame = match self.parts.surface.get_current_texture() {
             wgpu::CurrentSurfaceTexture::Success(frame) => frame,
             wgpu::CurrentSurfaceTexture::Suboptimal(frame) => {
                 // Draw this one, then match the surface again.
@@ -596,9 +581,9 @@ impl WindowState {
             wgpu::CurrentSurfaceTexture::Validation => {
                 // A destroyed or lost device shows up here first; polling
                 // lets wgpu run the device-lost callback.
-                let _ = self.gpu.device.poll(wgpu::PollType::Poll);
-                let errors = self.gpu.take_errors();
-                if self.device_lost.load(Ordering::SeqCst) {
+                let _ = self.parts.gpu.device.poll(wgpu::PollType::Poll);
+                let errors = self.parts.gpu.take_errors();
+                if self.parts.device_lost.load(Ordering::SeqCst) {
                     self.recover_from_device_loss()?;
                 } else {
                     log::error!("the surface refused a frame: {}", errors.join("; "));
@@ -613,26 +598,29 @@ impl WindowState {
     fn present(&mut self, frame: wgpu::SurfaceTexture) {
         let view = frame.texture.create_view(&wgpu::TextureViewDescriptor {
             label: Some("window frame"),
-            format: Some(self.view_format),
+            format: Some(self.parts.view_format),
             ..Default::default()
         });
         let inputs = FrameInputs {
             time: self.clock.time(Instant::now()),
-            size: (self.surface_config.width, self.surface_config.height),
+            size: (self.parts.surface_config.width, self.parts.surface_config.height),
             mouse: self.mouse.uniform(),
             jitter: [0.0; 2],
         };
         if !self.show_converging(&frame, &inputs) {
-            let mut encoder =
-                self.gpu.device.create_command_encoder(&wgpu::CommandEncoderDescriptor { label: Some("window frame") });
-            self.renderer.render(&self.gpu.queue, &mut encoder, &view, &inputs, None);
-            self.gpu.queue.submit([encoder.finish()]);
+            let mut encoder = self
+                .parts
+                .gpu
+                .device
+                .create_command_encoder(&wgpu::CommandEncoderDescriptor { label: Some("window frame") });
+            self.parts.renderer.render(&self.parts.gpu.queue, &mut encoder, &view, &inputs, None);
+            self.parts.gpu.queue.submit([encoder.finish()]);
         }
         self.window.pre_present_notify();
-        self.gpu.queue.present(frame);
+        self.parts.gpu.queue.present(frame);
         self.mouse.frame_drawn();
         self.last_inputs = Some(inputs);
-        for error in self.gpu.take_errors() {
+        for error in self.parts.gpu.take_errors() {
             log::error!("{error}");
         }
         self.update_title();
@@ -651,7 +639,7 @@ impl WindowState {
         let median = times[times.len() / 2];
         times.clear();
         self.frame_times.last_title = now;
-        let options = self.renderer.options();
+        let options = self.parts.renderer.options();
         let status = match &self.message {
             _ if self.shader_error.is_some() => {
                 format!("shader error, last good kept: {}", self.shader_error.as_deref().unwrap_or_default())
@@ -670,8 +658,8 @@ impl WindowState {
         self.window.set_title(&format!(
             "Bouncing spheres · {median:.1} ms ({:.0} fps) · {}×{} · AA {} · DEPTH {} · {status}",
             1000.0 / median,
-            self.surface_config.width,
-            self.surface_config.height,
+            self.parts.surface_config.width,
+            self.parts.surface_config.height,
             if options.antialiasing_enabled { "on" } else { "off" },
             options.depth,
         ));
