@@ -141,6 +141,14 @@ fn wait_for_title(xvfb: &Xvfb, window: &str, text: &str) {
 }
 
 /// The demo running under an Xvfb, with its window found.
+/// The screenshot S wrote into `dir` (`spheres-<milliseconds>.png`), if any.
+fn find_screenshot(dir: &std::path::Path) -> Option<std::path::PathBuf> {
+    std::fs::read_dir(dir).unwrap().filter_map(|entry| entry.ok().map(|entry| entry.path())).find(|path| {
+        path.extension().is_some_and(|extension| extension == "png")
+            && path.file_name().is_some_and(|name| name.to_string_lossy().starts_with("spheres-"))
+    })
+}
+
 struct Demo {
     app: Child,
     window: String,
@@ -174,9 +182,14 @@ impl Demo {
         Self { app, window }
     }
 
+    /// Focuses the window and presses `key` (an xdotool key name).
+    fn press(&self, xvfb: &Xvfb, key: &str) {
+        xvfb.xdotool(&["windowfocus", "--sync", &self.window, "key", key]);
+    }
+
     /// Presses Esc and returns stderr once the demo has exited with success.
     fn quit(&mut self, xvfb: &Xvfb) -> String {
-        xvfb.xdotool(&["windowfocus", "--sync", &self.window, "key", "Escape"]);
+        self.press(xvfb, "Escape");
         let mut status = None;
         wait_until(Duration::from_secs(20), "spheres to quit on Esc", || {
             status = self.app.try_wait().unwrap();
@@ -203,9 +216,7 @@ fn the_keys_pause_steer_toggle_and_save_a_screenshot_that_reproduces() {
         &[],
     );
     let window = demo.window.clone();
-    let key = |name: &str| {
-        xvfb.xdotool(&["windowfocus", "--sync", &window, "key", name]);
-    };
+    let key = |name: &str| demo.press(&xvfb, name);
 
     // Space pauses: the frame stands still.
     key("space");
@@ -253,11 +264,7 @@ fn the_keys_pause_steer_toggle_and_save_a_screenshot_that_reproduces() {
     // the recorded command draws the same pixels.
     key("s");
     wait_for_title(&xvfb, &window, "saved spheres-");
-    let screenshot = std::fs::read_dir(&dir)
-        .unwrap()
-        .filter_map(|entry| entry.ok().map(|entry| entry.path()))
-        .find(|path| path.extension().is_some_and(|extension| extension == "png"))
-        .expect("a screenshot PNG in the working directory");
+    let screenshot = find_screenshot(&dir).expect("a screenshot PNG in the working directory");
     let saved = image::open(&screenshot).unwrap().to_rgb8();
     let on_screen = window_area(&xvfb.screenshot(), width, height);
     assert_eq!(saved.dimensions(), (width, height));
@@ -282,17 +289,8 @@ fn the_keys_pause_steer_toggle_and_save_a_screenshot_that_reproduces() {
     key("r");
     std::thread::sleep(Duration::from_millis(300));
     key("s");
-    wait_until(Duration::from_secs(20), "a second screenshot", || {
-        std::fs::read_dir(&dir)
-            .unwrap()
-            .filter_map(|e| e.ok())
-            .any(|e| e.file_name().to_string_lossy().starts_with("spheres-"))
-    });
-    let restarted = std::fs::read_dir(&dir)
-        .unwrap()
-        .filter_map(|entry| entry.ok().map(|entry| entry.path()))
-        .find(|path| path.file_name().is_some_and(|name| name.to_string_lossy().starts_with("spheres-")))
-        .unwrap();
+    wait_until(Duration::from_secs(20), "a second screenshot", || find_screenshot(&dir).is_some());
+    let restarted = find_screenshot(&dir).unwrap();
     wait_until(Duration::from_secs(10), "the screenshot to be written", || {
         spheres::provenance::read_png_text(&restarted).is_ok()
     });
@@ -419,13 +417,9 @@ fn a_shader_file_reloads_on_save_and_a_broken_one_keeps_the_last_good() {
     assert!(screen.pixels().all(|pixel| pixel.0 == [255, 0, 255]), "the reloaded shader is not on screen");
 
     // S saves what is on screen, the reloaded shader's frame, and records the file.
-    xvfb.xdotool(&["windowfocus", "--sync", &window, "key", "s"]);
+    demo.press(&xvfb, "s");
     wait_for_title(&xvfb, &window, "saved spheres-");
-    let saved = std::fs::read_dir(&dir)
-        .unwrap()
-        .filter_map(|entry| entry.ok().map(|entry| entry.path()))
-        .find(|path| path.extension().is_some_and(|extension| extension == "png"))
-        .expect("a screenshot");
+    let saved = find_screenshot(&dir).expect("a screenshot");
     assert!(image::open(&saved).unwrap().to_rgb8().pixels().all(|pixel| pixel.0 == [255, 0, 255]));
     let chunks = spheres::provenance::read_png_text(&saved).unwrap();
     assert!(chunks.iter().any(|(k, v)| k == "spheres.shader" && v.ends_with("live.wgsl")), "{chunks:?}");
@@ -447,7 +441,7 @@ fn a_lost_device_is_recovered_and_the_scene_comes_back() {
     );
     let window = demo.window.clone();
     // L (test builds only, through SPHERES_TEST_KEYS) destroys the device.
-    xvfb.xdotool(&["windowfocus", "--sync", &window, "key", "l"]);
+    demo.press(&xvfb, "l");
     wait_for_title(&xvfb, &window, "device was lost");
     std::thread::sleep(Duration::from_millis(1000));
     assert!(demo.app.try_wait().unwrap().is_none(), "spheres died with its device");
@@ -469,9 +463,7 @@ fn c_while_paused_converges_to_what_render_accumulate_draws() {
         &[],
     );
     let window = demo.window.clone();
-    let key = |name: &str| {
-        xvfb.xdotool(&["windowfocus", "--sync", &window, "key", name]);
-    };
+    let key = |name: &str| demo.press(&xvfb, name);
     // C while running only says to pause first.
     key("c");
     wait_for_title(&xvfb, &window, "pause with Space first");
@@ -479,11 +471,7 @@ fn c_while_paused_converges_to_what_render_accumulate_draws() {
     wait_for_title(&xvfb, &window, "paused");
     key("s");
     wait_for_title(&xvfb, &window, "saved spheres-");
-    let screenshot = std::fs::read_dir(&dir)
-        .unwrap()
-        .filter_map(|entry| entry.ok().map(|entry| entry.path()))
-        .find(|path| path.extension().is_some_and(|extension| extension == "png"))
-        .expect("a screenshot");
+    let screenshot = find_screenshot(&dir).expect("a screenshot");
     let still = image::open(&screenshot).unwrap().to_rgb8();
     key("c");
     wait_for_title(&xvfb, &window, "converging: 64/64");
