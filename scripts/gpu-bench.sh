@@ -5,19 +5,19 @@
 # antialiasing on and off at the seed's DEPTH 3; then the speed/accuracy
 # sweep at 1920×1080.
 #
-#   scripts/gpu-bench.sh OUT_DIR [SPHERES_BINARY [VARIANT.wgsl]]
+#   scripts/gpu-bench.sh OUT_DIR [SPHERES_BINARY [VARIANT.wgsl ...]]
 #
 # Every line of every run goes to OUT_DIR/bench.log; the sweep writes its
 # table, CSV and chart into OUT_DIR/sweep. The binary defaults to the release
-# build, so the script runs where cargo is missing, given the binary. A
+# build, so the script runs where cargo is missing, given the binary. Each
 # VARIANT shader is timed the same way right after the built-in one, with
 # the GLSL host beside it in each run as the common yardstick. FRAMES sets
 # the frames per run (30), SWEEP=0 skips the sweep, SWEEP_SIZE, SWEEP_FRAMES
 # and SWEEP_REFERENCE_GRID shape it.
 set -uo pipefail
-out=${1:?usage: scripts/gpu-bench.sh OUT_DIR [SPHERES_BINARY [VARIANT.wgsl]]}
+out=${1:?usage: scripts/gpu-bench.sh OUT_DIR [SPHERES_BINARY [VARIANT.wgsl ...]]}
 spheres=${2:-target/release/spheres}
-variant=${3:-}
+variants=("${@:3}")
 mkdir -p "$out"
 export XDG_RUNTIME_DIR="${XDG_RUNTIME_DIR:-/tmp}"
 log="$out/bench.log"
@@ -25,7 +25,7 @@ log="$out/bench.log"
 
 for size in 1920x1080 3840x2160; do
   for aa in true false; do
-    for shader in "" ${variant:+"$variant"}; do
+    for shader in "" "${variants[@]}"; do
       echo "== bench --size $size --set ANTIALIASING_ENABLED=$aa ${shader:+--shader $shader}" | tee -a "$log"
       "$spheres" bench --size "$size" --frames "${FRAMES:-30}" --entry fragment --entry compute --entry glsl \
         --set "ANTIALIASING_ENABLED=$aa" ${shader:+--shader "$shader"} 2>&1 | tee -a "$log"

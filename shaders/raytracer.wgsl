@@ -109,7 +109,8 @@ const NO_HIT: f32 = -1.0;
 // and the spheres enough that 0.5 % of a frame's pixels changed by more than
 // two levels, where lavapipe's matched the f64 reference to 0.007 %. These
 // use only +, − and ×, so every device computes the frame's camera and sphere
-// positions to within an ulp or two. They run once per pixel, not per ray.
+// positions to within an ulp or two. They run once per vertex of the
+// full-screen triangle (see `FrameConstants`), not per pixel.
 
 /// π/2 in three parts for the range reduction (Cody and Waite): the first
 /// has 8 significant bits and the second 11, so that k times each is exact in
@@ -184,19 +185,27 @@ fn wall_sphere(anchor: vec3<f32>, facing: vec3<f32>, colour: vec3<f32>, reflecti
     return Sphere(centre, WALL_RADIUS, anchor, facing, colour, 0.1, 0.8, 128.0, reflectiveness);
 }
 
-/// The ten spheres at time `time`: four bouncing ones, then the six huge
-/// spheres whose surfaces form the room's floor, ceiling and walls.
-fn build_scene(time: f32) -> array<Sphere, SPHERE_COUNT> {
+/// The heights of the four bouncing spheres' centres at time `time`, in
+/// scene order.
+fn bounce_heights(time: f32) -> vec4<f32> {
+    return vec4<f32>(bounce_height(time, 3.0, 1.0), bounce_height(time, 1.0, 0.3),
+                     bounce_height(time, 2.0, 0.4), bounce_height(time, 1.5, 0.7));
+}
+
+/// The ten spheres, the bouncing ones at `heights`: four bouncing ones, then
+/// the six huge spheres whose surfaces form the room's floor, ceiling and
+/// walls.
+fn build_scene(heights: vec4<f32>) -> array<Sphere, SPHERE_COUNT> {
     let white = vec3<f32>(0.9, 0.9, 0.9);
     return array<Sphere, SPHERE_COUNT>(
         // Big, blue, slightly matt.
-        bouncing_sphere(vec3<f32>(-1.0, bounce_height(time, 3.0, 1.0), 0.0), 1.0, vec3<f32>(0.1, 0.3, 0.7), 0.1, 128.0, 0.3),
+        bouncing_sphere(vec3<f32>(-1.0, heights.x, 0.0), 1.0, vec3<f32>(0.1, 0.3, 0.7), 0.1, 128.0, 0.3),
         // Small, purple.
-        bouncing_sphere(vec3<f32>(1.0, bounce_height(time, 1.0, 0.3), 0.0), 0.3, vec3<f32>(0.5, 0.1, 0.4), 0.1, 32.0, 0.3),
+        bouncing_sphere(vec3<f32>(1.0, heights.y, 0.0), 0.3, vec3<f32>(0.5, 0.1, 0.4), 0.1, 32.0, 0.3),
         // Medium-small, green.
-        bouncing_sphere(vec3<f32>(-4.0, bounce_height(time, 2.0, 0.4), 2.0), 0.4, vec3<f32>(0.2, 0.8, 0.2), 0.2, 32.0, 0.3),
+        bouncing_sphere(vec3<f32>(-4.0, heights.z, 2.0), 0.4, vec3<f32>(0.2, 0.8, 0.2), 0.2, 32.0, 0.3),
         // Medium-big, an almost perfect mirror.
-        bouncing_sphere(vec3<f32>(0.5, bounce_height(time, 1.5, 0.7), 4.3), 0.7, vec3<f32>(0.1, 0.1, 0.1), 0.5, 32.0, 1.0),
+        bouncing_sphere(vec3<f32>(0.5, heights.w, 4.3), 0.7, vec3<f32>(0.1, 0.1, 0.1), 0.5, 32.0, 1.0),
         // Floor (surface at y = 0) and ceiling (y = 5).
         wall_sphere(vec3<f32>(0.0, 0.0, 0.0), vec3<f32>(0.0, 1.0, 0.0), white, 0.1),
         wall_sphere(vec3<f32>(0.0, 5.0, 0.0), vec3<f32>(0.0, -1.0, 0.0), white, 0.1),
@@ -448,21 +457,58 @@ fn trace(scene: ptr<function, array<Sphere, SPHERE_COUNT>>, camera_position: vec
 // Entry points.
 // ---------------------------------------------------------------------------
 
+/// What every pixel of a frame shares and only time, mouse and resolution
+/// change: the camera and the bouncing spheres' heights. Computing it takes
+/// about 15 sines and cosines; per pixel that was 18 % of a frame without
+/// antialiasing on lavapipe, so the vertex stage computes it (three times a
+/// frame) and hands it to every fragment unchanged.
+struct FrameConstants {
+    camera: Camera,
+    bounce_heights: vec4<f32>,
+}
+
+fn frame_constants() -> FrameConstants {
+    return FrameConstants(build_camera(frame.time, frame.mouse.x, frame.resolution), bounce_heights(frame.time));
+}
+
+/// A corner of the full-screen triangle with the frame's constants. Flat
+/// interpolation passes the provoking vertex's values through as they are;
+/// all three vertices compute the same ones.
+struct FullScreenVertex {
+    @builtin(position) position: vec4<f32>,
+    @location(0) @interpolate(flat) camera_position: vec3<f32>,
+    @location(1) @interpolate(flat) rotation_x: vec3<f32>,
+    @location(2) @interpolate(flat) rotation_y: vec3<f32>,
+    @location(3) @interpolate(flat) rotation_z: vec3<f32>,
+    @location(4) @interpolate(flat) distance_to_plane: f32,
+    @location(5) @interpolate(flat) bounce_heights: vec4<f32>,
+}
+
 /// One triangle that covers the whole target, generated from the vertex
 /// index: no vertex buffer.
 @vertex
-fn vs_main(@builtin(vertex_index) vertex_index: u32) -> @builtin(position) vec4<f32> {
+fn vs_main(@builtin(vertex_index) vertex_index: u32) -> FullScreenVertex {
     let corner = vec2<f32>(f32((vertex_index << 1u) & 2u), f32(vertex_index & 2u));
-    return vec4<f32>(corner * 2.0 - 1.0, 0.0, 1.0);
+    let constants = frame_constants();
+    let camera = constants.camera;
+    return FullScreenVertex(
+        vec4<f32>(corner * 2.0 - 1.0, 0.0, 1.0),
+        camera.position,
+        camera.rotation[0],
+        camera.rotation[1],
+        camera.rotation[2],
+        camera.distance_to_plane,
+        constants.bounce_heights,
+    );
 }
 
 /// Colour of the pixel whose centre is at `frag_coord` (Shadertoy's
 /// convention: origin bottom-left), shared by both entry points.
-fn pixel_colour(pixel_centre: vec2<f32>) -> vec3<f32> {
+fn pixel_colour(pixel_centre: vec2<f32>, constants: FrameConstants) -> vec3<f32> {
     let resolution = frame.resolution;
     let frag_coord = pixel_centre + frame.jitter;
-    var scene = build_scene(frame.time);
-    let camera = build_camera(frame.time, frame.mouse.x, resolution);
+    var scene = build_scene(constants.bounce_heights);
+    let camera = constants.camera;
     var colour = vec3<f32>(0.0);
     if SAMPLE_GRID > 0u {
         // n × n samples at the centres of an n × n split of the pixel.
@@ -494,11 +540,14 @@ fn pixel_colour(pixel_centre: vec2<f32>) -> vec3<f32> {
 
 /// The product's pass: one fragment per pixel of the full-screen triangle.
 @fragment
-fn fs_main(@builtin(position) position: vec4<f32>) -> @location(0) vec4<f32> {
+fn fs_main(vertex: FullScreenVertex) -> @location(0) vec4<f32> {
     // WGSL's position has its origin top-left; Shadertoy's fragCoord bottom-left.
-    let frag_coord = vec2<f32>(position.x, frame.resolution.y - position.y);
+    let frag_coord = vec2<f32>(vertex.position.x, frame.resolution.y - vertex.position.y);
+    let camera = Camera(vertex.camera_position, mat3x3<f32>(vertex.rotation_x, vertex.rotation_y, vertex.rotation_z),
+                        vertex.distance_to_plane);
+    let constants = FrameConstants(camera, vertex.bounce_heights);
     // Linear values straight into the 8-bit target, as the original does.
-    return vec4<f32>(pixel_colour(frag_coord), 1.0);
+    return vec4<f32>(pixel_colour(frag_coord, constants), 1.0);
 }
 
 /// The target of the compute entry point (unused by the fragment pass).
@@ -514,5 +563,6 @@ fn cs_main(@builtin(global_invocation_id) id: vec3<u32>) {
         return;
     }
     let frag_coord = vec2<f32>(f32(id.x) + 0.5, frame.resolution.y - (f32(id.y) + 0.5));
-    textureStore(compute_target, id.xy, vec4<f32>(pixel_colour(frag_coord), 1.0));
+    // Without a vertex stage, each invocation computes the frame's constants.
+    textureStore(compute_target, id.xy, vec4<f32>(pixel_colour(frag_coord, frame_constants()), 1.0));
 }

@@ -85,7 +85,8 @@ impl Renderer {
         let uniforms = UniformBinding::new(
             device,
             "frame uniforms",
-            wgpu::ShaderStages::FRAGMENT,
+            // The vertex stage computes the frame's camera and sphere heights.
+            wgpu::ShaderStages::VERTEX_FRAGMENT,
             std::mem::size_of::<FrameUniforms>(),
         );
         let pipeline_layout = uniforms.pipeline_layout(device, "raytracer pipeline layout");
@@ -201,7 +202,7 @@ fn create_pipeline(
 }
 
 /// A pipeline that draws one full-screen triangle (no vertex buffers, no
-/// blending) with the fragment stage's pipeline constants `constants`.
+/// blending) with the pipeline constants `constants` in both stages.
 pub(crate) fn full_screen_pipeline(
     device: &wgpu::Device,
     layout: &wgpu::PipelineLayout,
@@ -216,7 +217,7 @@ pub(crate) fn full_screen_pipeline(
         vertex: wgpu::VertexState {
             module: vertex_module,
             entry_point: Some(vertex_entry),
-            compilation_options: wgpu::PipelineCompilationOptions::default(),
+            compilation_options: wgpu::PipelineCompilationOptions { constants, ..Default::default() },
             buffers: &[],
         },
         primitive: wgpu::PrimitiveState::default(),

@@ -209,7 +209,7 @@ async function createPipeline(device, constants, format) {
   const pipeline = device.createRenderPipeline({
     label: 'raytracer',
     layout: 'auto',
-    vertex: { module, entryPoint: 'vs_main' },
+    vertex: { module, entryPoint: 'vs_main', constants },
     fragment: { module, entryPoint: 'fs_main', constants, targets: [{ format }] },
     primitive: { topology: 'triangle-list' },
   });
