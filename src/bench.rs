@@ -9,7 +9,7 @@
 use std::time::Instant;
 
 use crate::compute::{ComputeTracer, COMPUTE_FORMAT};
-use crate::config::Options;
+use crate::config::{Options, TracePass};
 use crate::gpu::Gpu;
 use crate::renderer::{FrameInputs, Renderer};
 use crate::shader::WgslSource;
@@ -20,7 +20,10 @@ use crate::shadertoy_host::ShadertoyHost;
 pub enum Entry {
     /// The product's full-screen fragment pass.
     Fragment,
-    /// The same functions from `cs_main`, into a storage texture.
+    /// `PASS = "compute"`: the same functions from `cs_main` into a storage
+    /// texture. Only that pass is timed, not the copy onto the target that
+    /// follows it in the window and `render`: on lavapipe, timestamps around
+    /// a compute pass that a render pass follows read far too little.
     Compute,
     /// Not the port: the original's algorithm in GLSL (`shaders/original.glsl`)
     /// through a Shadertoy-style host, the yardstick for the port's speed.
@@ -104,7 +107,12 @@ pub fn measure_side_by_side(
     let tracers: Vec<Tracer> = entries
         .iter()
         .map(|entry| match entry {
-            Entry::Fragment => Tracer::Fragment(Renderer::with_source(device, COMPUTE_FORMAT, options, source)),
+            Entry::Fragment => Tracer::Fragment(Renderer::with_source(
+                device,
+                COMPUTE_FORMAT,
+                &Options { pass: TracePass::Fragment, ..*options },
+                source,
+            )),
             Entry::Compute => Tracer::Compute(ComputeTracer::new(device, options, &view, source)),
             Entry::Glsl => Tracer::Glsl(ShadertoyHost::original(device, COMPUTE_FORMAT, options)),
         })
@@ -187,6 +195,7 @@ pub fn median(sorted: &[f64]) -> f64 {
 }
 
 enum Tracer {
+    /// The fragment pass, whatever the options' `PASS`.
     Fragment(Renderer),
     Compute(ComputeTracer),
     Glsl(ShadertoyHost),

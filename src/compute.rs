@@ -17,6 +17,7 @@ pub const COMPUTE_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba8Unorm;
 /// The compiled compute tracer for one set of options and one target.
 pub struct ComputeTracer {
     pipeline: wgpu::ComputePipeline,
+    layout: wgpu::BindGroupLayout,
     uniform_buffer: wgpu::Buffer,
     bind_group: wgpu::BindGroup,
 }
@@ -61,15 +62,13 @@ impl ComputeTracer {
             cache: None,
         });
         let uniform_buffer = FrameUniforms::create_buffer(device, "compute frame uniforms");
-        let bind_group = device.create_bind_group(&wgpu::BindGroupDescriptor {
-            label: Some("compute tracer"),
-            layout: &layout,
-            entries: &[
-                wgpu::BindGroupEntry { binding: 0, resource: uniform_buffer.as_entire_binding() },
-                wgpu::BindGroupEntry { binding: 1, resource: wgpu::BindingResource::TextureView(target) },
-            ],
-        });
-        Self { pipeline, uniform_buffer, bind_group }
+        let bind_group = bind_target(device, &layout, &uniform_buffer, target);
+        Self { pipeline, layout, uniform_buffer, bind_group }
+    }
+
+    /// Writes later frames into `target` (same requirements as in [`ComputeTracer::new`]).
+    pub fn set_target(&mut self, device: &wgpu::Device, target: &wgpu::TextureView) {
+        self.bind_group = bind_target(device, &self.layout, &self.uniform_buffer, target);
     }
 
     /// Records one frame; like [`crate::renderer::Renderer::render`], submit
@@ -89,4 +88,20 @@ impl ComputeTracer {
         let side = shader::COMPUTE_WORKGROUP_SIDE;
         pass.dispatch_workgroups(inputs.size.0.div_ceil(side), inputs.size.1.div_ceil(side), 1);
     }
+}
+
+fn bind_target(
+    device: &wgpu::Device,
+    layout: &wgpu::BindGroupLayout,
+    uniform_buffer: &wgpu::Buffer,
+    target: &wgpu::TextureView,
+) -> wgpu::BindGroup {
+    device.create_bind_group(&wgpu::BindGroupDescriptor {
+        label: Some("compute tracer"),
+        layout,
+        entries: &[
+            wgpu::BindGroupEntry { binding: 0, resource: uniform_buffer.as_entire_binding() },
+            wgpu::BindGroupEntry { binding: 1, resource: wgpu::BindingResource::TextureView(target) },
+        ],
+    })
 }

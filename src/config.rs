@@ -45,7 +45,7 @@ pub struct OptionSpec {
 }
 
 /// Every option: the original shader's top block, then the port's own.
-pub const OPTION_SPECS: [OptionSpec; 11] = [
+pub const OPTION_SPECS: [OptionSpec; 12] = [
     OptionSpec {
         key: "ANTIALIASING_ENABLED",
         kind: ValueKind::Boolean,
@@ -112,6 +112,12 @@ pub const OPTION_SPECS: [OptionSpec; 11] = [
         default: "\"continue\"",
         help: "Window: \"continue\" starts a new drag where the last left the camera, \"original\" jumps to the cursor as the original page does",
     },
+    OptionSpec {
+        key: "PASS",
+        kind: ValueKind::Choice(&["fragment", "compute"]),
+        default: "\"fragment\"",
+        help: "How frames are traced: \"fragment\" is the product's full-screen fragment pass, \"compute\" the same shader functions from a compute entry point, then copied to the target (faster on some GPUs, slower on lavapipe)",
+    },
 ];
 
 /// How the shader intersects rays with spheres.
@@ -128,6 +134,25 @@ impl Intersection {
         match self {
             Intersection::Robust => "robust",
             Intersection::Textbook => "textbook",
+        }
+    }
+}
+
+/// Which entry point of the shader traces the frame. Both run the same
+/// functions and draw the same pixels.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum TracePass {
+    /// The full-screen fragment pass the product is defined by.
+    Fragment,
+    /// `cs_main` into a storage texture, then one copy pass to the target.
+    Compute,
+}
+
+impl TracePass {
+    pub fn name(self) -> &'static str {
+        match self {
+            TracePass::Fragment => "fragment",
+            TracePass::Compute => "compute",
         }
     }
 }
@@ -152,6 +177,8 @@ pub struct Options {
     pub intersection: Intersection,
     /// How a new drag in the window steers (host only, not a pipeline constant).
     pub mouse_mode: crate::mouse::MouseMode,
+    /// Which entry point traces (host only, not a pipeline constant).
+    pub pass: TracePass,
     /// Not a config key: makes shadow rays test the room spheres too, which
     /// cannot change the frame; the tests use it to prove exactly that.
     pub shadow_rays_test_walls: bool,
@@ -172,6 +199,7 @@ impl Default for Options {
             sample_grid: 0,
             intersection: Intersection::Robust,
             mouse_mode: crate::mouse::MouseMode::Continue,
+            pass: TracePass::Fragment,
             shadow_rays_test_walls: false,
         }
     }
@@ -219,6 +247,7 @@ impl Options {
             ("SAMPLE_GRID", self.sample_grid.to_string()),
             ("INTERSECTION", format!("\"{}\"", self.intersection.name())),
             ("MOUSE_MODE", format!("\"{}\"", self.mouse_mode.name())),
+            ("PASS", format!("\"{}\"", self.pass.name())),
         ]
     }
 
@@ -239,6 +268,8 @@ impl Options {
             ("INTERSECTION", CheckedValue::Choice(_)) => self.intersection = Intersection::Textbook,
             ("MOUSE_MODE", CheckedValue::Choice("continue")) => self.mouse_mode = crate::mouse::MouseMode::Continue,
             ("MOUSE_MODE", CheckedValue::Choice(_)) => self.mouse_mode = crate::mouse::MouseMode::Original,
+            ("PASS", CheckedValue::Choice("fragment")) => self.pass = TracePass::Fragment,
+            ("PASS", CheckedValue::Choice(_)) => self.pass = TracePass::Compute,
             _ => unreachable!("OPTION_SPECS and Options::store disagree about {key}"),
         }
     }

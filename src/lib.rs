@@ -10,6 +10,7 @@ pub mod accumulate;
 pub mod bench;
 pub mod clock;
 pub mod compute;
+pub mod compute_pass;
 pub mod config;
 pub mod config_watch;
 pub mod file_watch;

@@ -159,10 +159,11 @@ struct BenchArgs {
     /// Frames to time after the warm-up; the median of their times is reported.
     #[arg(long, default_value_t = 30, value_parser = clap::value_parser!(u32).range(1..=100_000))]
     frames: u32,
-    /// Which entry point traces the frame: the product's fragment pass, the same functions from compute,
-    /// or the original's GLSL through a Shadertoy host. Repeat it to time several side by side, frame by
-    /// frame in one run; the last line is then the first entry's median.
-    #[arg(long, value_enum, default_values_t = [bench::Entry::Fragment])]
+    /// Which entry point traces the frame: the product's fragment pass, the same functions from compute
+    /// (PASS = "compute"), or the original's GLSL through a Shadertoy host. Repeat it to time several side
+    /// by side, frame by frame in one run; the last line is then the first entry's median. Default: the
+    /// config's PASS.
+    #[arg(long, value_enum)]
     entry: Vec<bench::Entry>,
     /// Sweep samples per pixel, DEPTH 1 to 8, both intersections and resolution at --size, with
     /// errors against a converged f64 reference; writes results.md, results.csv and tradeoff.png.
@@ -297,10 +298,18 @@ fn run_bench(args: &BenchArgs) -> anyhow::Result<()> {
     if args.sweep {
         return run_sweep(args, &gpu);
     }
+    let chosen = if args.entry.is_empty() {
+        vec![match options.pass {
+            config::TracePass::Fragment => bench::Entry::Fragment,
+            config::TracePass::Compute => bench::Entry::Compute,
+        }]
+    } else {
+        args.entry.clone()
+    };
     let measurements =
-        bench::measure_side_by_side(&gpu, &options, args.size, args.frames as usize, &args.entry, &shader)?;
+        bench::measure_side_by_side(&gpu, &options, args.size, args.frames as usize, &chosen, &shader)?;
     let settings: Vec<String> = options.key_values().iter().map(|(key, value)| format!("{key}={value}")).collect();
-    let entries: Vec<String> = args.entry.iter().map(|entry| format!("{entry:?}")).collect();
+    let entries: Vec<String> = chosen.iter().map(|entry| format!("{entry:?}")).collect();
     println!("device: {}", gpu.adapter_description());
     println!("size: {}x{}, entry: {}, {}", args.size.0, args.size.1, entries.join(" + "), settings.join(" "));
     println!("shader: {}", shader.path);
@@ -310,7 +319,7 @@ fn run_bench(args: &BenchArgs) -> anyhow::Result<()> {
         bench::TimingSource::WallClock => "wall time from submit to idle (no timestamp queries on this adapter)",
     };
     println!("frames: {} after {} warm-up, timed by {source}", first.frames, bench::WARM_UP_FRAMES);
-    for (entry, measurement) in args.entry.iter().zip(&measurements) {
+    for (entry, measurement) in chosen.iter().zip(&measurements) {
         println!(
             "{:<8} median_ms: {:.3}, min_ms: {:.3}, max_ms: {:.3}",
             format!("{entry:?}:").to_lowercase(),
@@ -319,8 +328,8 @@ fn run_bench(args: &BenchArgs) -> anyhow::Result<()> {
             measurement.max_ms
         );
     }
-    for (entry, measurement) in args.entry.iter().zip(&measurements).skip(1) {
-        println!("ratio {:?}/{:?}: {:.2}", entry, args.entry[0], measurement.median_ms / first.median_ms);
+    for (entry, measurement) in chosen.iter().zip(&measurements).skip(1) {
+        println!("ratio {:?}/{:?}: {:.2}", entry, chosen[0], measurement.median_ms / first.median_ms);
     }
     println!("median_ms_per_frame: {:.3}", first.median_ms);
     Ok(())

@@ -2,7 +2,7 @@
 //!
 //! Used by `spheres render`, the golden tests and the benchmarks alike.
 
-use crate::config::Options;
+use crate::config::{Options, TracePass};
 use crate::gpu::Gpu;
 use crate::renderer::{FrameInputs, Renderer};
 
@@ -47,6 +47,9 @@ impl OffscreenRenderer {
     }
 
     /// A target of `format`: [`OFFSCREEN_FORMAT`] or [`LINEAR_FORMAT`].
+    /// The float target always gets the fragment pass: it exists to see the
+    /// shader's values before rounding (NaNs, accumulation), and
+    /// `PASS = "compute"` stores them in 8 bits first.
     pub fn with_format(
         gpu: &Gpu,
         options: &Options,
@@ -58,7 +61,11 @@ impl OffscreenRenderer {
         if width == 0 || height == 0 || width > max || height > max {
             return Err(OffscreenError::BadSize { width, height, max });
         }
-        let renderer = Renderer::new(&gpu.device, format, options);
+        let options = match format {
+            LINEAR_FORMAT => Options { pass: TracePass::Fragment, ..*options },
+            _ => *options,
+        };
+        let renderer = Renderer::new(&gpu.device, format, &options);
         let texture = gpu.device.create_texture(&wgpu::TextureDescriptor {
             label: Some("offscreen frame"),
             size: wgpu::Extent3d { width, height, depth_or_array_layers: 1 },

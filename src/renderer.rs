@@ -5,7 +5,8 @@
 //! the pipeline (milliseconds) while each frame only uploads 48 bytes of
 //! uniforms and draws one triangle.
 
-use crate::config::Options;
+use crate::compute_pass::ComputePass;
+use crate::config::{Options, TracePass};
 use crate::shader::{self, WgslSource};
 use crate::uniforms::{FrameUniforms, UniformBinding};
 
@@ -63,6 +64,11 @@ pub struct Renderer {
     bind_group: wgpu::BindGroup,
     target_format: wgpu::TextureFormat,
     options: Options,
+    /// The shader, for rebuilding `compute` when the options change.
+    source: WgslSource,
+    /// Present when `options.pass` is [`TracePass::Compute`]: it then draws
+    /// the frames instead of `pipeline`.
+    compute: Option<ComputePass>,
 }
 
 impl Renderer {
@@ -91,6 +97,7 @@ impl Renderer {
         );
         let pipeline_layout = uniforms.pipeline_layout(device, "raytracer pipeline layout");
         let pipeline = create_pipeline(device, &shader_module, &pipeline_layout, target_format, options);
+        let compute = create_compute_pass(device, target_format, options, source);
         Self {
             shader_module,
             pipeline_layout,
@@ -99,6 +106,8 @@ impl Renderer {
             bind_group: uniforms.bind_group,
             target_format,
             options: *options,
+            source: source.clone(),
+            compute,
         }
     }
 
@@ -115,19 +124,23 @@ impl Renderer {
         let scope = device.push_error_scope(wgpu::ErrorFilter::Validation);
         let module = create_module(device, source);
         let pipeline = create_pipeline(device, &module, &self.pipeline_layout, self.target_format, &self.options);
+        let compute = create_compute_pass(device, self.target_format, &self.options, source);
         if let Some(error) = pollster::block_on(scope.pop()) {
             return Err(format!("{}: wgpu refused the shader: {error}", source.path));
         }
         self.shader_module = module;
         self.pipeline = pipeline;
+        self.source = source.clone();
+        self.compute = compute;
         Ok(())
     }
 
-    /// Rebuilds the pipeline when the options changed.
+    /// Rebuilds the pipelines when the options changed.
     pub fn set_options(&mut self, device: &wgpu::Device, options: &Options) {
         if *options != self.options {
             self.pipeline =
                 create_pipeline(device, &self.shader_module, &self.pipeline_layout, self.target_format, options);
+            self.compute = create_compute_pass(device, self.target_format, options, &self.source);
             self.options = *options;
         }
     }
@@ -143,9 +156,22 @@ impl Renderer {
         inputs: &FrameInputs,
         timestamp_writes: Option<wgpu::RenderPassTimestampWrites<'_>>,
     ) {
+        if let Some(compute) = &self.compute {
+            compute.render(queue, encoder, target, inputs, timestamp_writes);
+            return;
+        }
         queue.write_buffer(&self.uniform_buffer, 0, bytemuck::bytes_of(&inputs.uniforms()));
         draw_full_screen(encoder, target, &self.pipeline, &self.bind_group, timestamp_writes);
     }
+}
+
+fn create_compute_pass(
+    device: &wgpu::Device,
+    target_format: wgpu::TextureFormat,
+    options: &Options,
+    source: &WgslSource,
+) -> Option<ComputePass> {
+    (options.pass == TracePass::Compute).then(|| ComputePass::new(device, target_format, options, source))
 }
 
 /// One render pass that draws the full-screen triangle of `pipeline` over

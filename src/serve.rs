@@ -12,7 +12,7 @@
 
 use std::path::{Path, PathBuf};
 
-use crate::config::{ConfigBuilder, Options};
+use crate::config::{ConfigBuilder, Options, TracePass};
 use crate::frame_values;
 
 /// The folders the page may load files from, relative to the root.
@@ -158,6 +158,9 @@ pub fn parse_query(query: &str) -> Result<PageSettings, String> {
         }
     }
     settings.options = builder.finish().map_err(as_url_error)?;
+    if settings.options.pass != TracePass::Fragment {
+        return Err("URL parameter PASS: the page always draws the fragment pass; leave PASS out".to_string());
+    }
     Ok(settings)
 }
 
@@ -250,6 +253,8 @@ mod tests {
         assert!(parse_query("time=soon").unwrap_err().starts_with("time:"));
         assert!(parse_query("mouse=1").unwrap_err().starts_with("mouse:"));
         assert!(parse_query("present=screen").unwrap_err().starts_with("present:"));
+        assert!(parse_query("PASS=compute").unwrap_err().starts_with("URL parameter PASS"));
+        assert!(parse_query("PASS=fragment").is_ok());
     }
 
     #[test]

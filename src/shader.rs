@@ -13,8 +13,12 @@ pub const RAYTRACER_WGSL: &str = include_str!("../shaders/raytracer.wgsl");
 pub const VERTEX_ENTRY: &str = "vs_main";
 pub const FRAGMENT_ENTRY: &str = "fs_main";
 
-/// The compute entry point that traces the same pixels, for benchmarks.
+/// The compute entry point that traces the same pixels (`PASS = "compute"`,
+/// `spheres bench --entry compute`).
 pub const COMPUTE_ENTRY: &str = "cs_main";
+
+/// The pass that copies a frame traced by [`COMPUTE_ENTRY`] onto the target.
+pub const COPY_WGSL: &str = include_str!("../shaders/copy.wgsl");
 
 /// Side of the compute entry point's square workgroup, as in `@workgroup_size`.
 pub const COMPUTE_WORKGROUP_SIDE: u32 = 8;
@@ -53,7 +57,7 @@ impl WgslSource {
         naga::valid::Validator::new(naga::valid::ValidationFlags::all(), naga::valid::Capabilities::all())
             .validate(&module)
             .map_err(|error| tidy(error.emit_to_string_with_path(&self.code, &self.path)))?;
-        for entry in [VERTEX_ENTRY, FRAGMENT_ENTRY] {
+        for entry in [VERTEX_ENTRY, FRAGMENT_ENTRY, COMPUTE_ENTRY] {
             if !module.entry_points.iter().any(|point| point.name == entry) {
                 return Err(format!("{}: the shader has no entry point `{entry}`", self.path));
             }

@@ -51,7 +51,7 @@ fn the_file_sets_every_key() {
     let options = from_toml(
         "ANTIALIASING_ENABLED = false\nDEPTH = 8\nSTART_FOV = 70\nVARIANCE_FOV = 5.5\n\
          CAMERA_HEIGHT = 1.5\nRADIUS_OF_CAMERA_ORBIT = 3\nJUMP_HEIGHT = 0.5\n\
-         WALL_RADIUS = 1e6\nSAMPLE_GRID = 4\nINTERSECTION = \"textbook\"\nMOUSE_MODE = \"original\"\n",
+         WALL_RADIUS = 1e6\nSAMPLE_GRID = 4\nINTERSECTION = \"textbook\"\nMOUSE_MODE = \"original\"\nPASS = \"compute\"\n",
     )
     .unwrap();
     assert_eq!(
@@ -69,6 +69,7 @@ fn the_file_sets_every_key() {
             intersection: config::Intersection::Textbook,
             shadow_rays_test_walls: false,
             mouse_mode: spheres::mouse::MouseMode::Original,
+            pass: config::TracePass::Compute,
         }
     );
 }
@@ -195,13 +196,13 @@ fn pipeline_constants_carry_every_value() {
     assert!(constants.contains(&("ANTIALIASING_ENABLED", 0.0)));
     assert!(constants.contains(&("DEPTH", 6.0)));
     assert!(constants.contains(&("JUMP_HEIGHT", 1.25)));
-    // Every config key but the host's MOUSE_MODE (INTERSECTION under the
-    // shader's name), plus the test-only SHADOW_RAYS_TEST_WALLS.
+    // Every config key but the host's MOUSE_MODE and PASS (INTERSECTION
+    // under the shader's name), plus the test-only SHADOW_RAYS_TEST_WALLS.
     let mut names: Vec<&str> = constants.iter().map(|(name, _)| *name).collect();
     let mut expected: Vec<&str> = OPTION_SPECS
         .iter()
         .map(|spec| if spec.key == "INTERSECTION" { "ROBUST_INTERSECTION" } else { spec.key })
-        .filter(|key| *key != "MOUSE_MODE")
+        .filter(|key| !matches!(*key, "MOUSE_MODE" | "PASS"))
         .chain(["SHADOW_RAYS_TEST_WALLS"])
         .collect();
     names.sort_unstable();
