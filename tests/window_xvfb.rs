@@ -352,6 +352,24 @@ fn the_window_shows_the_scene_and_survives_drag_resize_and_minimize() {
 }
 
 #[test]
+fn the_compute_pass_shows_the_scene_through_resizes() {
+    let xvfb = Xvfb::start();
+    let (width, height) = (320, 180);
+    let args = ["--size", &format!("{width}x{height}"), "--set", "PASS=compute", "--set", "ANTIALIASING_ENABLED=false"];
+    let mut demo = Demo::launch(&xvfb, &args, &std::env::temp_dir(), &[]);
+    let window = demo.window.clone();
+    assert_shows_the_scene(&xvfb.screenshot(), width, height, "compute-after-start");
+    // Each new size rebuilds the storage texture the compute entry point writes.
+    for (w, h) in [(1, 1), (333, 187), (17, 33), (width, height)] {
+        xvfb.xdotool(&["windowsize", &window, &w.to_string(), &h.to_string(), "sleep", "0.5"]);
+    }
+    std::thread::sleep(Duration::from_secs(1));
+    assert!(demo.app.try_wait().unwrap().is_none(), "spheres died while resizing the compute pass");
+    assert_shows_the_scene(&xvfb.screenshot(), width, height, "compute-after-resize");
+    demo.quit(&xvfb);
+}
+
+#[test]
 fn a_config_edit_applies_live_and_a_broken_one_is_reported_and_survived() {
     let xvfb = Xvfb::start();
     let dir = std::env::temp_dir().join(format!("spheres-window-config-{}", std::process::id()));
