@@ -96,9 +96,10 @@ impl ComputePass {
             self.tracer.borrow_mut().set_target(&self.device, &view);
             *traced = resized;
         }
-        // Timestamps split over the two passes (the beginning of the first,
-        // the end of the second) read 1 ms for a 90 ms frame on lavapipe, so
-        // both bracket the tracing; the copy, one texel per pixel, is left out.
+        // Both timestamps bracket the tracing; the copy, one texel per pixel,
+        // is left out. On lavapipe they read far too little here anyway
+        // (0.06 ms for a 130 ms frame: the render pass after the compute pass
+        // upsets them), which is why `spheres bench` times the tracer alone.
         let tracing_writes = timestamp_writes.map(|writes| wgpu::ComputePassTimestampWrites {
             query_set: writes.query_set,
             beginning_of_pass_write_index: writes.beginning_of_pass_write_index,
