@@ -11,7 +11,8 @@
 # table, CSV and chart into OUT_DIR/sweep. The binary defaults to the release
 # build, so the script runs where cargo is missing, given the binary. Each
 # VARIANT shader is timed the same way right after the built-in one, with
-# the GLSL host beside it in each run as the common yardstick. FRAMES sets
+# the GLSL host beside it in each run as the common yardstick
+# (scripts/gpu-variants.py writes two). FRAMES sets
 # the frames per run (30), SWEEP=0 skips the sweep, SWEEP_SIZE, SWEEP_FRAMES
 # and SWEEP_REFERENCE_GRID shape it.
 set -uo pipefail
