@@ -26,9 +26,8 @@ pub struct ComputePass {
 /// The storage texture `cs_main` writes, and the copy pass's view of it.
 struct TracedTexture {
     size: (u32, u32),
+    /// Holds the texture alive, as the tracer's bind group does too.
     copy_bind_group: wgpu::BindGroup,
-    /// Kept for the tracer's bind group; dropped with the next resize.
-    _view: wgpu::TextureView,
 }
 
 impl ComputePass {
@@ -131,5 +130,5 @@ fn create_traced_texture(
         layout: copy_layout,
         entries: &[wgpu::BindGroupEntry { binding: 0, resource: wgpu::BindingResource::TextureView(&view) }],
     });
-    (TracedTexture { size: (width, height), copy_bind_group, _view: view.clone() }, view)
+    (TracedTexture { size: (width, height), copy_bind_group }, view)
 }
