@@ -107,12 +107,12 @@ pub fn measure_side_by_side(
     let tracers: Vec<Tracer> = entries
         .iter()
         .map(|entry| match entry {
-            Entry::Fragment => Tracer::Fragment(Renderer::with_source(
+            Entry::Fragment => Tracer::Fragment(Box::new(Renderer::with_source(
                 device,
                 COMPUTE_FORMAT,
                 &Options { pass: TracePass::Fragment, ..*options },
                 source,
-            )),
+            ))),
             Entry::Compute => Tracer::Compute(ComputeTracer::new(device, options, &view, source)),
             Entry::Glsl => Tracer::Glsl(ShadertoyHost::original(device, COMPUTE_FORMAT, options)),
         })
@@ -196,7 +196,8 @@ pub fn median(sorted: &[f64]) -> f64 {
 
 enum Tracer {
     /// The fragment pass, whatever the options' `PASS`.
-    Fragment(Renderer),
+    /// Boxed: a renderer is several times the size of the other tracers.
+    Fragment(Box<Renderer>),
     Compute(ComputeTracer),
     Glsl(ShadertoyHost),
 }
