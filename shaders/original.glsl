@@ -9,7 +9,7 @@
 // original's comma expression does.
 //
 // Shadertoy's interface: mainImage(out fragColor, in fragCoord) with
-// iResolution, iTime and iMouse; the host (src/shadertoy_host.rs) adds the
+// iResolution, iTime and iMouse; the host (src/render/shadertoy.rs) adds the
 // uniform block and main(). It may #define ANTIALIASING_ENABLED and DEPTH;
 // the other options stay at the seed's values.
 

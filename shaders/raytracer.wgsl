@@ -35,16 +35,18 @@ override JUMP_HEIGHT: f32 = 2.0;
 /// seed puts them (y = 0 and 5, x = ±5, z = −5 and 15) at any radius: each
 /// centre lies WALL_RADIUS behind its surface.
 override WALL_RADIUS: f32 = 9000.0;
-/// true: the cancellation-free intersection (`sphere_intersect_robust`);
-/// false: the original's textbook quadratic (`sphere_intersect_textbook`).
-override ROBUST_INTERSECTION: bool = true;
+/// The config's INTERSECTION as its index in the list of choices:
+/// 0 "robust", the cancellation-free intersection (`sphere_intersect_robust`);
+/// 1 "textbook", the original's quadratic (`sphere_intersect_textbook`).
+override INTERSECTION: u32 = 0u;
+const INTERSECTION_ROBUST: u32 = 0u;
 /// Whether shadow rays also test the six room spheres. They cannot occlude
 /// the light (see `in_shadow`) once the walls are flat enough, so the host
 /// leaves this off; the tests turn it on to prove the frame unchanged.
 override SHADOW_RAYS_TEST_WALLS: bool = false;
 
 // ---------------------------------------------------------------------------
-// Per-frame input, laid out in 16-byte groups (see src/uniforms.rs).
+// Per-frame input, laid out in 16-byte groups (see src/render/frame.rs).
 // ---------------------------------------------------------------------------
 
 struct FrameUniforms {
@@ -295,7 +297,7 @@ fn primary_ray_direction(frag_coord: vec2<f32>, resolution: vec2<f32>, camera: C
 /// only the nearer root t₁ counts, and only when it lies ahead (t₁ > 0), so a
 /// ray that starts on a sphere's outside surface and leaves it never hits it.
 fn sphere_intersect(sphere: Sphere, origin: vec3<f32>, direction: vec3<f32>) -> f32 {
-    if ROBUST_INTERSECTION {
+    if INTERSECTION == INTERSECTION_ROBUST {
         return sphere_intersect_robust(sphere, origin, direction);
     }
     return sphere_intersect_textbook(sphere, origin, direction);
@@ -363,7 +365,7 @@ fn closest_hit(scene: ptr<function, array<Sphere, SPHERE_COUNT>>, origin: vec3<f
 /// small offset from the anchor to the large r·n instead of subtracting the
 /// large centre from the point.
 fn surface_normal(sphere: Sphere, point: vec3<f32>) -> vec3<f32> {
-    if ROBUST_INTERSECTION {
+    if INTERSECTION == INTERSECTION_ROBUST {
         return normalize((point - sphere.anchor) + sphere.radius * sphere.facing);
     }
     return normalize(point - sphere.centre);

@@ -1,31 +1,30 @@
 //! Bouncing spheres ("Springende Sphären"): a WGSL port of a documented
 //! Shadertoy raytracer, with a renderer that draws into any texture view.
 //!
-//! - [`config`]: the options (the original's names and defaults) and the TOML file.
-//! - [`renderer`]: one frame into a texture view, the heart of it all.
-//! - [`offscreen`]: a frame into an image, for `spheres render` and the tests.
-//! - [`window`]: the demo window, a thin caller of the renderer.
+//! The house, from the ground floor up; each folder imports only from the
+//! floors below it:
+//!
+//! | floor | module | what it holds |
+//! | --- | --- | --- |
+//! | 1 | [`config`] | the options (one table), the TOML file, `--set`, live watching |
+//! | 1 | [`gpu`] | adapter and device, with errors a user can act on |
+//! | 2 | [`render`] | the tracers, the renderer, offscreen frames, accumulation |
+//! | 3 | [`measure`] | the benchmark and its sweep, the f64 reference, frame comparison |
+//! | 3 | [`output`] | PNGs with their provenance |
+//! | 4 | [`window`] | the demo window |
+//! | 4 | [`serve`] | the browser page's server |
+//! | 5 | [`commands`] | what each `spheres` command does |
+//!
+//! The shader itself is `shaders/raytracer.wgsl`, embedded by
+//! [`render::shader`]. Errors are typed (`thiserror`) everywhere except in
+//! the two modules that report to a person, [`window`] and [`commands`],
+//! which use `anyhow`.
 
-pub mod accumulate;
-pub mod bench;
-pub mod clock;
-pub mod compute;
-pub mod compute_pass;
+pub mod commands;
 pub mod config;
-pub mod config_watch;
-pub mod file_watch;
-pub mod frame_values;
 pub mod gpu;
-pub mod image_compare;
-pub mod mouse;
-pub mod offscreen;
-pub mod provenance;
-pub mod reference;
-pub mod renderer;
+pub mod measure;
+pub mod output;
+pub mod render;
 pub mod serve;
-pub mod shader;
-pub mod shadertoy_host;
-pub mod sweep;
-pub mod sweep_chart;
-pub mod uniforms;
 pub mod window;

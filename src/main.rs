@@ -1,21 +1,20 @@
-//! The `spheres` command line: the demo window, offscreen renders and the
-//! example config. Parsing and error reporting only; the work is in the library.
+//! The `spheres` command line: parses the arguments and hands them to the
+//! library's [`spheres::commands`] (or the window, or the server). Nothing
+//! else happens here.
 
 use std::io::Write as _;
 use std::path::PathBuf;
 use std::process::ExitCode;
 
-use anyhow::Context as _;
 use clap::{Args, Parser, Subcommand};
 
-use spheres::accumulate;
-use spheres::bench;
-use spheres::config::{self, OPTION_SPECS};
-use spheres::frame_values;
-use spheres::gpu::Gpu;
-use spheres::offscreen;
-use spheres::provenance::{self, Provenance};
-use spheres::window;
+use spheres::commands::bench::BenchRequest;
+use spheres::commands::record::RecordRequest;
+use spheres::commands::render::RenderRequest;
+use spheres::config::{self, watch::ConfigWatcher};
+use spheres::measure::bench::Entry;
+use spheres::render::{FrameInputs, WgslSource};
+use spheres::window::{self, WindowSetup};
 
 #[derive(Parser)]
 #[command(
@@ -26,7 +25,7 @@ use spheres::window;
                   with four bouncing spheres, one point light, Phong shading, hard shadows and \
                   reflections, while the camera orbits.\n\n\
                   Without a command, opens the demo window.",
-    after_help = config_help(),
+    after_help = options_help(),
     args_conflicts_with_subcommands = true
 )]
 struct Cli {
@@ -39,14 +38,14 @@ struct Cli {
 #[derive(Subcommand)]
 enum Command {
     /// Open the demo window (the default): drag with the left mouse button to steer the camera; keys below.
-    #[command(after_help = config_help())]
+    #[command(after_help = options_help())]
     Window(WindowArgs),
     /// Render one frame offscreen and write it as a PNG.
-    #[command(after_help = config_help())]
+    #[command(after_help = options_help())]
     Render(RenderArgs),
     /// Time frames of one configuration on the GPU (the last line is `median_ms_per_frame: X`),
     /// or with --sweep measure the speed/accuracy trade over many.
-    #[command(after_help = config_help())]
+    #[command(after_help = options_help())]
     Bench(BenchArgs),
     /// Render a deterministic PNG sequence: a fixed time step, every frame written, none dropped.
     #[command(after_help = RECORD_HELP)]
@@ -55,7 +54,14 @@ enum Command {
     /// for example /web/index.html?DEPTH=5&time=1&mouse=250,0.
     Serve(ServeArgs),
     /// Print the commented example config (all keys with their defaults and ranges).
-    ExampleConfig,
+    ExampleConfig(ExampleConfigArgs),
+}
+
+#[derive(Args)]
+struct ExampleConfigArgs {
+    /// Print the keys as the README's Markdown table instead.
+    #[arg(long)]
+    markdown: bool,
 }
 
 #[derive(Args)]
@@ -83,19 +89,23 @@ struct OptionArgs {
 }
 
 impl OptionArgs {
+    fn options(&self) -> anyhow::Result<config::Options> {
+        Ok(config::load(self.config.as_deref(), &self.set)?)
+    }
+
     /// The shader to render with: the file given by --shader, checked by naga, or the built-in one.
-    fn shader_source(&self) -> anyhow::Result<spheres::shader::WgslSource> {
-        match &self.shader {
-            Some(path) => spheres::shader::WgslSource::from_file(path).map_err(anyhow::Error::msg),
-            None => Ok(spheres::shader::WgslSource::embedded()),
-        }
+    fn shader(&self) -> anyhow::Result<WgslSource> {
+        Ok(match &self.shader {
+            Some(path) => WgslSource::from_file(path)?,
+            None => WgslSource::embedded(),
+        })
     }
 }
 
 #[derive(Args, Clone, Default)]
 struct WindowArgs {
     /// Initial window size in logical pixels.
-    #[arg(long, value_name = "WxH", value_parser = frame_values::parse_size)]
+    #[arg(long, value_name = "WxH", value_parser = config::parse_size)]
     size: Option<(u32, u32)>,
     #[command(flatten)]
     options: OptionArgs,
@@ -104,13 +114,13 @@ struct WindowArgs {
 #[derive(Args)]
 struct RenderArgs {
     /// Shadertoy's iTime in seconds.
-    #[arg(long, default_value_t = 0.0, value_parser = frame_values::parse_time, allow_negative_numbers = true)]
+    #[arg(long, default_value_t = 0.0, value_parser = config::parse_time, allow_negative_numbers = true)]
     time: f64,
     /// Shadertoy's iMouse in pixels, origin bottom-left: X,Y (or X,Y,Z,W). Only X steers the camera.
-    #[arg(long, default_value = "0,0", value_parser = frame_values::parse_mouse, allow_hyphen_values = true)]
+    #[arg(long, default_value = "0,0", value_parser = config::parse_mouse, allow_hyphen_values = true)]
     mouse: [f32; 4],
     /// Frame size in pixels.
-    #[arg(long, default_value = "1000x563", value_name = "WxH", value_parser = frame_values::parse_size)]
+    #[arg(long, default_value = "1000x563", value_name = "WxH", value_parser = config::parse_size)]
     size: (u32, u32),
     /// Where to write the PNG.
     #[arg(long, value_name = "FILE.png")]
@@ -130,19 +140,19 @@ ffmpeg -framerate 30 -i DIR/frame-%06d.png -c:v libx264 -pix_fmt yuv420p clip.mp
 #[derive(Args)]
 struct RecordArgs {
     /// Time of the first frame in seconds.
-    #[arg(long, default_value_t = 0.0, value_parser = frame_values::parse_time, allow_negative_numbers = true)]
+    #[arg(long, default_value_t = 0.0, value_parser = config::parse_time, allow_negative_numbers = true)]
     from: f64,
     /// Time of the end of the clip in seconds (not included).
-    #[arg(long, value_parser = frame_values::parse_time, allow_negative_numbers = true)]
+    #[arg(long, value_parser = config::parse_time, allow_negative_numbers = true)]
     to: f64,
     /// Frames per second of animation time.
     #[arg(long, default_value_t = 30, value_parser = clap::value_parser!(u32).range(1..=1000))]
     fps: u32,
     /// Frame size in pixels.
-    #[arg(long, default_value = "1000x563", value_name = "WxH", value_parser = frame_values::parse_size)]
+    #[arg(long, default_value = "1000x563", value_name = "WxH", value_parser = config::parse_size)]
     size: (u32, u32),
     /// Shadertoy's iMouse for every frame: X,Y (or X,Y,Z,W).
-    #[arg(long, default_value = "0,0", value_parser = frame_values::parse_mouse, allow_hyphen_values = true)]
+    #[arg(long, default_value = "0,0", value_parser = config::parse_mouse, allow_hyphen_values = true)]
     mouse: [f32; 4],
     /// The folder for the frames (created when missing).
     #[arg(long, value_name = "DIR")]
@@ -154,17 +164,22 @@ struct RecordArgs {
 #[derive(Args)]
 struct BenchArgs {
     /// Frame size in pixels.
-    #[arg(long, default_value = "640x360", value_name = "WxH", value_parser = frame_values::parse_size)]
+    #[arg(long, default_value = "640x360", value_name = "WxH", value_parser = config::parse_size)]
     size: (u32, u32),
     /// Frames to time after the warm-up; the median of their times is reported.
     #[arg(long, default_value_t = 30, value_parser = clap::value_parser!(u32).range(1..=100_000))]
     frames: u32,
     /// Which entry point traces the frame: the product's fragment pass, the same functions from compute
-    /// (PASS = "compute"), or the original's GLSL through a Shadertoy host. Repeat it to time several side
-    /// by side, frame by frame in one run; the last line is then the first entry's median. Default: the
-    /// config's PASS.
+    /// (PASS = "compute"), or the original's algorithm restated in GLSL through a Shadertoy host. Repeat it
+    /// to time several side by side, frame by frame in one run; the last line is then the first entry's
+    /// median. Default: the config's PASS.
     #[arg(long, value_enum)]
-    entry: Vec<bench::Entry>,
+    entry: Vec<Entry>,
+    /// Also time this Shadertoy `mainImage` GLSL file through the Shadertoy host, side by side with the
+    /// entries (for example the original shader); ANTIALIASING_ENABLED and DEPTH reach it as #defines.
+    /// Repeatable.
+    #[arg(long, value_name = "FILE.glsl")]
+    glsl: Vec<PathBuf>,
     /// Sweep samples per pixel, DEPTH 1 to 8, both intersections and resolution at --size, with
     /// errors against a converged f64 reference; writes results.md, results.csv and tradeoff.png.
     #[arg(long, requires = "out")]
@@ -179,23 +194,13 @@ struct BenchArgs {
     options: OptionArgs,
 }
 
-/// The config keys, for the help text of every command.
-fn config_help() -> String {
-    let mut text = String::from("Config keys (for --set and the config file):\n");
-    for spec in OPTION_SPECS {
-        text.push_str(&format!(
-            "  {:<24} default {:<6} {}; {}\n",
-            spec.key,
-            spec.default,
-            config::describe_kind(spec.kind),
-            spec.help
-        ));
-    }
-    text.push_str(&format!(
-        "\nIn the window: drag with the left mouse button to steer the camera. Keys: {}.",
-        window::KEY_HELP
-    ));
-    text
+/// The config keys and the window's keys, for the help text of every command.
+fn options_help() -> String {
+    format!(
+        "{}\nIn the window: drag with the left mouse button to steer the camera. Keys: {}.",
+        config::help_text(),
+        window::key_help()
+    )
 }
 
 /// wgpu_hal is silenced by default: with no Vulkan driver, its loader
@@ -211,8 +216,8 @@ fn main() -> ExitCode {
         Some(Command::Bench(args)) => run_bench(&args),
         Some(Command::Record(args)) => run_record(&args),
         Some(Command::Serve(args)) => run_serve(&args),
-        Some(Command::ExampleConfig) => {
-            print!("{}", config::example_config());
+        Some(Command::ExampleConfig(args)) => {
+            print!("{}", if args.markdown { config::markdown_table() } else { config::example_config() });
             Ok(())
         }
     };
@@ -225,114 +230,67 @@ fn main() -> ExitCode {
     }
 }
 
-fn load_options(args: &OptionArgs) -> anyhow::Result<config::Options> {
-    Ok(config::load(args.config.as_deref(), &args.set)?)
-}
-
 fn run_window(args: &WindowArgs) -> anyhow::Result<()> {
-    let options = load_options(&args.options)?;
+    let options = args.options.options()?;
     // The file the options came from is watched: saving it applies the edit.
     let watched = match &args.options.config {
         Some(path) => Some(path.clone()),
         None => Some(PathBuf::from(config::DEFAULT_CONFIG_FILE)).filter(|path| path.exists()),
     };
-    let watch = watched.map(|path| spheres::config_watch::ConfigWatcher::new(path, args.options.set.clone()));
-    let shader = args.options.shader_source()?;
-    let shader_file = args.options.shader.clone();
-    window::run(options, args.size.unwrap_or(window::DEFAULT_WINDOW_SIZE), watch, shader, shader_file)
+    window::run(WindowSetup {
+        options,
+        size: args.size.unwrap_or(window::DEFAULT_WINDOW_SIZE),
+        watch: watched.map(|path| ConfigWatcher::new(path, args.options.set.clone())),
+        shader: args.options.shader()?,
+        shader_file: args.options.shader.clone(),
+    })
 }
 
 fn run_render(args: &RenderArgs) -> anyhow::Result<()> {
-    let options = load_options(&args.options)?;
-    anyhow::ensure!(
-        args.options.shader.is_none() || args.accumulate == 1,
-        "--shader and --accumulate do not combine yet: accumulation uses the built-in shader"
-    );
-    let gpu = Gpu::new()?;
-    let image = if args.accumulate > 1 {
-        let bar = indicatif::ProgressBar::new(u64::from(args.accumulate))
-            .with_style(progress_style("accumulating {pos}/{len} frames"));
-        let image =
-            accumulate::accumulate(&gpu, &options, args.size, args.time, args.mouse, args.accumulate, |done| {
-                bar.set_position(u64::from(done))
-            })?;
-        bar.finish_and_clear();
-        image
-    } else {
-        let mut renderer = offscreen::OffscreenRenderer::new(&gpu, &options, args.size)?;
-        if args.options.shader.is_some() {
-            renderer.renderer.set_shader(&gpu.device, &args.options.shader_source()?).map_err(anyhow::Error::msg)?;
-        }
-        renderer.render(&gpu, args.time, args.mouse)?
-    };
-    let provenance = Provenance {
-        time: args.time,
-        mouse: args.mouse,
-        size: args.size,
-        options,
-        adapter: gpu.adapter_description(),
-        accumulated_frames: args.accumulate,
-        shader: args.options.shader.as_ref().map(|path| path.display().to_string()),
-    };
-    provenance::write_png(&args.out, &image, &provenance)
-        .with_context(|| format!("cannot write the frame to {}", args.out.display()))?;
-    eprintln!(
-        "wrote {} ({}×{}, time {}, {})",
-        args.out.display(),
-        args.size.0,
-        args.size.1,
-        args.time,
-        gpu.adapter_description()
-    );
-    Ok(())
+    spheres::commands::render::run(&RenderRequest {
+        options: args.options.options()?,
+        shader: args.options.shader()?,
+        inputs: FrameInputs::new(args.time, args.size, args.mouse),
+        accumulate: args.accumulate,
+        out: args.out.clone(),
+    })
 }
 
 fn run_bench(args: &BenchArgs) -> anyhow::Result<()> {
-    anyhow::ensure!(
-        args.options.shader.is_none() || !args.sweep,
-        "the sweep measures the built-in shader; leave out --shader, or time one file without --sweep"
-    );
-    let options = load_options(&args.options)?;
-    let shader = args.options.shader_source()?;
-    let gpu = Gpu::new()?;
     if args.sweep {
-        return run_sweep(args, &gpu);
-    }
-    let chosen = if args.entry.is_empty() {
-        vec![match options.pass {
-            config::TracePass::Fragment => bench::Entry::Fragment,
-            config::TracePass::Compute => bench::Entry::Compute,
-        }]
-    } else {
-        args.entry.clone()
-    };
-    let measurements =
-        bench::measure_side_by_side(&gpu, &options, args.size, args.frames as usize, &chosen, &shader)?;
-    let settings: Vec<String> = options.key_values().iter().map(|(key, value)| format!("{key}={value}")).collect();
-    let entries: Vec<String> = chosen.iter().map(|entry| format!("{entry:?}")).collect();
-    println!("device: {}", gpu.adapter_description());
-    println!("size: {}x{}, entry: {}, {}", args.size.0, args.size.1, entries.join(" + "), settings.join(" "));
-    println!("shader: {}", shader.path);
-    let first = &measurements[0];
-    let source = match first.source {
-        bench::TimingSource::GpuTimestamps => "GPU timestamps around the pass",
-        bench::TimingSource::WallClock => "wall time from submit to idle (no timestamp queries on this adapter)",
-    };
-    println!("frames: {} after {} warm-up, timed by {source}", first.frames, bench::WARM_UP_FRAMES);
-    for (entry, measurement) in chosen.iter().zip(&measurements) {
-        println!(
-            "{:<8} median_ms: {:.3}, min_ms: {:.3}, max_ms: {:.3}",
-            format!("{entry:?}:").to_lowercase(),
-            measurement.median_ms,
-            measurement.min_ms,
-            measurement.max_ms
+        anyhow::ensure!(
+            args.options.shader.is_none(),
+            "the sweep measures the built-in shader; leave out --shader, or time one file without --sweep"
         );
+        anyhow::ensure!(
+            args.options.set.is_empty() && args.options.config.is_none(),
+            "--sweep sets the options itself; leave out --set and --config"
+        );
+        let out = args.out.as_deref().expect("clap requires --out with --sweep");
+        return spheres::commands::bench::sweep(args.size, args.frames, args.reference_grid, out);
     }
-    for (entry, measurement) in chosen.iter().zip(&measurements).skip(1) {
-        println!("ratio {:?}/{:?}: {:.2}", entry, chosen[0], measurement.median_ms / first.median_ms);
-    }
-    println!("median_ms_per_frame: {:.3}", first.median_ms);
-    Ok(())
+    spheres::commands::bench::run(&BenchRequest {
+        options: args.options.options()?,
+        shader: args.options.shader()?,
+        size: args.size,
+        frames: args.frames,
+        entries: args.entry.clone(),
+        glsl_files: args.glsl.clone(),
+    })
+}
+
+fn run_record(args: &RecordArgs) -> anyhow::Result<()> {
+    let request = RecordRequest {
+        options: args.options.options()?,
+        shader: args.options.shader()?,
+        from: args.from,
+        to: args.to,
+        fps: args.fps,
+        size: args.size,
+        mouse: args.mouse,
+        out: args.out.clone(),
+    };
+    spheres::commands::record::run(&request)
 }
 
 fn run_serve(args: &ServeArgs) -> anyhow::Result<()> {
@@ -348,83 +306,5 @@ fn run_serve(args: &ServeArgs) -> anyhow::Result<()> {
         root.display()
     );
     server.run();
-    Ok(())
-}
-
-/// A progress bar with an estimate of the time left, on stderr.
-fn progress_style(message: &str) -> indicatif::ProgressStyle {
-    indicatif::ProgressStyle::with_template(&format!("{{bar:40}} {message} ({{elapsed}} so far, about {{eta}} left)"))
-        .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar())
-}
-
-fn run_sweep(args: &BenchArgs, gpu: &Gpu) -> anyhow::Result<()> {
-    let out = args.out.as_deref().expect("clap requires --out with --sweep");
-    anyhow::ensure!(
-        args.options.set.is_empty() && args.options.config.is_none(),
-        "--sweep sets the options itself; leave out --set and --config"
-    );
-    let max = gpu.max_texture_size();
-    let doubled = (args.size.0.checked_mul(2), args.size.1.checked_mul(2));
-    anyhow::ensure!(
-        matches!(doubled, (Some(w), Some(h)) if w <= max && h <= max),
-        "--sweep also measures double the size, so --size may be at most {}x{} on this adapter",
-        max / 2,
-        max / 2
-    );
-    let cases = spheres::sweep::default_cases(args.size);
-    let bar = indicatif::ProgressBar::new(cases.len() as u64 + 1).with_style(progress_style("{msg}"));
-    bar.set_message(format!("converged reference ({0}×{0} samples per pixel, f64)", args.reference_grid));
-    let reference = spheres::sweep::converged_reference(args.size, args.reference_grid);
-    let rows = spheres::sweep::run(gpu, &cases, args.frames as usize, &reference, |name| {
-        bar.inc(1);
-        bar.set_message(name.to_string());
-    })?;
-    bar.finish_and_clear();
-    let device = gpu.adapter_description();
-    let written = spheres::sweep::write_outputs(out, &rows, &device, args.reference_grid)?;
-    print!("{}", spheres::sweep::markdown_table(&rows, &device, args.reference_grid));
-    for path in written {
-        eprintln!("wrote {}", path.display());
-    }
-    Ok(())
-}
-
-fn run_record(args: &RecordArgs) -> anyhow::Result<()> {
-    anyhow::ensure!(args.to > args.from, "--to ({}) must be later than --from ({})", args.to, args.from);
-    let options = load_options(&args.options)?;
-    // Frame i is at from + i / fps, exactly (no accumulated step error), for
-    // every i whose time lies before --to.
-    let frame_time = |index: u64| args.from + index as f64 / f64::from(args.fps);
-    let estimate = ((args.to - args.from) * f64::from(args.fps)).ceil();
-    anyhow::ensure!(estimate <= 10_000_000.0, "{estimate} frames is more than this command will write");
-    let mut count = (estimate as u64).saturating_sub(1);
-    while frame_time(count) < args.to {
-        count += 1;
-    }
-    std::fs::create_dir_all(&args.out).with_context(|| format!("cannot create {}", args.out.display()))?;
-    let shader = args.options.shader_source()?;
-    let gpu = Gpu::new()?;
-    let mut renderer = offscreen::OffscreenRenderer::new(&gpu, &options, args.size)?;
-    renderer.renderer.set_shader(&gpu.device, &shader).map_err(anyhow::Error::msg)?;
-    let adapter = gpu.adapter_description();
-    let bar = indicatif::ProgressBar::new(count).with_style(progress_style("frame {pos}/{len}"));
-    for index in 0..count {
-        let time = frame_time(index);
-        let image = renderer.render(&gpu, time, args.mouse)?;
-        let path = args.out.join(format!("frame-{index:06}.png"));
-        let provenance = Provenance {
-            time,
-            mouse: args.mouse,
-            size: args.size,
-            options,
-            adapter: adapter.clone(),
-            accumulated_frames: 1,
-            shader: args.options.shader.as_ref().map(|path| path.display().to_string()),
-        };
-        provenance::write_png(&path, &image, &provenance)?;
-        bar.inc(1);
-    }
-    bar.finish_and_clear();
-    eprintln!("wrote {count} frames to {} ({} fps, {}×{})", args.out.display(), args.fps, args.size.0, args.size.1);
     Ok(())
 }

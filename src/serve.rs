@@ -10,10 +10,12 @@
 //! Only `web/` and `shaders/` are served, only files directly inside them,
 //! and only to 127.0.0.1.
 
+//!
+//! May import `config` and `render` (for the shader's path).
+
 use std::path::{Path, PathBuf};
 
-use crate::config::{ConfigBuilder, Options, TracePass};
-use crate::frame_values;
+use crate::config::{self, ConfigBuilder, ConfigError, FrameValueError, Options, TracePass};
 
 /// The folders the page may load files from, relative to the root.
 const SERVED_FOLDERS: [&str; 2] = ["web", "shaders"];
@@ -26,6 +28,31 @@ const TIME_KEY: &str = "time";
 const MOUSE_KEY: &str = "mouse";
 const PRESENT_KEY: &str = "present";
 
+/// Why the server cannot start.
+#[derive(Debug, thiserror::Error)]
+pub enum ServeError {
+    #[error("{0} holds no web/index.html and shaders/raytracer.wgsl: run `spheres serve` from the repository, or name it with --root")]
+    NoPage(String),
+    #[error("cannot listen on 127.0.0.1:{port}: {message}; pick another --port (0 takes a free one)")]
+    Listen { port: u16, message: String },
+}
+
+/// What is wrong with the page's URL.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum PageError {
+    #[error("time: {0}")]
+    Time(FrameValueError),
+    #[error("mouse: {0}")]
+    Mouse(FrameValueError),
+    #[error("present: `{0}` is not a way to show frames: write canvas (the default) or copy")]
+    Present(String),
+    /// A config key's value, refused as `--set` refuses it.
+    #[error(transparent)]
+    Config(#[from] ConfigError),
+    #[error("URL parameter PASS: the page always draws the fragment pass; leave PASS out")]
+    ComputePass,
+}
+
 /// A bound server; [`PageServer::run`] answers requests until the process ends.
 pub struct PageServer {
     server: tiny_http::Server,
@@ -36,16 +63,12 @@ pub struct PageServer {
 impl PageServer {
     /// Binds 127.0.0.1:`port` (0 picks a free port) and serves from `root`,
     /// which must hold `web/index.html`.
-    pub fn bind(root: &Path, port: u16) -> anyhow::Result<Self> {
-        anyhow::ensure!(
-            root.join("web/index.html").is_file() && root.join(crate::shader::RAYTRACER_PATH).is_file(),
-            "{} holds no web/index.html and shaders/raytracer.wgsl: run `spheres serve` from the repository, \
-             or name it with --root",
-            root.display()
-        );
-        let server = tiny_http::Server::http(("127.0.0.1", port)).map_err(|error| {
-            anyhow::anyhow!("cannot listen on 127.0.0.1:{port}: {error}; pick another --port (0 takes a free one)")
-        })?;
+    pub fn bind(root: &Path, port: u16) -> Result<Self, ServeError> {
+        if !root.join("web/index.html").is_file() || !root.join(crate::render::shader::RAYTRACER_PATH).is_file() {
+            return Err(ServeError::NoPage(root.display().to_string()));
+        }
+        let server = tiny_http::Server::http(("127.0.0.1", port))
+            .map_err(|error| ServeError::Listen { port, message: error.to_string() })?;
         let port = server.server_addr().to_ip().map(|address| address.port()).unwrap_or(port);
         Ok(Self { server, root: root.to_path_buf(), port })
     }
@@ -136,42 +159,28 @@ pub struct PageSettings {
 
 /// Parses a URL query such as `time=1&mouse=250,0&DEPTH=5`. Every other key
 /// is a config key, with `--set`'s spelling, ranges and messages.
-pub fn parse_query(query: &str) -> Result<PageSettings, String> {
+pub fn parse_query(query: &str) -> Result<PageSettings, PageError> {
     let mut builder = ConfigBuilder::new();
     let mut settings = PageSettings { options: Options::default(), time: None, mouse: None, present_by_copy: false };
     for (key, value) in form_urlencoded::parse(query.as_bytes()) {
         match key.as_ref() {
-            TIME_KEY => settings.time = Some(frame_values::parse_time(&value).map_err(|e| format!("time: {e}"))?),
-            MOUSE_KEY => settings.mouse = Some(frame_values::parse_mouse(&value).map_err(|e| format!("mouse: {e}"))?),
+            TIME_KEY => settings.time = Some(config::parse_time(&value).map_err(PageError::Time)?),
+            MOUSE_KEY => settings.mouse = Some(config::parse_mouse(&value).map_err(PageError::Mouse)?),
             PRESENT_KEY => {
                 settings.present_by_copy = match value.as_ref() {
                     "canvas" => false,
                     "copy" => true,
-                    other => {
-                        return Err(format!(
-                            "present: `{other}` is not a way to show frames: write canvas (the default) or copy"
-                        ))
-                    }
+                    other => return Err(PageError::Present(other.to_string())),
                 }
             }
-            _ => builder.apply_override(&format!("{key}={value}")).map_err(as_url_error)?,
+            _ => builder.apply_url_parameter(&key, &value)?,
         }
     }
-    settings.options = builder.finish().map_err(as_url_error)?;
+    settings.options = builder.finish()?;
     if settings.options.pass != TracePass::Fragment {
-        return Err("URL parameter PASS: the page always draws the fragment pass; leave PASS out".to_string());
+        return Err(PageError::ComputePass);
     }
     Ok(settings)
-}
-
-/// The config's message, with the URL named where the command line's
-/// `--set` would be.
-fn as_url_error(error: crate::config::ConfigError) -> String {
-    let message = error.to_string();
-    match message.strip_prefix("--set ") {
-        Some(rest) => format!("URL parameter {rest}"),
-        None => message,
-    }
 }
 
 /// The JSON the page reads: the pipeline constants, the still frame's time
@@ -197,8 +206,8 @@ fn settings_response(query: &str) -> Response {
             });
             with_type(tiny_http::Response::from_data(body.to_string().into_bytes()), "application/json")
         }
-        Err(message) => with_type(
-            tiny_http::Response::from_data(serde_json::json!({ "error": message }).to_string().into_bytes())
+        Err(error) => with_type(
+            tiny_http::Response::from_data(serde_json::json!({ "error": error.to_string() }).to_string().into_bytes())
                 .with_status_code(400),
             "application/json",
         ),
@@ -246,14 +255,15 @@ mod tests {
 
     #[test]
     fn a_bad_query_is_refused_with_the_command_lines_message() {
-        let depth = parse_query("DEPTH=99").unwrap_err();
+        let message = |query: &str| parse_query(query).unwrap_err().to_string();
+        let depth = message("DEPTH=99");
         assert!(depth.starts_with("URL parameter DEPTH=99") && depth.contains("16"), "{depth}");
-        let typo = parse_query("DEPHT=3").unwrap_err();
+        let typo = message("DEPHT=3");
         assert!(typo.contains("DEPTH"), "suggests the right key: {typo}");
-        assert!(parse_query("time=soon").unwrap_err().starts_with("time:"));
-        assert!(parse_query("mouse=1").unwrap_err().starts_with("mouse:"));
-        assert!(parse_query("present=screen").unwrap_err().starts_with("present:"));
-        assert!(parse_query("PASS=compute").unwrap_err().starts_with("URL parameter PASS"));
+        assert!(message("time=soon").starts_with("time:"));
+        assert!(message("mouse=1").starts_with("mouse:"));
+        assert!(message("present=screen").starts_with("present:"));
+        assert!(message("PASS=compute").starts_with("URL parameter PASS"));
         assert!(parse_query("PASS=fragment").is_ok());
     }
 

@@ -14,7 +14,7 @@
 // canvas may stay black, show it too). document.title becomes "rendered"
 // then, or "error: …" when something failed. ?present=copy animates that way.
 
-// Every frame repeats after 2π seconds (see ANIMATION_PERIOD in src/renderer.rs).
+// Every frame repeats after 2π seconds (see ANIMATION_PERIOD in src/render/frame.rs).
 const ANIMATION_PERIOD = 2 * Math.PI;
 // FrameUniforms in shaders/raytracer.wgsl: resolution, time, padding, mouse, jitter, padding.
 const UNIFORM_FLOATS = 12;
@@ -57,7 +57,7 @@ function physicalSize() {
   ];
 }
 
-// Shadertoy's iMouse from pointer events, as src/mouse.rs builds it: xy the
+// Shadertoy's iMouse from pointer events, as src/window/mouse.rs builds it: xy the
 // drag position, z the click's x (negative once released), w the click's y
 // (positive only in the click's frame). In "continue" mode a new drag starts
 // where the last one left the camera instead of jumping to the cursor.

@@ -1,0 +1,96 @@
+//! `spheres bench`: several tracers timed side by side, the report printed
+//! on stdout (its last line `median_ms_per_frame: X`, for scripts); or, with
+//! `--sweep`, the speed/accuracy trade measured over many configurations.
+
+use std::path::{Path, PathBuf};
+
+use anyhow::Context as _;
+
+use super::progress_bar;
+use crate::config::Options;
+use crate::gpu::Gpu;
+use crate::measure::bench::{self, Entry, NamedTracer};
+use crate::measure::sweep;
+use crate::render::WgslSource;
+
+/// One configuration to time.
+pub struct BenchRequest {
+    pub options: Options,
+    pub shader: WgslSource,
+    pub size: (u32, u32),
+    pub frames: u32,
+    /// Built-in tracers; when empty and no GLSL file is named, the one
+    /// `PASS` names.
+    pub entries: Vec<Entry>,
+    /// Shadertoy `mainImage` files timed through the Shadertoy host.
+    pub glsl_files: Vec<PathBuf>,
+}
+
+/// Times the tracers and prints the report.
+pub fn run(request: &BenchRequest) -> anyhow::Result<()> {
+    let gpu = Gpu::new()?;
+    let options = &request.options;
+    let entries = if request.entries.is_empty() && request.glsl_files.is_empty() {
+        vec![Entry::of_pass(options.pass)]
+    } else {
+        request.entries.clone()
+    };
+    let mut tracers: Vec<NamedTracer> =
+        entries.iter().map(|entry| NamedTracer::entry(&gpu.device, *entry, options, &request.shader)).collect();
+    for path in &request.glsl_files {
+        let source = std::fs::read_to_string(path)
+            .with_context(|| format!("cannot read the GLSL shader {}", path.display()))?;
+        tracers.push(NamedTracer::glsl(&gpu.device, &path.display().to_string(), &source, options)?);
+    }
+    let measurements = bench::measure_side_by_side(&gpu, request.size, request.frames as usize, &tracers)?;
+    let settings: Vec<String> = options.key_values().iter().map(|(key, value)| format!("{key}={value}")).collect();
+    let names: Vec<&str> = tracers.iter().map(|tracer| tracer.name.as_str()).collect();
+    println!("device: {}", gpu.adapter_description());
+    println!("size: {}x{}, entry: {}, {}", request.size.0, request.size.1, names.join(" + "), settings.join(" "));
+    println!("shader: {}", request.shader.path());
+    let first = &measurements[0];
+    println!("frames: {} after {} warm-up, timed by {}", first.frames, bench::WARM_UP_FRAMES, first.source.describe());
+    for (tracer, measurement) in tracers.iter().zip(&measurements) {
+        println!(
+            "{:<8} median_ms: {:.3}, min_ms: {:.3}, max_ms: {:.3}",
+            format!("{}:", tracer.line_label),
+            measurement.median_ms,
+            measurement.min_ms,
+            measurement.max_ms
+        );
+    }
+    for (name, measurement) in names.iter().zip(&measurements).skip(1) {
+        println!("ratio {name}/{}: {:.2}", names[0], measurement.median_ms / first.median_ms);
+    }
+    println!("median_ms_per_frame: {:.3}", first.median_ms);
+    Ok(())
+}
+
+/// `bench --sweep`: the trade at `size`, written into `out`.
+pub fn sweep(size: (u32, u32), frames: u32, reference_grid: u32, out: &Path) -> anyhow::Result<()> {
+    let gpu = Gpu::new()?;
+    let max = gpu.max_texture_size();
+    let doubled = (size.0.checked_mul(2), size.1.checked_mul(2));
+    anyhow::ensure!(
+        matches!(doubled, (Some(w), Some(h)) if w <= max && h <= max),
+        "--sweep also measures double the size, so --size may be at most {}x{} on this adapter",
+        max / 2,
+        max / 2
+    );
+    let cases = sweep::default_cases(size);
+    let bar = progress_bar(cases.len() as u64 + 1, "{msg}");
+    bar.set_message(format!("converged reference ({reference_grid}×{reference_grid} samples per pixel, f64)"));
+    let reference = sweep::converged_reference(size, reference_grid);
+    let rows = sweep::run(&gpu, &cases, frames as usize, &reference, |name| {
+        bar.inc(1);
+        bar.set_message(name.to_string());
+    })?;
+    bar.finish_and_clear();
+    let device = gpu.adapter_description();
+    let written = sweep::write_outputs(out, &rows, &device, reference_grid)?;
+    print!("{}", sweep::markdown_table(&rows, &device, reference_grid));
+    for path in written {
+        eprintln!("wrote {}", path.display());
+    }
+    Ok(())
+}

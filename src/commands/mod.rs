@@ -1,0 +1,18 @@
+//! What each `spheres` command does, given its parsed arguments: the
+//! command line's work, kept in the library so that tests can call it.
+//! `main.rs` only parses the arguments and calls these.
+//!
+//! The top floor: may import everything else. Errors here are `anyhow`,
+//! for a person to read; the floors below return typed errors.
+
+pub mod bench;
+pub mod record;
+pub mod render;
+
+/// A progress bar on stderr with an estimate of the time left.
+pub(crate) fn progress_bar(length: u64, message: &str) -> indicatif::ProgressBar {
+    let style =
+        indicatif::ProgressStyle::with_template(&format!("{{bar:40}} {message} ({{elapsed}} so far, about {{eta}} left)"))
+            .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar());
+    indicatif::ProgressBar::new(length).with_style(style)
+}

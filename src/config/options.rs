@@ -1,0 +1,174 @@
+//! Every option, declared once: key, field, type, default, range, help and
+//! who reads it. Everything else (the `Options` struct and its defaults,
+//! `--help`, the example config, the README's table, the pipeline constants,
+//! the provenance of a PNG, the browser page's settings, the window's panel)
+//! is made from this table. Adding an option is one entry here, plus the
+//! `override` of the same name in the shader when it `reaches: Shader`.
+
+use super::table::{choice_enum, option_table};
+use super::ValueKind;
+
+choice_enum! {
+    /// How the shader intersects rays with spheres.
+    pub enum Intersection {
+        /// Relative to the surface point facing the room, with the stable root.
+        Robust = "robust",
+        /// The original's quadratic with the full centre.
+        Textbook = "textbook",
+    }
+}
+
+choice_enum! {
+    /// How a new drag in the window relates to the last one.
+    pub enum MouseMode {
+        /// A new drag continues from where the last one left the camera.
+        Continue = "continue",
+        /// As on the original page: the camera jumps to the pressed cursor.
+        Original = "original",
+    }
+}
+
+choice_enum! {
+    /// Which entry point of the shader traces the frame. Both run the same
+    /// functions and draw the same pixels.
+    pub enum TracePass {
+        /// The full-screen fragment pass the product is defined by.
+        Fragment = "fragment",
+        /// `cs_main` into a storage texture, then one copy pass to the target.
+        Compute = "compute",
+    }
+}
+
+option_table! {
+    keys {
+        ANTIALIASING_ENABLED {
+            field: antialiasing_enabled: bool = true,
+            kind: ValueKind::Boolean,
+            reaches: Shader,
+            help: "9 samples per pixel on a 3×3 grid 0.3 px apart instead of 1",
+        }
+        DEPTH {
+            field: depth: u32 = 3,
+            kind: ValueKind::Integer { min: 1, max: 16 },
+            reaches: Shader,
+            help: "Rays per sample: the primary ray plus up to DEPTH − 1 reflections",
+        }
+        START_FOV {
+            field: start_fov: f64 = 90.0,
+            kind: ValueKind::Number { min: 1.0, max: 179.0 },
+            reaches: Shader,
+            help: "Field of view in degrees, centre of its oscillation",
+        }
+        VARIANCE_FOV {
+            field: variance_fov: f64 = 20.0,
+            kind: ValueKind::Number { min: 0.0, max: 89.0 },
+            reaches: Shader,
+            help: "Amplitude of the field-of-view oscillation in degrees; START_FOV ± VARIANCE_FOV must stay within 1 to 179",
+        }
+        CAMERA_HEIGHT {
+            field: camera_height: f64 = 2.0,
+            kind: ValueKind::Number { min: 0.05, max: 4.95 },
+            reaches: Shader,
+            help: "Camera height; the floor is at 0 and the ceiling at 5",
+        }
+        RADIUS_OF_CAMERA_ORBIT {
+            field: radius_of_camera_orbit: f64 = 5.0,
+            kind: ValueKind::Number { min: 0.0, max: 5.0 },
+            reaches: Shader,
+            help: "Radius of the camera's orbit around the room's y axis; the side walls are at x = ±5",
+        }
+        JUMP_HEIGHT {
+            field: jump_height: f64 = 2.0,
+            kind: ValueKind::Number { min: 0.0, max: 3.0 },
+            reaches: Shader,
+            help: "Bounce amplitude of the four spheres; above 3 the big sphere would rise into the ceiling",
+        }
+        WALL_RADIUS {
+            field: wall_radius: f64 = 9000.0,
+            kind: ValueKind::Number { min: 100.0, max: 1e8 },
+            reaches: Shader,
+            help: "Radius of the six spheres that form the room; their surfaces stay where the seed puts them at any radius",
+        }
+        SAMPLE_GRID {
+            field: sample_grid: u32 = 0,
+            kind: ValueKind::Integer { min: 0, max: 16 },
+            reaches: Shader,
+            help: "Samples per pixel: 0 keeps the seed's (1, or 9 with ANTIALIASING_ENABLED); n from 1 to 16 takes n × n spread evenly over the pixel",
+        }
+        INTERSECTION {
+            field: intersection: Intersection = "robust",
+            kind: Intersection::KIND,
+            reaches: Shader,
+            help: "Ray-sphere intersection: \"robust\" stays exact in f32 at any WALL_RADIUS, \"textbook\" is the original's quadratic",
+        }
+        MOUSE_MODE {
+            field: mouse_mode: MouseMode = "continue",
+            kind: MouseMode::KIND,
+            reaches: Host,
+            help: "Window: \"continue\" starts a new drag where the last left the camera, \"original\" jumps to the cursor as the original page does",
+        }
+        PASS {
+            field: pass: TracePass = "fragment",
+            kind: TracePass::KIND,
+            reaches: Host,
+            help: "How frames are traced: \"fragment\" is the product's full-screen fragment pass, \"compute\" the same shader functions from a compute entry point, then copied to the target (faster on some GPUs, slower on lavapipe)",
+        }
+    }
+    internal {
+        /// Not a config key: makes shadow rays test the room spheres too,
+        /// which cannot change the frame; the tests use it to prove exactly that.
+        shadow_rays_test_walls: bool = false => SHADOW_RAYS_TEST_WALLS,
+    }
+}
+
+/// Smallest and largest field of view the oscillation may reach, in degrees.
+/// At 0° the projection plane moves to infinity, at 180° onto the camera.
+pub const FOV_LIMITS: (f64, f64) = (1.0, 179.0);
+
+impl Options {
+    /// Every option as `KEY = value` pairs, in [`OPTION_SPECS`] order: for
+    /// messages, the window title and PNG metadata.
+    pub fn key_values(&self) -> Vec<(&'static str, String)> {
+        OPTION_SPECS
+            .iter()
+            .map(|spec| (spec.key, self.value_text(spec.key).expect("every spec is a field")))
+            .collect()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn every_whole_number_range_fits_its_field() {
+        for spec in OPTION_SPECS {
+            if let ValueKind::Integer { min, max } = spec.kind {
+                assert!(min >= 0 && max <= i64::from(u32::MAX), "{}", spec.key);
+            }
+        }
+    }
+
+    #[test]
+    fn every_kind_stores_into_its_field_and_reads_back() {
+        // Storing the default through the checked path must give the
+        // default's text back: each field's type matches its kind.
+        let mut options = Options::default();
+        for spec in OPTION_SPECS {
+            let value: toml::Value = toml::from_str::<toml::Table>(&format!("v = {}", spec.default)).unwrap()["v"].clone();
+            let checked = super::super::parse::check_value(spec, &value).unwrap();
+            options.store(spec.key, checked);
+            assert_eq!(options.value_text(spec.key).unwrap(), spec.default, "{}", spec.key);
+        }
+        assert_eq!(options, Options::default());
+    }
+
+    #[test]
+    fn a_choice_reaches_the_shader_as_its_index() {
+        let textbook = Options { intersection: Intersection::Textbook, ..Options::default() };
+        let constant = textbook.pipeline_constants().into_iter().find(|(name, _)| *name == "INTERSECTION");
+        assert_eq!(constant, Some(("INTERSECTION", 1.0)));
+        assert_eq!(Intersection::from_name("robust"), Some(Intersection::Robust));
+        assert_eq!(Intersection::from_name("exact"), None);
+    }
+}

@@ -1,0 +1,304 @@
+//! Timing frames: GPU timestamps around a tracer's passes where the adapter
+//! has them, wall time from submit to completion otherwise.
+//!
+//! A measurement renders warm-up frames first (pipeline compilation, caches,
+//! clocks), then times each frame on its own and reports the median. The
+//! animation advances by 1/60 s per frame, as in the window, so the median is
+//! over a second or more of real motion rather than one still. Several
+//! tracers are timed side by side: each frame time is drawn by every tracer
+//! in turn before the clock moves on, so all of them see the same frames
+//! under the same conditions (a CPU device's load, a GPU's clocks).
+
+use std::time::Instant;
+
+use crate::config::{Options, TracePass};
+use crate::gpu::Gpu;
+use crate::render::{
+    ComputeTracer, FragmentTracer, FrameInputs, GlslError, OffscreenError, PassTimestamps, ShadertoyHost, Tracer,
+    WgslSource, COMPUTE_FORMAT,
+};
+
+/// The built-in tracers `spheres bench --entry` names.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+pub enum Entry {
+    /// The product's full-screen fragment pass.
+    Fragment,
+    /// `PASS = "compute"`: the same functions from `cs_main` into a storage
+    /// texture. Only that pass is timed, not the copy onto the target that
+    /// follows it in the window and `render`: on lavapipe, timestamps around
+    /// a compute pass that a render pass follows read far too little.
+    Compute,
+    /// Not the port: the original's algorithm restated in GLSL
+    /// (`shaders/original.glsl`) through the Shadertoy host.
+    Glsl,
+}
+
+impl Entry {
+    /// The entry `PASS` makes the window and `render` use.
+    pub fn of_pass(pass: TracePass) -> Self {
+        match pass {
+            TracePass::Fragment => Entry::Fragment,
+            TracePass::Compute => Entry::Compute,
+        }
+    }
+
+    /// The name the report's header and ratios use.
+    pub fn name(self) -> &'static str {
+        match self {
+            Entry::Fragment => "Fragment",
+            Entry::Compute => "Compute",
+            Entry::Glsl => "Glsl",
+        }
+    }
+
+    /// The tracer, drawing into [`COMPUTE_FORMAT`] targets; fragment and
+    /// compute take their WGSL from `source`.
+    pub fn tracer(self, device: &wgpu::Device, options: &Options, source: &WgslSource) -> Box<dyn Tracer> {
+        match self {
+            Entry::Fragment => Box::new(FragmentTracer::new(device, COMPUTE_FORMAT, options, source)),
+            Entry::Compute => Box::new(ComputeTracer::new(device, options, source)),
+            Entry::Glsl => Box::new(ShadertoyHost::original(device, COMPUTE_FORMAT, options)),
+        }
+    }
+}
+
+/// A tracer and the names the report gives it.
+pub struct NamedTracer {
+    /// In the header and the ratios: an entry's name, a GLSL file's path.
+    pub name: String,
+    /// At the start of its line of times: an entry's name in lower case.
+    pub line_label: String,
+    pub tracer: Box<dyn Tracer>,
+}
+
+impl NamedTracer {
+    pub fn entry(device: &wgpu::Device, entry: Entry, options: &Options, source: &WgslSource) -> Self {
+        Self {
+            name: entry.name().to_string(),
+            line_label: entry.name().to_lowercase(),
+            tracer: entry.tracer(device, options, source),
+        }
+    }
+
+    /// A Shadertoy `mainImage` shader (`bench --glsl FILE`) through the
+    /// Shadertoy host, with `ANTIALIASING_ENABLED` and `DEPTH` as defines.
+    pub fn glsl(device: &wgpu::Device, name: &str, source: &str, options: &Options) -> Result<Self, MeasureError> {
+        let host = ShadertoyHost::with_options(device, COMPUTE_FORMAT, source, options)
+            .map_err(|error| MeasureError::Glsl { name: name.to_string(), error })?;
+        Ok(Self { name: name.to_string(), line_label: name.to_string(), tracer: Box::new(host) })
+    }
+}
+
+/// How the frame times were taken.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum TimingSource {
+    /// Timestamp queries at the beginning and end of the tracer's passes.
+    GpuTimestamps,
+    /// Wall time from submit until the device is idle (no timestamp queries
+    /// on this adapter): includes submission and synchronisation overhead.
+    WallClock,
+}
+
+impl TimingSource {
+    /// How the times were taken, in words.
+    pub fn describe(self) -> &'static str {
+        match self {
+            TimingSource::GpuTimestamps => "GPU timestamps around the pass",
+            TimingSource::WallClock => "wall time from submit to idle (no timestamp queries on this adapter)",
+        }
+    }
+}
+
+/// One measured configuration.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Measurement {
+    pub median_ms: f64,
+    pub min_ms: f64,
+    pub max_ms: f64,
+    pub frames: usize,
+    pub source: TimingSource,
+}
+
+/// Why a measurement could not be made.
+#[derive(Debug, thiserror::Error)]
+pub enum MeasureError {
+    #[error("--frames must be at least 1")]
+    NoFrames,
+    #[error("name at least one --entry or --glsl")]
+    NothingToTime,
+    #[error("a frame of {width}×{height} pixels is not possible: width and height must each be from 1 to {max} on this adapter")]
+    BadSize { width: u32, height: u32, max: u32 },
+    #[error("waiting for the GPU failed: {0}")]
+    Poll(#[from] wgpu::PollError),
+    #[error("reading the GPU timestamps back failed: {0}")]
+    Timestamps(String),
+    #[error("wgpu reported errors while benchmarking: {0}")]
+    Validation(String),
+    #[error(transparent)]
+    Offscreen(#[from] OffscreenError),
+    #[error("{name} is not a Shadertoy shader the host can run:\n{error}")]
+    Glsl { name: String, error: GlslError },
+    #[error("cannot write {path}: {source}")]
+    Write { path: String, source: std::io::Error },
+    #[error("cannot draw the chart {path}: {message}")]
+    Chart { path: String, message: String },
+}
+
+/// Frames rendered and thrown away before timing starts.
+pub const WARM_UP_FRAMES: usize = 5;
+
+/// The time of the first measured frame, and the step between frames.
+const START_TIME: f64 = 1.0;
+const TIME_STEP: f64 = 1.0 / 60.0;
+
+/// Times `frames` frames of `options` at `size` through `entry`.
+pub fn measure(
+    gpu: &Gpu,
+    options: &Options,
+    size: (u32, u32),
+    frames: usize,
+    entry: Entry,
+) -> Result<Measurement, MeasureError> {
+    let tracer = NamedTracer::entry(&gpu.device, entry, options, &WgslSource::embedded());
+    let mut measurements = measure_side_by_side(gpu, size, frames, &[tracer])?;
+    Ok(measurements.remove(0))
+}
+
+/// Times `tracers` side by side, each drawing into the same
+/// [`COMPUTE_FORMAT`] target; one measurement per tracer, in order.
+pub fn measure_side_by_side(
+    gpu: &Gpu,
+    size: (u32, u32),
+    frames: usize,
+    tracers: &[NamedTracer],
+) -> Result<Vec<Measurement>, MeasureError> {
+    if frames == 0 {
+        return Err(MeasureError::NoFrames);
+    }
+    if tracers.is_empty() {
+        return Err(MeasureError::NothingToTime);
+    }
+    let max = gpu.max_texture_size();
+    if size.0 == 0 || size.1 == 0 || size.0 > max || size.1 > max {
+        return Err(MeasureError::BadSize { width: size.0, height: size.1, max });
+    }
+    let device = &gpu.device;
+    let texture = device.create_texture(&wgpu::TextureDescriptor {
+        label: Some("bench target"),
+        size: wgpu::Extent3d { width: size.0, height: size.1, depth_or_array_layers: 1 },
+        mip_level_count: 1,
+        sample_count: 1,
+        dimension: wgpu::TextureDimension::D2,
+        format: COMPUTE_FORMAT,
+        usage: wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::STORAGE_BINDING,
+        view_formats: &[],
+    });
+    let view = texture.create_view(&wgpu::TextureViewDescriptor::default());
+    let timestamps = device.features().contains(wgpu::Features::TIMESTAMP_QUERY).then(|| Timestamps::new(device));
+    let mut times = vec![Vec::with_capacity(frames); tracers.len()];
+    for index in 0..WARM_UP_FRAMES + frames {
+        let inputs = FrameInputs::new(START_TIME + index as f64 * TIME_STEP, size, [0.0; 4]);
+        for (named, times) in tracers.iter().zip(&mut times) {
+            let frame_ms = time_frame(gpu, named.tracer.as_ref(), &view, &inputs, timestamps.as_ref())?;
+            if index >= WARM_UP_FRAMES {
+                times.push(frame_ms);
+            }
+        }
+    }
+    let errors = gpu.take_errors();
+    if !errors.is_empty() {
+        return Err(MeasureError::Validation(errors.join("; ")));
+    }
+    let source = if timestamps.is_some() { TimingSource::GpuTimestamps } else { TimingSource::WallClock };
+    Ok(times
+        .into_iter()
+        .map(|mut times| {
+            times.sort_by(f64::total_cmp);
+            Measurement { median_ms: median(&times), min_ms: times[0], max_ms: times[times.len() - 1], frames, source }
+        })
+        .collect())
+}
+
+/// Renders one frame through `tracer` and returns its time in milliseconds.
+fn time_frame(
+    gpu: &Gpu,
+    tracer: &dyn Tracer,
+    view: &wgpu::TextureView,
+    inputs: &FrameInputs,
+    timestamps: Option<&Timestamps>,
+) -> Result<f64, MeasureError> {
+    let mut encoder = gpu.device.create_command_encoder(&wgpu::CommandEncoderDescriptor { label: Some("bench frame") });
+    let writes = timestamps.map(|t| PassTimestamps { query_set: &t.query_set, beginning: 0, end: 1 });
+    tracer.encode(&gpu.queue, &mut encoder, view, inputs, writes);
+    if let Some(timestamps) = timestamps {
+        timestamps.resolve(&mut encoder);
+    }
+    let submitted = Instant::now();
+    gpu.queue.submit([encoder.finish()]);
+    gpu.device.poll(wgpu::PollType::wait_indefinitely())?;
+    let wall_ms = submitted.elapsed().as_secs_f64() * 1000.0;
+    match timestamps {
+        Some(timestamps) => timestamps.read_ms(gpu),
+        None => Ok(wall_ms),
+    }
+}
+
+/// Median of sorted values.
+pub fn median(sorted: &[f64]) -> f64 {
+    let middle = sorted.len() / 2;
+    if sorted.len() % 2 == 1 {
+        sorted[middle]
+    } else {
+        (sorted[middle - 1] + sorted[middle]) / 2.0
+    }
+}
+
+/// Two timestamps per frame and the buffers to read them back.
+struct Timestamps {
+    query_set: wgpu::QuerySet,
+    resolve: wgpu::Buffer,
+    readback: wgpu::Buffer,
+}
+
+impl Timestamps {
+    fn new(device: &wgpu::Device) -> Self {
+        let query_set = device.create_query_set(&wgpu::QuerySetDescriptor {
+            label: Some("bench timestamps"),
+            ty: wgpu::QueryType::Timestamp,
+            count: 2,
+        });
+        let size = 2 * std::mem::size_of::<u64>() as u64;
+        let resolve = device.create_buffer(&wgpu::BufferDescriptor {
+            label: Some("bench timestamps resolve"),
+            size,
+            usage: wgpu::BufferUsages::QUERY_RESOLVE | wgpu::BufferUsages::COPY_SRC,
+            mapped_at_creation: false,
+        });
+        let readback = device.create_buffer(&wgpu::BufferDescriptor {
+            label: Some("bench timestamps readback"),
+            size,
+            usage: wgpu::BufferUsages::COPY_DST | wgpu::BufferUsages::MAP_READ,
+            mapped_at_creation: false,
+        });
+        Self { query_set, resolve, readback }
+    }
+
+    fn resolve(&self, encoder: &mut wgpu::CommandEncoder) {
+        encoder.resolve_query_set(&self.query_set, 0..2, &self.resolve, 0);
+        encoder.copy_buffer_to_buffer(&self.resolve, 0, &self.readback, 0, self.resolve.size());
+    }
+
+    /// The passes' duration in milliseconds, once the frame has completed.
+    fn read_ms(&self, gpu: &Gpu) -> Result<f64, MeasureError> {
+        let slice = self.readback.slice(..);
+        slice.map_async(wgpu::MapMode::Read, |_| {});
+        gpu.device.poll(wgpu::PollType::wait_indefinitely())?;
+        let ticks: [u64; 2] = {
+            let mapped = slice.get_mapped_range().map_err(|error| MeasureError::Timestamps(error.to_string()))?;
+            bytemuck::pod_read_unaligned(&mapped[..16])
+        };
+        self.readback.unmap();
+        let nanoseconds = ticks[1].wrapping_sub(ticks[0]) as f64 * f64::from(gpu.queue.get_timestamp_period());
+        Ok(nanoseconds / 1e6)
+    }
+}

@@ -1,0 +1,110 @@
+//! The raytracer's compute entry point (`cs_main`): the same tracing
+//! functions as the fragment pass, one invocation per pixel in 8×8 tiles,
+//! writing into a storage texture.
+//!
+//! As a [`Tracer`] it draws into any [`COMPUTE_FORMAT`] view of a texture
+//! with `STORAGE_BINDING` usage (the benchmark's target); the window and the
+//! PNGs get it through [`super::compute_copy`], which copies its frame onto
+//! targets that cannot be storage textures.
+
+use std::cell::RefCell;
+
+use super::shader::{self, WgslSource};
+use super::tracer::{PassTimestamps, Tracer};
+use super::uniforms::{create_uniform_buffer, uniform_layout_entry};
+use super::{FrameInputs, FrameUniforms};
+use crate::config::Options;
+
+/// The storage format `cs_main` writes (WGSL `rgba8unorm`).
+pub const COMPUTE_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba8Unorm;
+
+/// The compiled compute tracer for one set of options.
+pub struct ComputeTracer {
+    device: wgpu::Device,
+    pipeline: wgpu::ComputePipeline,
+    layout: wgpu::BindGroupLayout,
+    uniform_buffer: wgpu::Buffer,
+    /// The bind group of the last target drawn into: targets change only
+    /// when a window resizes, so it is made again only then.
+    bound: RefCell<Option<(wgpu::TextureView, wgpu::BindGroup)>>,
+}
+
+impl ComputeTracer {
+    pub fn new(device: &wgpu::Device, options: &Options, source: &WgslSource) -> Self {
+        let module = source.create_module(device);
+        let layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
+            label: Some("compute tracer layout"),
+            entries: &[
+                uniform_layout_entry(wgpu::ShaderStages::COMPUTE, std::mem::size_of::<FrameUniforms>()),
+                wgpu::BindGroupLayoutEntry {
+                    binding: 1,
+                    visibility: wgpu::ShaderStages::COMPUTE,
+                    ty: wgpu::BindingType::StorageTexture {
+                        access: wgpu::StorageTextureAccess::WriteOnly,
+                        format: COMPUTE_FORMAT,
+                        view_dimension: wgpu::TextureViewDimension::D2,
+                    },
+                    count: None,
+                },
+            ],
+        });
+        let pipeline_layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
+            label: Some("compute tracer pipeline layout"),
+            bind_group_layouts: &[Some(&layout)],
+            immediate_size: 0,
+        });
+        let constants = options.pipeline_constants();
+        let pipeline = device.create_compute_pipeline(&wgpu::ComputePipelineDescriptor {
+            label: Some("compute tracer"),
+            layout: Some(&pipeline_layout),
+            module: &module,
+            entry_point: Some(shader::COMPUTE_ENTRY),
+            compilation_options: wgpu::PipelineCompilationOptions { constants: &constants, ..Default::default() },
+            cache: None,
+        });
+        let uniform_buffer =
+            create_uniform_buffer(device, "compute frame uniforms", std::mem::size_of::<FrameUniforms>());
+        Self { device: device.clone(), pipeline, layout, uniform_buffer, bound: RefCell::new(None) }
+    }
+
+    fn bind_group_for(&self, target: &wgpu::TextureView) -> wgpu::BindGroup {
+        let mut bound = self.bound.borrow_mut();
+        if let Some((view, bind_group)) = bound.as_ref() {
+            if view == target {
+                return bind_group.clone();
+            }
+        }
+        let bind_group = self.device.create_bind_group(&wgpu::BindGroupDescriptor {
+            label: Some("compute tracer"),
+            layout: &self.layout,
+            entries: &[
+                wgpu::BindGroupEntry { binding: 0, resource: self.uniform_buffer.as_entire_binding() },
+                wgpu::BindGroupEntry { binding: 1, resource: wgpu::BindingResource::TextureView(target) },
+            ],
+        });
+        *bound = Some((target.clone(), bind_group.clone()));
+        bind_group
+    }
+}
+
+impl Tracer for ComputeTracer {
+    fn encode(
+        &self,
+        queue: &wgpu::Queue,
+        encoder: &mut wgpu::CommandEncoder,
+        target: &wgpu::TextureView,
+        inputs: &FrameInputs,
+        timestamps: Option<PassTimestamps<'_>>,
+    ) {
+        queue.write_buffer(&self.uniform_buffer, 0, bytemuck::bytes_of(&inputs.uniforms()));
+        let bind_group = self.bind_group_for(target);
+        let mut pass = encoder.begin_compute_pass(&wgpu::ComputePassDescriptor {
+            label: Some("compute tracer pass"),
+            timestamp_writes: timestamps.map(PassTimestamps::compute_pass),
+        });
+        pass.set_pipeline(&self.pipeline);
+        pass.set_bind_group(0, &bind_group, &[]);
+        let side = shader::COMPUTE_WORKGROUP_SIDE;
+        pass.dispatch_workgroups(inputs.size.0.div_ceil(side), inputs.size.1.div_ceil(side), 1);
+    }
+}

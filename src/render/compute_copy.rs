@@ -1,0 +1,128 @@
+//! `PASS = "compute"`: the frame traced by the compute entry point into a
+//! storage texture of its own, then copied onto the target by one
+//! full-screen triangle (`shaders/copy.wgsl`; the window's surface is BGRA
+//! and no storage texture, so a texture copy cannot do it).
+//!
+//! Both passes run the same tracing functions and give the same 8-bit
+//! pixels; this one exists because some GPUs run fragment shaders far slower
+//! than compute shaders.
+
+use std::cell::RefCell;
+
+use super::compute::{ComputeTracer, COMPUTE_FORMAT};
+use super::full_screen::{draw_full_screen, full_screen_pipeline};
+use super::shader::{self, WgslSource};
+use super::tracer::{PassTimestamps, Tracer};
+use super::FrameInputs;
+use crate::config::Options;
+
+/// The compute tracer, its storage texture and the copy onto the target.
+pub struct ComputeCopyTracer {
+    device: wgpu::Device,
+    tracer: ComputeTracer,
+    copy_layout: wgpu::BindGroupLayout,
+    copy_pipeline: wgpu::RenderPipeline,
+    /// Follows the size of the frames asked for.
+    traced: RefCell<TracedTexture>,
+}
+
+/// The storage texture `cs_main` writes, and the copy pass's view of it.
+struct TracedTexture {
+    size: (u32, u32),
+    view: wgpu::TextureView,
+    copy_bind_group: wgpu::BindGroup,
+}
+
+impl ComputeCopyTracer {
+    pub fn new(
+        device: &wgpu::Device,
+        target_format: wgpu::TextureFormat,
+        options: &Options,
+        source: &WgslSource,
+    ) -> Self {
+        let copy_layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
+            label: Some("copy of the traced frame"),
+            entries: &[wgpu::BindGroupLayoutEntry {
+                binding: 0,
+                visibility: wgpu::ShaderStages::FRAGMENT,
+                ty: wgpu::BindingType::Texture {
+                    sample_type: wgpu::TextureSampleType::Float { filterable: false },
+                    view_dimension: wgpu::TextureViewDimension::D2,
+                    multisampled: false,
+                },
+                count: None,
+            }],
+        });
+        let module = device.create_shader_module(wgpu::ShaderModuleDescriptor {
+            label: Some("shaders/copy.wgsl"),
+            source: wgpu::ShaderSource::Wgsl(shader::COPY_WGSL.into()),
+        });
+        let pipeline_layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
+            label: Some("copy of the traced frame"),
+            bind_group_layouts: &[Some(&copy_layout)],
+            immediate_size: 0,
+        });
+        let copy_pipeline = full_screen_pipeline(
+            device,
+            &pipeline_layout,
+            (&module, "vs_main"),
+            (&module, "fs_main"),
+            &[],
+            target_format,
+        );
+        let traced = create_traced_texture(device, &copy_layout, (1, 1));
+        Self {
+            device: device.clone(),
+            tracer: ComputeTracer::new(device, options, source),
+            copy_layout,
+            copy_pipeline,
+            traced: RefCell::new(traced),
+        }
+    }
+}
+
+impl Tracer for ComputeCopyTracer {
+    /// The timestamps bracket the tracing; the copy, one texel per pixel, is
+    /// left out. On lavapipe they read far too little here anyway (0.06 ms
+    /// for a 130 ms frame: the render pass after the compute pass upsets
+    /// them), which is why `spheres bench` times [`ComputeTracer`] alone.
+    fn encode(
+        &self,
+        queue: &wgpu::Queue,
+        encoder: &mut wgpu::CommandEncoder,
+        target: &wgpu::TextureView,
+        inputs: &FrameInputs,
+        timestamps: Option<PassTimestamps<'_>>,
+    ) {
+        let mut traced = self.traced.borrow_mut();
+        if traced.size != inputs.size {
+            *traced = create_traced_texture(&self.device, &self.copy_layout, inputs.size);
+        }
+        self.tracer.encode(queue, encoder, &traced.view, inputs, timestamps);
+        draw_full_screen(encoder, target, &self.copy_pipeline, &traced.copy_bind_group, None);
+    }
+}
+
+fn create_traced_texture(
+    device: &wgpu::Device,
+    copy_layout: &wgpu::BindGroupLayout,
+    (width, height): (u32, u32),
+) -> TracedTexture {
+    let texture = device.create_texture(&wgpu::TextureDescriptor {
+        label: Some("traced frame"),
+        size: wgpu::Extent3d { width, height, depth_or_array_layers: 1 },
+        mip_level_count: 1,
+        sample_count: 1,
+        dimension: wgpu::TextureDimension::D2,
+        format: COMPUTE_FORMAT,
+        usage: wgpu::TextureUsages::STORAGE_BINDING | wgpu::TextureUsages::TEXTURE_BINDING,
+        view_formats: &[],
+    });
+    let view = texture.create_view(&wgpu::TextureViewDescriptor::default());
+    let copy_bind_group = device.create_bind_group(&wgpu::BindGroupDescriptor {
+        label: Some("copy of the traced frame"),
+        layout: copy_layout,
+        entries: &[wgpu::BindGroupEntry { binding: 0, resource: wgpu::BindingResource::TextureView(&view) }],
+    });
+    TracedTexture { size: (width, height), view, copy_bind_group }
+}

@@ -1,0 +1,77 @@
+//! What changes from frame to frame, and the uniform block it becomes.
+//!
+//! WGSL lays out a uniform struct by its own rules (a `vec4<f32>` is aligned
+//! to 16 bytes, a `vec2<f32>` to 8), and a `#[repr(C)]` Rust struct by C's. The
+//! two agree only when the fields are arranged in 16-byte groups with explicit
+//! padding, as in [`FrameUniforms`]; the tests check its size and every
+//! offset against naga's reflection of the shader so that they cannot drift.
+
+use bytemuck::{Pod, Zeroable};
+
+/// What changes from frame to frame.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct FrameInputs {
+    /// Shadertoy's `iTime`, in seconds.
+    pub time: f64,
+    /// Width and height of the target in pixels.
+    pub size: (u32, u32),
+    /// Shadertoy's `iMouse` in pixels, origin bottom-left.
+    pub mouse: [f32; 4],
+    /// Offset in pixels of every sample; (0, 0) except when accumulating.
+    pub jitter: [f32; 2],
+}
+
+/// Every frame repeats after this many seconds of `iTime`, exactly.
+///
+/// Time enters the shader only through sin and cos: the orbit, sway and field
+/// of view through sin/cos(iTime − iMouse.x / 100) (period 2π), the camera's
+/// bob through cos(iTime) (2π), and the bounces through |sin(k · iTime)| for
+/// k = 3, 1, 2 and 1.5, whose periods π/3, π, π/2 and 2π/3 all divide 2π.
+pub const ANIMATION_PERIOD: f64 = std::f64::consts::TAU;
+
+impl FrameInputs {
+    /// An ordinary frame: no jitter.
+    pub fn new(time: f64, size: (u32, u32), mouse: [f32; 4]) -> Self {
+        Self { time, size, mouse, jitter: [0.0; 2] }
+    }
+
+    /// The time handed to the shader: `time` reduced into [0, 2π) in f64.
+    /// The frame is the same (see [`ANIMATION_PERIOD`]), but an f32 of at
+    /// most 2π keeps 7 significant digits after the point where an f32 of
+    /// 10⁷ seconds keeps none, and the shader's sin and cos are exact only
+    /// for small arguments. So a demo left running for months, or
+    /// `--time 10000001`, renders as precisely as second 1.
+    pub fn shader_time(&self) -> f32 {
+        self.time.rem_euclid(ANIMATION_PERIOD) as f32
+    }
+
+    /// The uniform block the shader reads for these inputs.
+    pub fn uniforms(&self) -> FrameUniforms {
+        FrameUniforms {
+            resolution: [self.size.0 as f32, self.size.1 as f32],
+            time: self.shader_time(),
+            padding: 0.0,
+            mouse: self.mouse,
+            jitter: self.jitter,
+            padding_end: [0.0; 2],
+        }
+    }
+}
+
+/// Mirrors `FrameUniforms` in `shaders/raytracer.wgsl`, field for field.
+#[repr(C)]
+#[derive(Debug, Clone, Copy, PartialEq, Pod, Zeroable)]
+pub struct FrameUniforms {
+    /// Shadertoy's `iResolution.xy`: the target's size in pixels.
+    pub resolution: [f32; 2],
+    /// Shadertoy's `iTime`, in seconds.
+    pub time: f32,
+    /// Keeps `mouse` on a 16-byte boundary.
+    pub padding: f32,
+    /// Shadertoy's `iMouse`, in pixels with the origin bottom-left.
+    pub mouse: [f32; 4],
+    /// Pixel offset of every sample, for accumulating jittered frames.
+    pub jitter: [f32; 2],
+    /// Rounds the block up to a multiple of 16 bytes.
+    pub padding_end: [f32; 2],
+}

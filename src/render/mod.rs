@@ -1,0 +1,34 @@
+//! Drawing the scene on the GPU: the tracers (the fragment pass, the compute
+//! entry point, the Shadertoy host), the [`Renderer`] that picks one by the
+//! options, and the frames it draws offscreen or accumulates.
+//!
+//! May import `config` and `gpu`; nothing here knows about windows,
+//! measurements or files.
+
+mod accumulate;
+mod compute;
+mod compute_copy;
+mod fragment;
+mod frame;
+mod full_screen;
+mod offscreen;
+mod pixels;
+mod renderer;
+pub mod shader;
+mod shadertoy;
+mod tracer;
+mod uniforms;
+
+pub use accumulate::{accumulate, jitter_offset, Accumulator};
+pub use compute::{ComputeTracer, COMPUTE_FORMAT};
+pub use compute_copy::ComputeCopyTracer;
+pub use fragment::FragmentTracer;
+pub use frame::{FrameInputs, FrameUniforms, ANIMATION_PERIOD};
+pub use full_screen::{draw_full_screen, full_screen_pipeline};
+pub use offscreen::{render_frame, OffscreenError, OffscreenRenderer, LINEAR_FORMAT, OFFSCREEN_FORMAT};
+pub use pixels::{linear_to_rgba8, to_unorm8};
+pub use renderer::Renderer;
+pub use shader::{ShaderError, WgslSource};
+pub use shadertoy::{GlslError, ShadertoyHost, ORIGINAL_GLSL, ORIGINAL_GLSL_PATH};
+pub use tracer::{PassTimestamps, Tracer};
+pub use uniforms::UniformBinding;

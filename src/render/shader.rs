@@ -1,0 +1,123 @@
+//! Where the WGSL lives: one file, compiled into the binary, or a file the
+//! user names with `--shader`, checked by naga before anything builds it.
+//!
+//! The window, the offscreen path and the tests all take the shader from
+//! here, so there is exactly one copy of it. A [`WgslSource`] can only be
+//! made through a check, so every one the renderer gets has passed it.
+
+/// Path of the raytracer relative to the repository root, for messages.
+pub const RAYTRACER_PATH: &str = "shaders/raytracer.wgsl";
+
+/// The raytracer's source, embedded at build time.
+pub const RAYTRACER_WGSL: &str = include_str!("../../shaders/raytracer.wgsl");
+
+/// Vertex and fragment entry points of the full-screen pass.
+pub const VERTEX_ENTRY: &str = "vs_main";
+pub const FRAGMENT_ENTRY: &str = "fs_main";
+
+/// The compute entry point that traces the same pixels (`PASS = "compute"`,
+/// `spheres bench --entry compute`).
+pub const COMPUTE_ENTRY: &str = "cs_main";
+
+/// The pass that copies a frame traced by [`COMPUTE_ENTRY`] onto the target.
+pub const COPY_WGSL: &str = include_str!("../../shaders/copy.wgsl");
+
+/// Side of the compute entry point's square workgroup, as in `@workgroup_size`.
+pub const COMPUTE_WORKGROUP_SIDE: u32 = 8;
+
+/// Why a shader cannot be used.
+#[derive(Debug, thiserror::Error)]
+pub enum ShaderError {
+    #[error("{path}: cannot read the shader: {source}")]
+    Unreadable { path: String, source: std::io::Error },
+    /// naga's diagnostic, with file, line and column.
+    #[error("{0}")]
+    Invalid(String),
+    #[error("{path}: the shader has no entry point `{entry}`")]
+    MissingEntryPoint { path: String, entry: &'static str },
+    #[error("{path}: the shader lacks the override constants {}", names.join(", "))]
+    MissingOverrides { path: String, names: Vec<&'static str> },
+    /// naga accepted it, wgpu did not.
+    #[error("{path}: wgpu refused the shader: {message}")]
+    Refused { path: String, message: String },
+}
+
+/// WGSL source that passed [`WgslSource::check`], with the name its
+/// diagnostics use.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct WgslSource {
+    path: String,
+    code: String,
+}
+
+impl WgslSource {
+    /// The shader compiled into the binary (the tests check it).
+    pub fn embedded() -> Self {
+        Self { path: RAYTRACER_PATH.to_string(), code: RAYTRACER_WGSL.to_string() }
+    }
+
+    /// A shader read from `path` and checked.
+    pub fn from_file(path: &std::path::Path) -> Result<Self, ShaderError> {
+        let shown = path.display().to_string();
+        let code = std::fs::read_to_string(path)
+            .map_err(|source| ShaderError::Unreadable { path: shown.clone(), source })?;
+        Self::from_code(&shown, code)
+    }
+
+    /// Source text named `path` in diagnostics, checked.
+    pub fn from_code(path: &str, code: String) -> Result<Self, ShaderError> {
+        let source = Self { path: path.to_string(), code };
+        source.check()?;
+        Ok(source)
+    }
+
+    /// The file's path, or [`RAYTRACER_PATH`] for the embedded shader.
+    pub fn path(&self) -> &str {
+        &self.path
+    }
+
+    pub fn code(&self) -> &str {
+        &self.code
+    }
+
+    /// Whether this is the shader compiled into the binary.
+    pub fn is_embedded(&self) -> bool {
+        self.path == RAYTRACER_PATH && self.code == RAYTRACER_WGSL
+    }
+
+    /// The shader module for `device`.
+    pub fn create_module(&self, device: &wgpu::Device) -> wgpu::ShaderModule {
+        device.create_shader_module(wgpu::ShaderModuleDescriptor {
+            label: Some(&self.path),
+            source: wgpu::ShaderSource::Wgsl(self.code.as_str().into()),
+        })
+    }
+
+    /// Parses and validates the WGSL with naga, as wgpu will, and checks
+    /// that it has the raytracer's entry points and options.
+    pub fn check(&self) -> Result<(), ShaderError> {
+        // naga's diagnostics start with "error: ", which the callers add themselves.
+        let invalid = |text: String| ShaderError::Invalid(text.trim_start_matches("error: ").to_string());
+        let module = naga::front::wgsl::parse_str(&self.code)
+            .map_err(|error| invalid(error.emit_to_string_with_path(&self.code, &self.path)))?;
+        naga::valid::Validator::new(naga::valid::ValidationFlags::all(), naga::valid::Capabilities::all())
+            .validate(&module)
+            .map_err(|error| invalid(error.emit_to_string_with_path(&self.code, &self.path)))?;
+        for entry in [VERTEX_ENTRY, FRAGMENT_ENTRY, COMPUTE_ENTRY] {
+            if !module.entry_points.iter().any(|point| point.name == entry) {
+                return Err(ShaderError::MissingEntryPoint { path: self.path.clone(), entry });
+            }
+        }
+        let overrides: Vec<&str> = module.overrides.iter().filter_map(|(_, o)| o.name.as_deref()).collect();
+        let names: Vec<&'static str> = crate::config::Options::default()
+            .pipeline_constants()
+            .into_iter()
+            .map(|(name, _)| name)
+            .filter(|name| !overrides.contains(name))
+            .collect();
+        if !names.is_empty() {
+            return Err(ShaderError::MissingOverrides { path: self.path.clone(), names });
+        }
+        Ok(())
+    }
+}

@@ -1,0 +1,173 @@
+//! A Shadertoy-style host on wgpu: runs a GLSL `mainImage` shader the way
+//! Shadertoy and the seed's WebGL2 page do, one full-screen pass with
+//! `iResolution`, `iTime` and `iMouse`.
+//!
+//! It exists as the yardstick of `spheres bench`: the original shader
+//! (`bench --glsl FILE`) or its algorithm restated in GLSL
+//! (`shaders/original.glsl`, `bench --entry glsl`), compiled by naga's GLSL
+//! front end and drawn through the same wgpu device, target and timestamps
+//! as the port, so that they can be timed side by side.
+
+use std::borrow::Cow;
+
+use bytemuck::{Pod, Zeroable};
+
+use super::full_screen::{draw_full_screen, full_screen_pipeline};
+use super::tracer::{PassTimestamps, Tracer};
+use super::uniforms::UniformBinding;
+use super::FrameInputs;
+use crate::config::Options;
+
+/// Path of the original's GLSL relative to the repository root, for messages.
+pub const ORIGINAL_GLSL_PATH: &str = "shaders/original.glsl";
+
+/// The original's algorithm in GLSL, embedded at build time.
+pub const ORIGINAL_GLSL: &str = include_str!("../../shaders/original.glsl");
+
+/// What the host puts before the user's shader: Shadertoy's uniforms and
+/// the colour output.
+const FRAGMENT_PRELUDE: &str = "#version 450
+layout(set = 0, binding = 0) uniform ShadertoyInputs {
+    vec3 iResolution;
+    float iTime;
+    vec4 iMouse;
+};
+layout(location = 0) out vec4 shadertoyColour;
+";
+
+/// What the host puts after it. wgpu's fragment position has its origin at
+/// the top-left corner; Shadertoy's `fragCoord` at the bottom-left.
+const FRAGMENT_EPILOGUE: &str = "
+void main() {
+    mainImage(shadertoyColour, vec2(gl_FragCoord.x, iResolution.y - gl_FragCoord.y));
+}
+";
+
+/// One triangle over the whole target, from the vertex index alone.
+const VERTEX_GLSL: &str = "#version 450
+void main() {
+    vec2 corner = vec2(float((gl_VertexIndex << 1) & 2), float(gl_VertexIndex & 2));
+    gl_Position = vec4(corner * 2.0 - 1.0, 0.0, 1.0);
+}
+";
+
+/// Shadertoy's uniform block in std140 layout: `iResolution` (a vec3) and
+/// `iTime` share the first 16 bytes.
+#[repr(C)]
+#[derive(Debug, Clone, Copy, PartialEq, Pod, Zeroable)]
+struct ShadertoyInputs {
+    resolution: [f32; 3],
+    time: f32,
+    mouse: [f32; 4],
+}
+
+/// A compiled Shadertoy shader for one target format.
+pub struct ShadertoyHost {
+    pipeline: wgpu::RenderPipeline,
+    uniforms: UniformBinding,
+}
+
+/// A GLSL shader naga refused, with its diagnostic (source lines included).
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+#[error("{0}")]
+pub struct GlslError(pub String);
+
+impl ShadertoyHost {
+    /// Compiles the original's GLSL with the two options it takes from the
+    /// config, `ANTIALIASING_ENABLED` and `DEPTH`, as preprocessor defines;
+    /// the others keep the seed's values there.
+    pub fn original(device: &wgpu::Device, target_format: wgpu::TextureFormat, options: &Options) -> Self {
+        Self::with_options(device, target_format, ORIGINAL_GLSL, options)
+            .expect("shaders/original.glsl compiles (the tests check it)")
+    }
+
+    /// Compiles a Shadertoy shader of this scene with the two options such a
+    /// shader takes as preprocessor defines: `ANTIALIASING_ENABLED` (0 or 1)
+    /// and `DEPTH` (the original shader's own, see `bench --glsl`).
+    pub fn with_options(
+        device: &wgpu::Device,
+        target_format: wgpu::TextureFormat,
+        mainimage_source: &str,
+        options: &Options,
+    ) -> Result<Self, GlslError> {
+        let antialiasing = if options.antialiasing_enabled { "1" } else { "0" };
+        let depth = options.depth.to_string();
+        let defines = [("ANTIALIASING_ENABLED", antialiasing), ("DEPTH", depth.as_str())];
+        Self::new(device, target_format, mainimage_source, &defines)
+    }
+
+    /// Compiles a Shadertoy shader (a GLSL file that defines `mainImage`).
+    /// naga checks it first, so a shader it cannot take comes back as its
+    /// diagnostic instead of a wgpu validation panic.
+    pub fn new(
+        device: &wgpu::Device,
+        target_format: wgpu::TextureFormat,
+        mainimage_source: &str,
+        defines: &[(&str, &str)],
+    ) -> Result<Self, GlslError> {
+        let fragment_source = format!("{FRAGMENT_PRELUDE}{mainimage_source}{FRAGMENT_EPILOGUE}");
+        check_glsl(&fragment_source, naga::ShaderStage::Fragment, defines)?;
+        let vertex = device.create_shader_module(wgpu::ShaderModuleDescriptor {
+            label: Some("shadertoy host vertex"),
+            source: wgpu::ShaderSource::Glsl {
+                shader: Cow::Borrowed(VERTEX_GLSL),
+                stage: naga::ShaderStage::Vertex,
+                defines: &[],
+            },
+        });
+        let fragment = device.create_shader_module(wgpu::ShaderModuleDescriptor {
+            label: Some("shadertoy mainImage"),
+            source: wgpu::ShaderSource::Glsl {
+                shader: Cow::Owned(fragment_source),
+                stage: naga::ShaderStage::Fragment,
+                defines,
+            },
+        });
+        let uniforms = UniformBinding::new(
+            device,
+            "shadertoy inputs",
+            wgpu::ShaderStages::FRAGMENT,
+            std::mem::size_of::<ShadertoyInputs>(),
+        );
+        let layout = uniforms.pipeline_layout(device, "shadertoy host pipeline layout");
+        let pipeline =
+            full_screen_pipeline(device, &layout, (&vertex, "main"), (&fragment, "main"), &[], target_format);
+        Ok(Self { pipeline, uniforms })
+    }
+}
+
+impl Tracer for ShadertoyHost {
+    /// Like Shadertoy, the host hands the shader the raw time as an f32 (no
+    /// reduction) and the mouse as given.
+    fn encode(
+        &self,
+        queue: &wgpu::Queue,
+        encoder: &mut wgpu::CommandEncoder,
+        target: &wgpu::TextureView,
+        inputs: &FrameInputs,
+        timestamps: Option<PassTimestamps<'_>>,
+    ) {
+        let uniforms = ShadertoyInputs {
+            resolution: [inputs.size.0 as f32, inputs.size.1 as f32, 1.0],
+            time: inputs.time as f32,
+            mouse: inputs.mouse,
+        };
+        queue.write_buffer(&self.uniforms.buffer, 0, bytemuck::bytes_of(&uniforms));
+        let writes = timestamps.map(PassTimestamps::render_pass);
+        draw_full_screen(encoder, target, &self.pipeline, &self.uniforms.bind_group, writes);
+    }
+}
+
+/// Parses and validates GLSL with naga, as wgpu will, and returns naga's
+/// diagnostic (source lines included) when it fails.
+fn check_glsl(source: &str, stage: naga::ShaderStage, defines: &[(&str, &str)]) -> Result<(), GlslError> {
+    let mut options = naga::front::glsl::Options::from(stage);
+    options.defines = defines.iter().map(|(key, value)| (key.to_string(), value.to_string())).collect();
+    let module = naga::front::glsl::Frontend::default()
+        .parse(&options, source)
+        .map_err(|errors| GlslError(errors.emit_to_string(source)))?;
+    naga::valid::Validator::new(naga::valid::ValidationFlags::all(), naga::valid::Capabilities::all())
+        .validate(&module)
+        .map_err(|error| GlslError(error.emit_to_string(source)))?;
+    Ok(())
+}

@@ -1,0 +1,338 @@
+//! Everything that exists while the window is open, and what it does with
+//! a frame: draw it, present it, or skip it (a 0×0, hidden or outdated
+//! window, a lost surface or device) without failing.
+
+use std::sync::Arc;
+use std::time::Instant;
+
+use anyhow::Context as _;
+use winit::dpi::LogicalSize;
+use winit::event_loop::ActiveEventLoop;
+use winit::window::{Fullscreen, Window};
+
+use super::clock::AnimationClock;
+use super::converge::{Converging, CONVERGE_FRAMES};
+use super::keys::{self, Action};
+use super::mouse::ShadertoyMouse;
+use super::surface::GpuParts;
+use super::title::{Activity, TitleBar};
+use crate::config::Options;
+use crate::output::{write_png, Provenance};
+use crate::render::{FrameInputs, OffscreenRenderer, Tracer as _, WgslSource, OFFSCREEN_FORMAT};
+
+pub struct WindowState {
+    pub window: Arc<Window>,
+    /// Surface, device and renderer: replaced as a whole after a lost device.
+    pub parts: GpuParts,
+    pub mouse: ShadertoyMouse,
+    clock: AnimationClock,
+    /// False while the window is minimized or fully covered.
+    pub visible: bool,
+    /// When the window stopped being visible, so that its clock can skip it.
+    hidden_since: Option<Instant>,
+    title: TitleBar,
+    /// The inputs of the last frame drawn, for screenshots.
+    last_inputs: Option<FrameInputs>,
+    /// While paused, after C.
+    converging: Option<Converging>,
+}
+
+impl WindowState {
+    pub fn new(
+        event_loop: &ActiveEventLoop,
+        options: &Options,
+        size: (u32, u32),
+        shader: &WgslSource,
+    ) -> anyhow::Result<Self> {
+        let attributes = Window::default_attributes()
+            .with_title("Bouncing spheres")
+            .with_inner_size(LogicalSize::new(size.0, size.1));
+        let window = Arc::new(event_loop.create_window(attributes).context("cannot create the window")?);
+        let parts = GpuParts::new(&window, options, shader)?;
+        let physical = window.inner_size();
+        let now = Instant::now();
+        let mut state = Self {
+            window,
+            parts,
+            mouse: ShadertoyMouse::new(options.mouse_mode),
+            clock: AnimationClock::new(now),
+            visible: true,
+            hidden_since: None,
+            title: TitleBar::new(now),
+            last_inputs: None,
+            converging: None,
+        };
+        state.resize(physical.width, physical.height);
+        Ok(state)
+    }
+
+    fn options(&self) -> Options {
+        *self.parts.renderer.options()
+    }
+
+    fn shader(&self) -> &WgslSource {
+        self.parts.renderer.source()
+    }
+
+    /// After a lost device: a new instance, adapter, device, surface and
+    /// renderer for the same window, with the options and shader in force.
+    fn recover_from_device_loss(&mut self) -> anyhow::Result<()> {
+        let parts = GpuParts::new(&self.window, &self.options(), &self.shader().clone())?;
+        let (width, height) = self.parts.size();
+        // The old surface goes first (field order), before its instance.
+        self.parts = parts;
+        self.converging = None;
+        self.resize(width, height);
+        self.title.show("the GPU device was lost; recovered with a new one".to_string(), Instant::now());
+        Ok(())
+    }
+
+    /// Reconfigures the surface; a 0×0 size (minimized) stops drawing until
+    /// the window has an area again, since wgpu cannot configure 0×0.
+    pub fn resize(&mut self, width: u32, height: u32) {
+        if width == 0 || height == 0 {
+            self.set_visible(false);
+            return;
+        }
+        self.parts.configure(width, height);
+        self.set_visible(true);
+    }
+
+    /// Stops or restarts drawing; the clock leaves out the hidden time, so
+    /// the animation does not jump when the window comes back.
+    pub fn set_visible(&mut self, visible: bool) {
+        let now = Instant::now();
+        if visible {
+            if let Some(since) = self.hidden_since.take() {
+                self.clock.skip(now - since);
+                self.title.forget_last_frame();
+            }
+            self.window.request_redraw();
+        } else if self.visible || self.hidden_since.is_none() {
+            self.hidden_since.get_or_insert(now);
+        }
+        self.visible = visible;
+    }
+
+    /// A good edit of the config file: rebuild the renderer with it.
+    pub fn apply_config(&mut self, options: Options, path: &std::path::Path) {
+        self.set_options(&options);
+        self.title.config_error = None;
+        self.title.show(format!("applied {}", path.display()), Instant::now());
+    }
+
+    /// A broken edit: keep the last good options, say why until fixed.
+    pub fn refuse_config(&mut self, error: &str) {
+        eprintln!("config not applied, the last good settings stay: {error}");
+        self.title.config_error = Some(error.to_string());
+        self.title.refresh_soon(Instant::now());
+    }
+
+    fn set_options(&mut self, options: &Options) {
+        self.parts.renderer.set_options(options);
+        self.mouse.set_mode(options.mouse_mode);
+    }
+
+    /// A saved shader: build it, or keep the last good one and say why.
+    pub fn reload_shader(&mut self, path: &str, contents: Option<String>) {
+        let now = Instant::now();
+        let result = match contents {
+            Some(code) => WgslSource::from_code(path, code).and_then(|source| self.parts.renderer.set_shader(&source)),
+            None => Err(crate::render::ShaderError::Unreadable {
+                path: path.to_string(),
+                source: std::io::Error::new(std::io::ErrorKind::NotFound, "missing or unreadable"),
+            }),
+        };
+        match result {
+            Ok(()) => {
+                self.title.shader_error = None;
+                self.title.show(format!("reloaded {path}"), now);
+            }
+            Err(error) => {
+                let diagnostic = error.to_string();
+                eprintln!("shader not applied, the last good one stays:\n{diagnostic}");
+                // The title gets the first line: naga's "error: …".
+                let first = diagnostic.lines().find(|line| !line.trim().is_empty()).unwrap_or("shader error").trim();
+                self.title.shader_error = Some(first.to_string());
+                self.title.refresh_soon(now);
+            }
+        }
+    }
+
+    /// Does what a key asks; false when it asks to quit.
+    pub fn perform(&mut self, action: Action) -> bool {
+        let now = Instant::now();
+        let mut options = self.options();
+        match action {
+            Action::TogglePause => self.clock.toggle_pause(now),
+            Action::Restart => self.clock.restart(now),
+            Action::ToggleAntialiasing => options.antialiasing_enabled = !options.antialiasing_enabled,
+            Action::DepthUp => options.depth = (options.depth + 1).min(16),
+            Action::DepthDown => options.depth = options.depth.saturating_sub(1).max(1),
+            Action::Screenshot => self.save_screenshot(),
+            Action::ToggleConverging => self.toggle_converging(),
+            Action::ToggleFullscreen => self.toggle_fullscreen(),
+            Action::LoseDevice => self.parts.gpu.device.destroy(),
+            Action::Quit => return false,
+        }
+        self.set_options(&options);
+        self.title.refresh_soon(now);
+        true
+    }
+
+    /// Starts (or stops) averaging jittered frames of the paused instant.
+    fn toggle_converging(&mut self) {
+        if self.converging.take().is_some() {
+            return;
+        }
+        let message = if !self.clock.is_paused() {
+            "converging works on a still frame: pause with Space first".to_string()
+        } else if !self.parts.surface_accepts_copies {
+            "this window's surface cannot show the converging frame".to_string()
+        } else if let Some(inputs) = self.last_inputs {
+            // The shader on screen, which may be a reloaded --shader file.
+            match Converging::start(&self.parts.gpu, &self.options(), inputs, self.shader()) {
+                Ok(converging) => {
+                    self.converging = Some(converging);
+                    return;
+                }
+                Err(error) => format!("cannot converge: {error}"),
+            }
+        } else {
+            return;
+        };
+        self.title.show(message, Instant::now());
+    }
+
+    fn toggle_fullscreen(&self) {
+        let fullscreen = match self.window.fullscreen() {
+            Some(_) => None,
+            None => Some(Fullscreen::Borderless(None)),
+        };
+        self.window.set_fullscreen(fullscreen);
+    }
+
+    /// Renders the frame on screen again offscreen and writes it as a PNG
+    /// with its provenance into the working directory; a failure is
+    /// reported, and the window carries on.
+    fn save_screenshot(&mut self) {
+        let Some(inputs) = self.last_inputs else { return };
+        let millis =
+            std::time::SystemTime::now().duration_since(std::time::UNIX_EPOCH).map_or(0, |since| since.as_millis());
+        let path = std::path::PathBuf::from(format!("spheres-{millis}.png"));
+        let options = self.options();
+        let gpu = &self.parts.gpu;
+        let result = OffscreenRenderer::with_shader(gpu, &options, inputs.size, OFFSCREEN_FORMAT, self.shader())
+            .and_then(|renderer| renderer.render(gpu, inputs.time, inputs.mouse))
+            .map_err(anyhow::Error::from)
+            .and_then(|image| {
+                let provenance = Provenance::new(&inputs, &options, &gpu.adapter_description(), self.shader());
+                Ok(write_png(&path, &image, &provenance)?)
+            });
+        let message = match result {
+            Ok(()) => format!("saved {}", path.display()),
+            Err(error) => format!("screenshot failed: {error:#}"),
+        };
+        self.title.show(message, Instant::now());
+    }
+
+    pub fn draw(&mut self) -> anyhow::Result<()> {
+        if self.parts.device_lost() {
+            self.recover_from_device_loss()?;
+        }
+        if !self.visible {
+            return Ok(());
+        }
+        let frame = match self.parts.surface.get_current_texture() {
+            wgpu::CurrentSurfaceTexture::Success(frame) => frame,
+            wgpu::CurrentSurfaceTexture::Suboptimal(frame) => {
+                // Draw this one, then match the surface again.
+                self.present(frame);
+                let size = self.window.inner_size();
+                self.resize(size.width, size.height);
+                return Ok(());
+            }
+            wgpu::CurrentSurfaceTexture::Timeout | wgpu::CurrentSurfaceTexture::Occluded => return Ok(()),
+            wgpu::CurrentSurfaceTexture::Outdated => {
+                let size = self.window.inner_size();
+                self.resize(size.width, size.height);
+                return Ok(());
+            }
+            wgpu::CurrentSurfaceTexture::Lost => {
+                self.parts.recreate_surface(&self.window)?;
+                let size = self.window.inner_size();
+                self.resize(size.width, size.height);
+                return Ok(());
+            }
+            wgpu::CurrentSurfaceTexture::Validation => {
+                // A destroyed or lost device shows up here first; polling
+                // lets wgpu run the device-lost callback.
+                let _ = self.parts.gpu.device.poll(wgpu::PollType::Poll);
+                let errors = self.parts.gpu.take_errors();
+                if self.parts.device_lost() {
+                    self.recover_from_device_loss()?;
+                } else {
+                    log::error!("the surface refused a frame: {}", errors.join("; "));
+                }
+                return Ok(());
+            }
+        };
+        self.present(frame);
+        Ok(())
+    }
+
+    /// The converging average when one belongs to this frame, else a new
+    /// frame; then presents it.
+    fn present(&mut self, frame: wgpu::SurfaceTexture) {
+        let view = frame.texture.create_view(&wgpu::TextureViewDescriptor {
+            label: Some("window frame"),
+            format: Some(self.parts.view_format),
+            ..Default::default()
+        });
+        let inputs = FrameInputs::new(self.clock.time(Instant::now()), self.parts.size(), self.mouse.uniform());
+        if !self.show_converging(&frame, &inputs) {
+            let mut encoder = self
+                .parts
+                .gpu
+                .device
+                .create_command_encoder(&wgpu::CommandEncoderDescriptor { label: Some("window frame") });
+            self.parts.renderer.encode(&self.parts.gpu.queue, &mut encoder, &view, &inputs, None);
+            self.parts.gpu.queue.submit([encoder.finish()]);
+        }
+        self.window.pre_present_notify();
+        self.parts.gpu.queue.present(frame);
+        self.mouse.frame_drawn();
+        self.last_inputs = Some(inputs);
+        for error in self.parts.gpu.take_errors() {
+            log::error!("{error}");
+        }
+        let activity = match &self.converging {
+            Some(converging) => Activity::Converging(converging.frames(), CONVERGE_FRAMES),
+            None if self.clock.is_paused() => Activity::Paused,
+            None => Activity::Running,
+        };
+        let options = self.options();
+        if let Some(title) =
+            self.title.frame_presented(Instant::now(), self.parts.size(), &options, activity, &keys::key_help())
+        {
+            self.window.set_title(&title);
+        }
+    }
+
+    /// Shows the converging average in `frame`; false when there is none or
+    /// the inputs moved on, which ends it.
+    fn show_converging(&mut self, frame: &wgpu::SurfaceTexture, inputs: &FrameInputs) -> bool {
+        let options = self.options();
+        let Some(converging) = self.converging.as_mut() else { return false };
+        if !converging.belongs_to(inputs, &options) || !self.clock.is_paused() {
+            self.converging = None;
+            return false;
+        }
+        if let Err(error) = converging.show(&self.parts.gpu, &frame.texture, self.parts.surface_config.format) {
+            log::error!("converging stopped: {error}");
+            self.converging = None;
+            return false;
+        }
+        true
+    }
+}

@@ -1,0 +1,130 @@
+//! The title bar: the median frame time, the size, the settings in force
+//! and one line of status (an error, a message, or what the keys do).
+
+use std::time::{Duration, Instant};
+
+use crate::config::Options;
+
+/// How often the title bar's frame time is refreshed.
+pub const TITLE_REFRESH: Duration = Duration::from_millis(500);
+
+/// How long a message (a saved screenshot, an error) stays in the title bar.
+pub const MESSAGE_TIME: Duration = Duration::from_secs(4);
+
+/// The title's state: frame times since the last refresh, the message of
+/// the moment and the errors that stay until fixed.
+pub struct TitleBar {
+    last_frame: Option<Instant>,
+    last_refresh: Instant,
+    milliseconds: Vec<f64>,
+    message: Option<(String, Instant)>,
+    /// Why the config file's last edit was refused, until it is fixed.
+    pub config_error: Option<String>,
+    /// Why the shader file's last edit was refused, until it is fixed.
+    pub shader_error: Option<String>,
+}
+
+/// What the window is doing, for the status part of the title.
+pub enum Activity {
+    Running,
+    Paused,
+    /// Paused and averaging: frames done and frames wanted.
+    Converging(u32, u32),
+}
+
+impl TitleBar {
+    pub fn new(now: Instant) -> Self {
+        Self {
+            last_frame: None,
+            last_refresh: now,
+            milliseconds: Vec::new(),
+            message: None,
+            config_error: None,
+            shader_error: None,
+        }
+    }
+
+    /// Shows `message` for a few seconds (and prints it on stderr).
+    pub fn show(&mut self, message: String, now: Instant) {
+        eprintln!("{message}");
+        self.message = Some((message, now + MESSAGE_TIME));
+        self.refresh_soon(now);
+    }
+
+    /// Makes the next frame refresh the title, after a change it should show.
+    pub fn refresh_soon(&mut self, now: Instant) {
+        self.last_refresh = now - TITLE_REFRESH;
+    }
+
+    /// Forgets the last frame's time, after a pause in drawing (hidden
+    /// window), so that the gap is not counted as a frame.
+    pub fn forget_last_frame(&mut self) {
+        self.last_frame = None;
+    }
+
+    /// Counts a presented frame; returns the new title when it is time to
+    /// refresh it.
+    pub fn frame_presented(
+        &mut self,
+        now: Instant,
+        size: (u32, u32),
+        options: &Options,
+        activity: Activity,
+        key_help: &str,
+    ) -> Option<String> {
+        if let Some(last) = self.last_frame.replace(now) {
+            self.milliseconds.push((now - last).as_secs_f64() * 1000.0);
+        }
+        if now - self.last_refresh < TITLE_REFRESH || self.milliseconds.is_empty() {
+            return None;
+        }
+        let times = &mut self.milliseconds;
+        times.sort_by(f64::total_cmp);
+        let median = times[times.len() / 2];
+        times.clear();
+        self.last_refresh = now;
+        let status = match (&self.shader_error, &self.config_error, &self.message) {
+            (Some(error), _, _) => format!("shader error, last good kept: {error}"),
+            (None, Some(error), _) => format!("config error, last good settings kept: {error}"),
+            (None, None, Some((message, until))) if *until > now => message.clone(),
+            _ => match activity {
+                Activity::Converging(done, wanted) => format!("paused, converging: {done}/{wanted} frames"),
+                Activity::Paused => "paused".to_string(),
+                Activity::Running => format!("drag to steer · {key_help}"),
+            },
+        };
+        Some(format!(
+            "Bouncing spheres · {median:.1} ms ({:.0} fps) · {}×{} · AA {} · DEPTH {} · {status}",
+            1000.0 / median,
+            size.0,
+            size.1,
+            if options.antialiasing_enabled { "on" } else { "off" },
+            options.depth,
+        ))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn errors_outrank_messages_and_messages_expire() {
+        let start = Instant::now();
+        let mut title = TitleBar::new(start);
+        let options = Options::default();
+        let at = |ms: u64| start + Duration::from_millis(ms);
+        assert_eq!(title.frame_presented(at(0), (4, 3), &options, Activity::Running, "keys"), None);
+        title.show("saved x.png".into(), at(10));
+        let shown = title.frame_presented(at(20), (4, 3), &options, Activity::Paused, "keys").unwrap();
+        assert!(shown.contains("saved x.png") && shown.contains("4×3") && shown.contains("DEPTH 3"), "{shown}");
+        title.config_error = Some("DEPTH = 0 is out of range".into());
+        title.refresh_soon(at(30));
+        let shown = title.frame_presented(at(40), (4, 3), &options, Activity::Paused, "keys").unwrap();
+        assert!(shown.contains("config error, last good settings kept: DEPTH = 0"), "{shown}");
+        title.config_error = None;
+        let later = at(10) + MESSAGE_TIME + TITLE_REFRESH;
+        let shown = title.frame_presented(later, (4, 3), &options, Activity::Paused, "keys").unwrap();
+        assert!(shown.ends_with("· paused"), "{shown}");
+    }
+}

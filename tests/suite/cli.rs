@@ -1,0 +1,357 @@
+//! The `spheres` binary as a user runs it: help, offscreen renders with
+//! provenance, and clear refusals of bad input.
+
+use std::path::PathBuf;
+use std::process::{Command, Output};
+
+fn spheres(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_spheres"))
+        .args(args)
+        .env("XDG_RUNTIME_DIR", std::env::var("XDG_RUNTIME_DIR").unwrap_or_else(|_| "/tmp".into()))
+        .env_remove("DISPLAY")
+        .env_remove("WAYLAND_DISPLAY")
+        .current_dir(std::env::temp_dir())
+        .output()
+        .expect("the spheres binary runs")
+}
+
+fn stderr(output: &Output) -> String {
+    String::from_utf8_lossy(&output.stderr).into_owned()
+}
+
+fn scratch_dir(name: &str) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("spheres-cli-test-{name}-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    dir
+}
+
+#[test]
+fn every_command_has_help() {
+    for args in [
+        &["--help"][..],
+        &["render", "--help"],
+        &["window", "--help"],
+        &["bench", "--help"],
+        &["record", "--help"],
+        &["serve", "--help"],
+        &["example-config", "--help"],
+    ] {
+        let output = spheres(args);
+        assert!(output.status.success(), "{args:?}: {}", stderr(&output));
+        let text = String::from_utf8_lossy(&output.stdout);
+        assert!(text.contains("Usage:"), "{args:?}: {text}");
+    }
+    let text = String::from_utf8_lossy(&spheres(&["render", "--help"]).stdout).into_owned();
+    assert!(text.contains("ANTIALIASING_ENABLED") && text.contains("--set"), "{text}");
+}
+
+#[test]
+fn render_writes_a_png_that_says_how_to_render_it_again() {
+    let dir = scratch_dir("render");
+    let first = dir.join("first.png");
+    let output = spheres(&[
+        "render",
+        "--time",
+        "2.5",
+        "--mouse",
+        "-120,40",
+        "--size",
+        "64x36",
+        "--set",
+        "DEPTH=2",
+        "--out",
+        first.to_str().unwrap(),
+    ]);
+    assert!(output.status.success(), "{}", stderr(&output));
+    let image = image::open(&first).unwrap().to_rgba8();
+    assert_eq!(image.dimensions(), (64, 36));
+
+    let chunks = spheres::output::read_png_text(&first).unwrap();
+    let get = |key: &str| chunks.iter().find(|(k, _)| k == key).map(|(_, v)| v.clone()).unwrap_or_default();
+    assert_eq!(get("spheres.time"), "2.5");
+    assert_eq!(get("spheres.mouse"), "-120,40,0,0", "a negative x (left of the window) is taken");
+    assert_eq!(get("spheres.size"), "64x36");
+    assert_eq!(get("spheres.DEPTH"), "2");
+    assert!(get("spheres.adapter").contains("Vulkan"), "adapter: {}", get("spheres.adapter"));
+    assert!(get("Software").starts_with("spheres "));
+
+    // The recorded command, run again, gives the same pixels.
+    let command = get("spheres.command");
+    let second = dir.join("second.png");
+    let mut args: Vec<String> = command.split_whitespace().skip(1).map(str::to_string).collect();
+    args.extend(["--out".to_string(), second.to_str().unwrap().to_string()]);
+    let args: Vec<&str> = args.iter().map(String::as_str).collect();
+    let output = spheres(&args);
+    assert!(output.status.success(), "{command}: {}", stderr(&output));
+    assert_eq!(image::open(&second).unwrap().to_rgba8(), image, "re-rendering from the provenance chunk");
+    std::fs::remove_dir_all(dir).ok();
+}
+
+#[test]
+fn a_bad_config_is_refused_with_its_location_and_no_panic() {
+    let dir = scratch_dir("config");
+    let config = dir.join("bad.toml");
+    for (text, expected) in [
+        ("DEPTH = 0\n", "bad.toml:1:1: DEPTH = 0 is out of range"),
+        ("\nSTART_FOV = 200\n", "bad.toml:2:1: START_FOV = 200 is out of range"),
+        ("DEPTH = [\n", "not valid TOML"),
+        ("COLOUR = 1\n", "unknown key `COLOUR`"),
+        ("DEPTH = \"3\"\n", "wrong type"),
+    ] {
+        std::fs::write(&config, text).unwrap();
+        for command in ["render", "window"] {
+            let mut args = vec![command, "--config", config.to_str().unwrap()];
+            if command == "render" {
+                args.extend(["--out", "unused.png"]);
+            }
+            let output = spheres(&args);
+            let message = stderr(&output);
+            assert_eq!(output.status.code(), Some(1), "{command} with {text:?}: {message}");
+            assert!(message.contains(expected), "{command} with {text:?}: {message}");
+            assert!(!message.contains("panicked"), "{message}");
+        }
+    }
+    std::fs::remove_dir_all(dir).ok();
+}
+
+#[test]
+fn bad_arguments_are_refused_with_advice() {
+    for (args, expected) in [
+        (&["render", "--size", "0x10", "--out", "x.png"][..], "has no area"),
+        (&["render", "--size", "big", "--out", "x.png"], "WIDTHxHEIGHT"),
+        (&["render", "--mouse", "1", "--out", "x.png"], "X,Y"),
+        (&["render", "--time", "nan", "--out", "x.png"], "not a time"),
+        (&["render", "--set", "DEPTH=99", "--out", "x.png"], "--set DEPTH=99: DEPTH = 99 is out of range"),
+        (&["render", "--size", "100000x10", "--out", "x.png"], "width and height must each be from 1 to"),
+    ] {
+        let output = spheres(args);
+        let message = stderr(&output);
+        assert!(!output.status.success(), "{args:?} should fail");
+        assert!(message.contains(expected), "{args:?}: {message}");
+        assert!(!message.contains("panicked"), "{message}");
+    }
+}
+
+#[test]
+fn a_write_that_fails_is_reported() {
+    let output = spheres(&["render", "--size", "8x8", "--out", "/nonexistent-dir/frame.png"]);
+    let message = stderr(&output);
+    assert_eq!(output.status.code(), Some(1), "{message}");
+    assert!(message.contains("/nonexistent-dir/frame.png"), "{message}");
+}
+
+#[test]
+fn the_window_without_a_display_points_to_render() {
+    let output = spheres(&[]);
+    let message = stderr(&output);
+    assert_eq!(output.status.code(), Some(1), "{message}");
+    assert!(message.contains("no display") && message.contains("spheres render"), "{message}");
+}
+
+#[test]
+fn bench_times_the_port_and_the_original_glsl_side_by_side() {
+    let output = spheres(&["bench", "--size", "32x18", "--frames", "3", "--entry", "fragment", "--entry", "glsl"]);
+    assert!(output.status.success(), "{}", stderr(&output));
+    let text = String::from_utf8_lossy(&output.stdout).into_owned();
+    let ratio_line =
+        text.lines().find(|line| line.starts_with("ratio Glsl/Fragment: ")).unwrap_or_else(|| panic!("{text}"));
+    let ratio: f64 = ratio_line.trim_start_matches("ratio Glsl/Fragment: ").parse().unwrap();
+    assert!(ratio > 0.0 && ratio.is_finite(), "{text}");
+    assert!(text.contains("fragment: median_ms: ") && text.contains("glsl:    median_ms: "), "{text}");
+    assert!(
+        text.lines().last().unwrap().starts_with("median_ms_per_frame: "),
+        "the last line stays for scripts: {text}"
+    );
+}
+
+#[test]
+fn serve_prints_its_address_and_answers_it() {
+    use std::io::{BufRead, BufReader, Read, Write};
+    let mut child = Command::new(env!("CARGO_BIN_EXE_spheres"))
+        .args(["serve", "--port", "0"])
+        .stdout(std::process::Stdio::piped())
+        .spawn()
+        .expect("spheres serve starts");
+    let mut first_line = String::new();
+    let mut output = BufReader::new(child.stdout.take().unwrap());
+    output.read_line(&mut first_line).unwrap();
+    let get = |url: &str, path: &str| {
+        let address = url.trim_start_matches("http://").split('/').next().unwrap().to_string();
+        let mut stream = std::net::TcpStream::connect(address).expect("the server accepts connections");
+        write!(stream, "GET {path} HTTP/1.0\r\n\r\n").unwrap();
+        let mut answer = String::new();
+        stream.read_to_string(&mut answer).unwrap();
+        answer
+    };
+    let url =
+        first_line.trim().strip_prefix("serving ").unwrap_or_else(|| panic!("first line: {first_line}")).to_string();
+    let page = get(&url, "/web/index.html");
+    let settings = get(&url, "/settings?DEPTH=5&time=2");
+    let refused = get(&url, "/settings?DEPTH=50");
+    child.kill().ok();
+    child.wait().ok();
+    assert!(url.starts_with("http://127.0.0.1:") && url.ends_with("/web/index.html"), "{url}");
+    assert!(page.starts_with("HTTP/1.0 200") && page.contains("spheres.js"), "{page}");
+    assert!(settings.contains("\"DEPTH\":5.0") && settings.contains("\"time\":2.0"), "{settings}");
+    assert!(refused.starts_with("HTTP/1.0 400") && refused.contains("URL parameter DEPTH=50"), "{refused}");
+}
+
+#[test]
+fn serve_without_the_page_says_where_to_run_it() {
+    let output = spheres(&["serve", "--port", "0", "--root", "/nonexistent"]);
+    let message = stderr(&output);
+    assert_eq!(output.status.code(), Some(1), "{message}");
+    assert!(message.contains("web/index.html") && message.contains("--root"), "{message}");
+}
+
+#[test]
+fn bench_times_one_configuration_through_either_entry_point() {
+    for entry in ["fragment", "compute"] {
+        let output = spheres(&["bench", "--size", "32x18", "--frames", "3", "--entry", entry, "--set", "DEPTH=2"]);
+        assert!(output.status.success(), "{entry}: {}", stderr(&output));
+        let text = String::from_utf8_lossy(&output.stdout).into_owned();
+        let last = text.lines().last().unwrap_or_default();
+        let value: f64 = last
+            .strip_prefix("median_ms_per_frame: ")
+            .and_then(|number| number.parse().ok())
+            .unwrap_or_else(|| panic!("{entry}: last line is not median_ms_per_frame: {text}"));
+        assert!(value > 0.0 && value.is_finite(), "{entry}: {text}");
+        assert!(
+            text.contains("DEPTH=2")
+                && text.contains(&format!("entry: {}", if entry == "fragment" { "Fragment" } else { "Compute" })),
+            "{text}"
+        );
+    }
+}
+
+#[test]
+fn bench_sweep_writes_table_csv_and_chart() {
+    let dir = scratch_dir("sweep");
+    let output = spheres(&[
+        "bench",
+        "--sweep",
+        "--size",
+        "16x9",
+        "--frames",
+        "1",
+        "--reference-grid",
+        "2",
+        "--out",
+        dir.to_str().unwrap(),
+    ]);
+    assert!(output.status.success(), "{}", stderr(&output));
+    let table = std::fs::read_to_string(dir.join("results.md")).unwrap();
+    assert!(table.contains("| samples per pixel | 64 spp, DEPTH 3 | 16×9 | 64 |"), "{table}");
+    assert!(table.contains("★"), "a Pareto front is marked: {table}");
+    let csv = std::fs::read_to_string(dir.join("results.csv")).unwrap();
+    let rows: Vec<&str> = csv.lines().collect();
+    assert!(rows[0].starts_with("group,name,width,height,samples_per_pixel"), "{csv}");
+    assert_eq!(rows.len() - 1, spheres::measure::sweep::default_cases((16, 9)).len(), "one CSV row per case");
+    let chart = image::open(dir.join("tradeoff.png")).unwrap();
+    assert!(chart.width() >= 800 && chart.height() >= 500);
+    std::fs::remove_dir_all(dir).ok();
+}
+
+#[test]
+fn record_writes_every_frame_at_a_fixed_step() {
+    let dir = scratch_dir("record");
+    let frames = dir.join("frames");
+    let output = spheres(&[
+        "record",
+        "--from",
+        "2",
+        "--to",
+        "2.5",
+        "--fps",
+        "8",
+        "--size",
+        "32x18",
+        "--out",
+        frames.to_str().unwrap(),
+    ]);
+    assert!(output.status.success(), "{}", stderr(&output));
+    let mut names: Vec<String> = std::fs::read_dir(&frames)
+        .unwrap()
+        .map(|entry| entry.unwrap().file_name().to_string_lossy().into_owned())
+        .collect();
+    names.sort();
+    assert_eq!(names, (0..4).map(|i| format!("frame-{i:06}.png")).collect::<Vec<_>>(), "0.5 s at 8 fps");
+    // Frame 3 is at 2 + 3/8 s, and `spheres render` at that time draws it.
+    let third = frames.join("frame-000003.png");
+    let chunks = spheres::output::read_png_text(&third).unwrap();
+    assert!(chunks.iter().any(|(k, v)| k == "spheres.time" && v == "2.375"), "{chunks:?}");
+    let single = dir.join("single.png");
+    let output = spheres(&["render", "--time", "2.375", "--size", "32x18", "--out", single.to_str().unwrap()]);
+    assert!(output.status.success(), "{}", stderr(&output));
+    assert_eq!(image::open(&third).unwrap().to_rgba8(), image::open(&single).unwrap().to_rgba8());
+    // --to is not included, even where the step does not add up exactly.
+    let tenths = dir.join("tenths");
+    let output = spheres(&[
+        "record",
+        "--from",
+        "0.1",
+        "--to",
+        "0.4",
+        "--fps",
+        "10",
+        "--size",
+        "8x8",
+        "--out",
+        tenths.to_str().unwrap(),
+    ]);
+    assert!(output.status.success(), "{}", stderr(&output));
+    assert_eq!(std::fs::read_dir(&tenths).unwrap().count(), 3, "0.1, 0.2 and 0.3, not 0.4");
+    let output = spheres(&["record", "--from", "3", "--to", "1", "--out", frames.to_str().unwrap()]);
+    assert!(stderr(&output).contains("must be later"), "{}", stderr(&output));
+    std::fs::remove_dir_all(dir).ok();
+}
+
+#[test]
+fn render_takes_a_shader_file_and_reports_its_errors_with_file_line_and_column() {
+    let dir = scratch_dir("shader");
+    let shipped = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/shaders/raytracer.wgsl")).unwrap();
+    let background = "const BACKGROUND_COLOUR: vec3<f32> = vec3<f32>(0.2, 0.2, 0.2);";
+    assert!(shipped.contains(background));
+    // A variant whose room spheres all miss is the background colour alone.
+    let variant = dir.join("variant.wgsl");
+    let no_walls =
+        shipped.replace(background, "const BACKGROUND_COLOUR: vec3<f32> = vec3<f32>(1.0, 0.0, 1.0);").replace(
+            "fn sphere_intersect(sphere: Sphere, origin: vec3<f32>, direction: vec3<f32>) -> f32 {",
+            "fn sphere_intersect(sphere: Sphere, origin: vec3<f32>, direction: vec3<f32>) -> f32 {\n    return NO_HIT;",
+        );
+    std::fs::write(&variant, no_walls).unwrap();
+    let out = dir.join("variant.png");
+    let output =
+        spheres(&["render", "--size", "8x8", "--shader", variant.to_str().unwrap(), "--out", out.to_str().unwrap()]);
+    assert!(output.status.success(), "{}", stderr(&output));
+    let image = image::open(&out).unwrap().to_rgba8();
+    assert!(image.pixels().all(|pixel| pixel.0 == [255, 0, 255, 255]), "the variant shader was not used");
+
+    let broken = dir.join("broken.wgsl");
+    std::fs::write(&broken, shipped.replacen("fn trace(", "fn trace(;", 1)).unwrap();
+    let output =
+        spheres(&["render", "--size", "8x8", "--shader", broken.to_str().unwrap(), "--out", out.to_str().unwrap()]);
+    let message = stderr(&output);
+    assert_eq!(output.status.code(), Some(1), "{message}");
+    let line = shipped.lines().position(|line| line.starts_with("fn trace(")).unwrap() + 1;
+    assert!(message.contains(&format!("broken.wgsl:{line}:10")), "names file, line and column: {message}");
+    assert!(message.contains("expected identifier"), "{message}");
+    std::fs::remove_dir_all(dir).ok();
+}
+
+#[test]
+fn no_vulkan_driver_is_one_line_naming_the_package() {
+    let output = Command::new(env!("CARGO_BIN_EXE_spheres"))
+        .args(["render", "--size", "8x8", "--out", "unused.png"])
+        .env("VK_ICD_FILENAMES", "/nonexistent/icd.json")
+        .env("VK_DRIVER_FILES", "/nonexistent/icd.json")
+        .env("WGPU_BACKEND", "vulkan")
+        .env_remove("RUST_LOG")
+        .current_dir(std::env::temp_dir())
+        .output()
+        .unwrap();
+    let message = stderr(&output);
+    assert_eq!(output.status.code(), Some(1), "{message}");
+    assert_eq!(message.trim().lines().count(), 1, "one line: {message}");
+    assert!(message.contains("no GPU adapter found") && message.contains("mesa-vulkan-drivers"), "{message}");
+}

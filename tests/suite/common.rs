@@ -1,0 +1,120 @@
+//! Helpers shared by the integration tests: one GPU for the whole test
+//! binary, and golden-image checks with FLIP.
+
+#![allow(dead_code)] // Each test binary uses its own subset of these helpers.
+
+use std::path::{Path, PathBuf};
+use std::sync::{Mutex, MutexGuard, OnceLock};
+
+use spheres::config::Options;
+use spheres::gpu::Gpu;
+use spheres::measure::compare::{self, Difference};
+use spheres::render as offscreen;
+
+/// The environment variable that re-blesses golden images.
+pub const BLESS_VARIABLE: &str = "SPHERES_BLESS";
+
+/// One device per test binary, used by one test at a time, so that a
+/// validation error is reported by the test that caused it.
+pub fn gpu() -> MutexGuard<'static, Gpu> {
+    static GPU: OnceLock<Mutex<Gpu>> = OnceLock::new();
+    GPU.get_or_init(|| {
+        std::env::set_var("XDG_RUNTIME_DIR", std::env::var("XDG_RUNTIME_DIR").unwrap_or_else(|_| "/tmp".into()));
+        let gpu =
+            Gpu::new().unwrap_or_else(|error| panic!("the tests need a Vulkan adapter (lavapipe will do): {error}"));
+        eprintln!("testing on {}", gpu.adapter_description());
+        Mutex::new(gpu)
+    })
+    .lock()
+    .unwrap_or_else(|poisoned| poisoned.into_inner())
+}
+
+/// Renders one frame and fails the test on any wgpu error.
+pub fn render(gpu: &Gpu, options: &Options, size: (u32, u32), time: f64, mouse_x: f32) -> image::RgbaImage {
+    let image = offscreen::render_frame(gpu, options, size, time, [mouse_x, 0.0, 0.0, 0.0])
+        .unwrap_or_else(|error| panic!("rendering failed: {error}"));
+    let errors = gpu.take_errors();
+    assert!(errors.is_empty(), "wgpu reported errors: {errors:?}");
+    image
+}
+
+pub fn golden_dir() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("tests").join("golden")
+}
+
+/// Limits a frame must stay within to count as matching its golden image.
+#[derive(Debug, Clone, Copy)]
+pub struct Thresholds {
+    pub flip_mean: f32,
+    /// Largest fraction of pixels that may differ by more than `tolerance` levels.
+    pub differing_fraction: f64,
+    pub tolerance: u8,
+}
+
+/// Measured on lavapipe (Mesa 22.3.6, LLVM 15, Vulkan 1.3, x86-64, 2 cores):
+/// a frame matches its golden exactly on the machine that blessed it. The
+/// bound allows for llvmpipe's approximate sin/pow/sqrt, which differ by a
+/// level or two between CPU models, and for the few edge pixels that such a
+/// difference flips from one object to the other.
+pub const LAVAPIPE: Thresholds = Thresholds { flip_mean: 0.01, differing_fraction: 0.005, tolerance: 2 };
+
+/// The size of every golden frame.
+pub const GOLDEN_SIZE: (u32, u32) = (320, 180);
+
+/// Compares `actual` with `tests/golden/NAME.png`. A missing golden fails.
+/// On failure writes NAME.actual.png and NAME.difference.png beside it and
+/// says how to re-bless; with SPHERES_BLESS=1 writes the golden instead.
+pub fn check_golden(name: &str, actual: &image::RgbaImage, thresholds: Thresholds) -> Difference {
+    if std::env::var_os(BLESS_VARIABLE).is_some_and(|value| value == "1") {
+        let golden_path = golden_dir().join(format!("{name}.png"));
+        actual.save(&golden_path).expect("cannot write the golden image");
+        eprintln!("blessed {} — look at it before committing", golden_path.display());
+    }
+    compare_with_golden(name, name, actual, thresholds)
+}
+
+/// Compares `actual`, a frame drawn by something other than the native
+/// renderer (the GLSL host, the browser page), with `tests/golden/NAME.png`;
+/// never blesses. On failure writes LABEL.actual.png and LABEL.difference.png
+/// beside the golden.
+pub fn compare_with_golden(name: &str, label: &str, actual: &image::RgbaImage, thresholds: Thresholds) -> Difference {
+    let dir = golden_dir();
+    let golden_path = dir.join(format!("{name}.png"));
+    let actual_path = dir.join(format!("{label}.actual.png"));
+    let difference_path = dir.join(format!("{label}.difference.png"));
+    let golden = match image::open(&golden_path) {
+        Ok(golden) => golden.to_rgba8(),
+        Err(error) => {
+            actual.save(&actual_path).expect("cannot write the actual image");
+            panic!(
+                "golden image {} is missing or unreadable ({error}); the frame is in {}. \
+                 To bless it: {BLESS_VARIABLE}=1 cargo test --test suite golden_frames, then look at it",
+                golden_path.display(),
+                actual_path.display()
+            );
+        }
+    };
+    assert_eq!(golden.dimensions(), actual.dimensions(), "{name}: size differs from the golden image");
+    let difference = compare::compare(&golden, actual, thresholds.tolerance);
+    let passed =
+        difference.flip_mean <= thresholds.flip_mean && difference.differing_fraction <= thresholds.differing_fraction;
+    if passed {
+        let _ = std::fs::remove_file(&actual_path);
+        let _ = std::fs::remove_file(&difference_path);
+    } else {
+        actual.save(&actual_path).expect("cannot write the actual image");
+        compare::difference_image(&golden, actual)
+            .save(&difference_path)
+            .expect("cannot write the difference image");
+        panic!(
+            "{label} against golden {name}: {difference}, allowed FLIP mean {} and {:.3} % of pixels off by more than {} levels.\n\
+             Wrote {} and {}.\nIf the change is intended: {BLESS_VARIABLE}=1 cargo test --test suite golden_frames, then look at every image.",
+            thresholds.flip_mean,
+            thresholds.differing_fraction * 100.0,
+            thresholds.tolerance,
+            actual_path.display(),
+            difference_path.display()
+        );
+    }
+    difference
+}

@@ -1,0 +1,63 @@
+//! `PASS = "compute"`: the compute entry point and the copy onto the target
+//! draw the fragment pass's pixels, at sizes that are not whole 8 × 8 tiles,
+//! after the frame size changes, and against the golden frames.
+
+
+use crate::common::{check_golden, gpu, render, GOLDEN_SIZE, LAVAPIPE};
+use spheres::config::{Options, TracePass};
+use spheres::render::{OffscreenRenderer, OFFSCREEN_FORMAT};
+use spheres::render::{FrameInputs, Renderer, WgslSource};
+
+fn through(pass: TracePass, antialiasing_enabled: bool, depth: u32) -> Options {
+    Options { pass, antialiasing_enabled, depth, ..Options::default() }
+}
+
+/// The largest difference of any channel of any pixel.
+fn largest_difference(a: &image::RgbaImage, b: &image::RgbaImage) -> u8 {
+    assert_eq!(a.dimensions(), b.dimensions());
+    a.as_raw().iter().zip(b.as_raw()).map(|(x, y)| x.abs_diff(*y)).max().unwrap_or(0)
+}
+
+#[test]
+fn the_compute_pass_draws_the_fragment_pass_pixels() {
+    let gpu = gpu();
+    for (antialiasing, depth, time, size) in
+        [(true, 3, 1.0, (333, 187)), (false, 8, 42.0, (64, 4)), (true, 2, 7.3, (1, 1)), (false, 3, 0.5, (9, 300))]
+    {
+        let fragment = render(&gpu, &through(TracePass::Fragment, antialiasing, depth), size, time, 0.0);
+        let compute = render(&gpu, &through(TracePass::Compute, antialiasing, depth), size, time, 0.0);
+        let difference = largest_difference(&fragment, &compute);
+        eprintln!("{size:?} AA {antialiasing} DEPTH {depth} time {time}: largest difference {difference}");
+        assert!(difference <= 1, "{size:?}: the compute pass differs by {difference} levels");
+    }
+}
+
+#[test]
+fn one_compute_renderer_follows_the_frame_size() {
+    let gpu = gpu();
+    let compute =
+        Renderer::new(&gpu.device, OFFSCREEN_FORMAT, &through(TracePass::Compute, true, 3), &WgslSource::embedded());
+    // Larger, smaller, then the first size again: each resize rebuilds the
+    // storage texture and the tracer's bind group.
+    for size in [(120, 70), (37, 91), (120, 70)] {
+        let target = OffscreenRenderer::new(&gpu, &Options::default(), size).expect("an offscreen target");
+        let inputs = FrameInputs::new(1.0, size, [0.0; 4]);
+        let drawn = target.render_tracer(&gpu, &compute, &inputs).expect("a frame");
+        let fragment = target.render(&gpu, 1.0, [0.0; 4]).expect("a frame");
+        let errors = gpu.take_errors();
+        assert!(errors.is_empty(), "wgpu reported errors: {errors:?}");
+        let difference = largest_difference(&fragment, &drawn);
+        assert!(difference <= 1, "{size:?}: the compute pass differs by {difference} levels");
+    }
+}
+
+#[test]
+fn the_compute_pass_draws_the_golden_frames() {
+    let gpu = gpu();
+    for (name, options, time) in
+        [("t1_aa_depth3", through(TracePass::Compute, true, 3), 1.0), ("t1_noaa_depth3", through(TracePass::Compute, false, 3), 1.0)]
+    {
+        let frame = render(&gpu, &options, GOLDEN_SIZE, time, 0.0);
+        eprintln!("{name} through the compute pass: {}", check_golden(name, &frame, LAVAPIPE));
+    }
+}

@@ -1,0 +1,21 @@
+//! The integration tests, as one test binary: every module links the
+//! library (and with it wgpu) once, and the GPU tests share one device.
+//!
+//! Run one group with a filter, for example `cargo test --test suite
+//! golden_frames`.
+
+mod common;
+
+mod accuracy_trade;
+mod cli;
+mod compute_pass;
+mod config_fuzz;
+mod config_parsing;
+mod golden_frames;
+mod numerics;
+mod reference_match;
+mod shader_validation;
+mod shadertoy_host;
+mod soak;
+mod web_chromium;
+mod window_xvfb;

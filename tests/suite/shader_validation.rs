@@ -1,0 +1,78 @@
+//! Every WGSL file parses and validates with naga, and the Rust side agrees
+//! with naga's view of the shader: the uniform block's size and offsets, and
+//! the names of the pipeline constants.
+
+use std::path::Path;
+
+use spheres::config::Options;
+use spheres::render::shader;
+use spheres::render::FrameUniforms;
+
+fn parse_and_validate(source: &str, path: &str) -> (naga::Module, naga::valid::ModuleInfo) {
+    let module = naga::front::wgsl::parse_str(source)
+        .unwrap_or_else(|error| panic!("{path} does not parse:\n{}", error.emit_to_string_with_path(source, path)));
+    let info = naga::valid::Validator::new(naga::valid::ValidationFlags::all(), naga::valid::Capabilities::all())
+        .validate(&module)
+        .unwrap_or_else(|error| panic!("{path} does not validate:\n{}", error.emit_to_string_with_path(source, path)));
+    (module, info)
+}
+
+#[test]
+fn every_wgsl_file_parses_and_validates() {
+    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("shaders");
+    let mut checked = 0;
+    for entry in std::fs::read_dir(&dir).expect("the shaders folder") {
+        let path = entry.expect("a directory entry").path();
+        if path.extension().is_some_and(|extension| extension == "wgsl") {
+            let source = std::fs::read_to_string(&path).expect("a readable shader");
+            parse_and_validate(&source, &path.display().to_string());
+            checked += 1;
+        }
+    }
+    assert!(checked >= 1, "no .wgsl file found in {}", dir.display());
+}
+
+#[test]
+fn the_embedded_shader_is_the_file_on_disk() {
+    let on_disk = std::fs::read_to_string(Path::new(env!("CARGO_MANIFEST_DIR")).join(shader::RAYTRACER_PATH)).unwrap();
+    assert_eq!(on_disk, shader::RAYTRACER_WGSL);
+}
+
+#[test]
+fn uniform_block_layout_matches_the_rust_struct() {
+    let (module, _) = parse_and_validate(shader::RAYTRACER_WGSL, shader::RAYTRACER_PATH);
+    let uniform = module
+        .global_variables
+        .iter()
+        .find(|(_, variable)| variable.space == naga::AddressSpace::Uniform)
+        .map(|(_, variable)| variable)
+        .expect("the shader declares a uniform block");
+    let naga::TypeInner::Struct { members, span } = &module.types[uniform.ty].inner else {
+        panic!("the uniform block is not a struct");
+    };
+    assert_eq!(*span as usize, std::mem::size_of::<FrameUniforms>(), "size of FrameUniforms");
+    let rust_offsets = [
+        ("resolution", std::mem::offset_of!(FrameUniforms, resolution)),
+        ("time", std::mem::offset_of!(FrameUniforms, time)),
+        ("padding", std::mem::offset_of!(FrameUniforms, padding)),
+        ("mouse", std::mem::offset_of!(FrameUniforms, mouse)),
+        ("jitter", std::mem::offset_of!(FrameUniforms, jitter)),
+        ("padding_end", std::mem::offset_of!(FrameUniforms, padding_end)),
+    ];
+    let shader_offsets: Vec<(String, usize)> =
+        members.iter().map(|member| (member.name.clone().unwrap_or_default(), member.offset as usize)).collect();
+    let rust_offsets: Vec<(String, usize)> =
+        rust_offsets.iter().map(|(name, offset)| (name.to_string(), *offset)).collect();
+    assert_eq!(shader_offsets, rust_offsets, "field names and offsets of FrameUniforms");
+}
+
+#[test]
+fn every_option_is_a_pipeline_constant_of_the_shader() {
+    let (module, _) = parse_and_validate(shader::RAYTRACER_WGSL, shader::RAYTRACER_PATH);
+    let mut overrides: Vec<String> = module.overrides.iter().filter_map(|(_, o)| o.name.clone()).collect();
+    let mut constants: Vec<String> =
+        Options::default().pipeline_constants().iter().map(|(name, _)| name.to_string()).collect();
+    overrides.sort();
+    constants.sort();
+    assert_eq!(overrides, constants, "the shader's overrides and the options the host sets");
+}

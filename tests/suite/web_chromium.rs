@@ -1,0 +1,302 @@
+//! The browser page (`web/`) in headless Chromium, with WebGPU on
+//! SwiftShader: its frames must match the native renderer's golden images
+//! under the same metric and thresholds, and its errors must say what is
+//! wrong.
+//!
+//! Chromium is driven over the DevTools protocol on a pipe
+//! (`--remote-debugging-pipe`: JSON messages ending in NUL, the browser
+//! reading file descriptor 3 and writing 4), so no WebSocket client is
+//! needed. The page says when it is done by setting `document.title` to
+//! `rendered` (or `error: …`); screenshots and DOM dumps taken without
+//! waiting for that would capture an empty page.
+
+
+use std::fs::File;
+use std::io::{BufRead, BufReader, Write};
+use std::os::fd::{FromRawFd, RawFd};
+use std::os::unix::process::CommandExt;
+use std::process::{Child, Command, Stdio};
+use std::sync::Mutex;
+use std::time::{Duration, Instant};
+
+use base64::Engine as _;
+use crate::common::{compare_with_golden, GOLDEN_SIZE, LAVAPIPE};
+use serde_json::{json, Value};
+use spheres::serve::PageServer;
+
+/// How long one page may take to draw its frame on SwiftShader.
+const PAGE_TIMEOUT: Duration = Duration::from_secs(120);
+
+/// One browser at a time: two SwiftShader instances on two cores would only
+/// slow each other down.
+static BROWSER_LOCK: Mutex<()> = Mutex::new(());
+
+/// A headless Chromium with one page attached.
+struct Chromium {
+    child: Child,
+    to_browser: File,
+    from_browser: BufReader<File>,
+    next_id: u64,
+    session: String,
+    _profile: TempDir,
+}
+
+/// A folder removed when dropped.
+struct TempDir(std::path::PathBuf);
+
+impl Drop for TempDir {
+    fn drop(&mut self) {
+        let _ = std::fs::remove_dir_all(&self.0);
+    }
+}
+
+fn chromium_executable() -> String {
+    if let Ok(path) = std::env::var("SPHERES_CHROMIUM") {
+        return path;
+    }
+    for name in ["chromium", "chromium-browser", "google-chrome"] {
+        let found = Command::new("sh").args(["-c", &format!("command -v {name}")]).output();
+        if let Ok(output) = found {
+            if output.status.success() {
+                return String::from_utf8_lossy(&output.stdout).trim().to_string();
+            }
+        }
+    }
+    panic!(
+        "the browser test needs Chromium: `scripts/install-deps.sh` installs Debian's `chromium` \
+         (or point SPHERES_CHROMIUM at a Chromium or Chrome binary)"
+    );
+}
+
+/// A pipe whose two ends are closed on exec.
+fn cloexec_pipe() -> (RawFd, RawFd) {
+    let mut fds = [0; 2];
+    // SAFETY: pipe2 writes two descriptors into the array it is given.
+    let result = unsafe { libc::pipe2(fds.as_mut_ptr(), libc::O_CLOEXEC) };
+    assert_eq!(result, 0, "pipe2 failed: {}", std::io::Error::last_os_error());
+    (fds[0], fds[1])
+}
+
+impl Chromium {
+    fn launch() -> Self {
+        let executable = chromium_executable();
+        let profile = TempDir(std::env::temp_dir().join(format!("spheres-chromium-{}", std::process::id())));
+        std::fs::create_dir_all(&profile.0).expect("a profile folder");
+        let (browser_reads, we_write) = cloexec_pipe();
+        let (we_read, browser_writes) = cloexec_pipe();
+        let mut command = Command::new(&executable);
+        command
+            .args([
+                "--headless",
+                "--no-sandbox",
+                "--enable-unsafe-webgpu",
+                "--use-webgpu-adapter=swiftshader",
+                "--enable-features=Vulkan",
+                "--disable-background-networking",
+                "--disable-component-update",
+                "--disable-sync",
+                "--disable-default-apps",
+                "--no-first-run",
+                "--no-default-browser-check",
+                "--remote-debugging-pipe",
+            ])
+            .arg(format!("--user-data-dir={}", profile.0.display()))
+            .arg("about:blank")
+            .stdin(Stdio::null())
+            .stdout(Stdio::null())
+            .stderr(Stdio::null());
+        // SAFETY: only async-signal-safe calls between fork and exec. The
+        // ends are first moved above 10 so that placing one on 3 cannot
+        // overwrite the other; dup2 leaves the copies open across exec.
+        unsafe {
+            command.pre_exec(move || {
+                let high_read = libc::fcntl(browser_reads, libc::F_DUPFD, 10);
+                let high_write = libc::fcntl(browser_writes, libc::F_DUPFD, 10);
+                if high_read < 0 || high_write < 0 || libc::dup2(high_read, 3) < 0 || libc::dup2(high_write, 4) < 0 {
+                    return Err(std::io::Error::last_os_error());
+                }
+                Ok(())
+            });
+        }
+        let child = command.spawn().unwrap_or_else(|error| panic!("cannot start {executable}: {error}"));
+        // SAFETY: the descriptors came from pipe2 above and are owned here alone.
+        let (to_browser, from_browser) = unsafe {
+            libc::close(browser_reads);
+            libc::close(browser_writes);
+            (File::from_raw_fd(we_write), File::from_raw_fd(we_read))
+        };
+        let mut browser = Self {
+            child,
+            to_browser,
+            from_browser: BufReader::new(from_browser),
+            next_id: 0,
+            session: String::new(),
+            _profile: profile,
+        };
+        let target = browser.call(None, "Target.createTarget", json!({ "url": "about:blank" }));
+        let target_id = target["targetId"].as_str().expect("a target id").to_string();
+        let attached = browser.call(None, "Target.attachToTarget", json!({ "targetId": target_id, "flatten": true }));
+        browser.session = attached["sessionId"].as_str().expect("a session id").to_string();
+        let (width, height) = GOLDEN_SIZE;
+        browser.page(
+            "Emulation.setDeviceMetricsOverride",
+            json!({ "width": width, "height": height, "deviceScaleFactor": 1, "mobile": false }),
+        );
+        browser
+    }
+
+    /// Sends one command and waits for its answer, skipping events.
+    fn call(&mut self, session: Option<&str>, method: &str, params: Value) -> Value {
+        self.next_id += 1;
+        let id = self.next_id;
+        let mut message = json!({ "id": id, "method": method, "params": params });
+        if let Some(session) = session {
+            message["sessionId"] = json!(session);
+        }
+        let mut bytes = message.to_string().into_bytes();
+        bytes.push(0);
+        self.to_browser.write_all(&bytes).unwrap_or_else(|error| panic!("{method}: Chromium went away: {error}"));
+        loop {
+            let mut raw = Vec::new();
+            let read = self.from_browser.read_until(0, &mut raw).expect("reading from Chromium");
+            assert!(read > 0, "{method}: Chromium closed the DevTools pipe");
+            raw.pop();
+            let answer: Value = serde_json::from_slice(&raw).expect("Chromium sends JSON");
+            if answer["id"] == json!(id) {
+                if let Some(error) = answer.get("error") {
+                    panic!("{method} failed: {error}");
+                }
+                return answer["result"].clone();
+            }
+        }
+    }
+
+    /// A command to the attached page.
+    fn page(&mut self, method: &str, params: Value) -> Value {
+        let session = self.session.clone();
+        self.call(Some(&session), method, params)
+    }
+
+    /// Opens `url` and waits until the page's title says it is done;
+    /// returns that title.
+    fn open(&mut self, url: &str) -> String {
+        self.page("Page.navigate", json!({ "url": url }));
+        self.wait_for(url, "document.title", |title| title == "rendered" || title.starts_with("error"))
+    }
+
+    /// Evaluates `expression` (a string) in the page at `url` until `done`
+    /// accepts it; returns the accepted value.
+    fn wait_for(&mut self, url: &str, expression: &str, done: impl Fn(&str) -> bool) -> String {
+        let started = Instant::now();
+        loop {
+            let evaluated = self.page(
+                "Runtime.evaluate",
+                json!({ "expression": format!("[location.href, String({expression})]"), "returnByValue": true }),
+            );
+            let value = &evaluated["result"]["value"];
+            let text = value[1].as_str().unwrap_or_default();
+            if value[0] == json!(url) && done(text) {
+                return text.to_string();
+            }
+            assert!(started.elapsed() < PAGE_TIMEOUT, "{url}: {expression} still {text:?} after {PAGE_TIMEOUT:?}");
+            std::thread::sleep(Duration::from_millis(100));
+        }
+    }
+
+    /// The viewport as a PNG, decoded.
+    fn screenshot(&mut self) -> image::RgbaImage {
+        let shot = self.page("Page.captureScreenshot", json!({ "format": "png" }));
+        let png = base64::engine::general_purpose::STANDARD
+            .decode(shot["data"].as_str().expect("screenshot data"))
+            .expect("base64");
+        image::load_from_memory(&png).expect("a PNG").to_rgba8()
+    }
+}
+
+impl Drop for Chromium {
+    fn drop(&mut self) {
+        let _ = self.child.kill();
+        let _ = self.child.wait();
+    }
+}
+
+/// The page server on a free port, answering from a thread for the rest of
+/// the test binary's life.
+fn page_url() -> String {
+    static URL: std::sync::OnceLock<String> = std::sync::OnceLock::new();
+    URL.get_or_init(|| {
+        let server = PageServer::bind(&spheres::serve::default_root(), 0).expect("the page server binds");
+        let url = server.url();
+        std::thread::spawn(move || server.run());
+        url
+    })
+    .clone()
+}
+
+#[test]
+fn the_page_draws_the_native_golden_frames() {
+    let _one_browser = BROWSER_LOCK.lock().unwrap_or_else(|poisoned| poisoned.into_inner());
+    let mut browser = Chromium::launch();
+    for (golden, query) in [
+        ("t1_aa_depth3", "time=1"),
+        ("t1_noaa_depth3", "time=1&ANTIALIASING_ENABLED=false"),
+        ("t7.3_m250_aa_depth1", "time=7.3&mouse=250,0&DEPTH=1"),
+        ("t42_m640_noaa_depth8", "time=42&mouse=640,0&ANTIALIASING_ENABLED=false&DEPTH=8"),
+        ("t1_aa_depth3_textbook", "time=1&INTERSECTION=textbook"),
+        ("t0_aa_depth3", "time=0"),
+    ] {
+        let url = format!("{}?{query}", page_url());
+        let title = browser.open(&url);
+        assert_eq!(title, "rendered", "{url}");
+        let frame = browser.screenshot();
+        assert_eq!(frame.dimensions(), GOLDEN_SIZE, "{url}: the screenshot is the viewport, exactly the frame");
+        let difference = compare_with_golden(golden, &format!("web_{golden}"), &frame, LAVAPIPE);
+        eprintln!("browser {query} against {golden}: {difference}");
+    }
+}
+
+#[test]
+fn the_page_says_what_is_wrong() {
+    let _one_browser = BROWSER_LOCK.lock().unwrap_or_else(|poisoned| poisoned.into_inner());
+    let mut browser = Chromium::launch();
+    let title = browser.open(&format!("{}?time=1&DEPTH=99", page_url()));
+    assert!(title.starts_with("error: URL parameter DEPTH=99") && title.contains("16"), "{title}");
+    let title = browser.open(&format!("{}?time=1&DEPHT=3", page_url()));
+    assert!(title.contains("DEPTH"), "a misspelt key gets a suggestion: {title}");
+    // A browser without WebGPU: the page must say so instead of staying blank.
+    browser.page("Page.enable", json!({}));
+    browser.page(
+        "Page.addScriptToEvaluateOnNewDocument",
+        json!({ "source": "Object.defineProperty(Navigator.prototype, 'gpu', { get: () => undefined });" }),
+    );
+    let title = browser.open(&format!("{}?time=2", page_url()));
+    assert!(title.starts_with("error: This browser has no WebGPU"), "{title}");
+}
+
+#[test]
+fn the_animated_page_moves_and_shows_its_frame_time() {
+    let _one_browser = BROWSER_LOCK.lock().unwrap_or_else(|poisoned| poisoned.into_inner());
+    let mut browser = Chromium::launch();
+    // present=copy: headless Chromium's WebGPU canvas stays black (see the
+    // module's notes), so the frames go through a 2D canvas, as stills do.
+    let url = format!("{}?DEPTH=2&ANTIALIASING_ENABLED=false&present=copy", page_url());
+    browser.page("Page.navigate", json!({ "url": url }));
+    let status = browser.wait_for(&url, "document.getElementById('status').textContent", |text| {
+        text.contains("per frame") || text.contains("rror")
+    });
+    assert!(status.contains("per frame") && status.contains("DEPTH=2"), "{status}");
+    browser.wait_for(&url, "window.spheresFramesDrawn", |drawn| drawn.parse::<u32>().is_ok_and(|n| n >= 3));
+    let first = browser.screenshot();
+    let drawn = browser.wait_for(&url, "window.spheresFramesDrawn", |_| true);
+    browser.wait_for(&url, "window.spheresFramesDrawn", |now| {
+        now.parse::<u32>().ok() > drawn.parse::<u32>().ok().map(|n| n + 2)
+    });
+    let later = browser.screenshot();
+    let title = browser.wait_for(&url, "document.title", |_| true);
+    assert!(!title.starts_with("error"), "{title}");
+    let lit = |frame: &image::RgbaImage| frame.pixels().filter(|p| p[0] > 40 || p[1] > 40 || p[2] > 40).count();
+    assert!(lit(&first) > first.pixels().len() / 2, "the animated frame shows the room");
+    // Below the frame-time overlay, which changes on its own.
+    let bottom = |frame: &image::RgbaImage| image::imageops::crop_imm(frame, 0, 120, 320, 60).to_image();
+    assert_ne!(bottom(&first), bottom(&later), "the animation moves between frames");
+}

@@ -1,0 +1,522 @@
+//! The real demo window under a private Xvfb server with lavapipe, driven
+//! with real X input through xdotool: it opens and shows the scene, survives
+//! a drag, a resize to 1×1, a resize storm and an unmap/map (what a
+//! minimize does to a window), still shows the scene afterwards, and quits
+//! cleanly on Esc.
+//!
+//! Needs `Xvfb`, `xdotool` and `xwd` (Debian: xvfb, xdotool, x11-apps);
+//! `scripts/test.sh` installs them.
+
+use std::io::Read as _;
+use std::process::{Child, Command, Stdio};
+use std::time::{Duration, Instant};
+
+/// A private X server, stopped when dropped. One at a time: two servers
+/// started at the same instant were seen to race for one display.
+struct Xvfb {
+    child: Child,
+    display: String,
+    _one_at_a_time: std::sync::MutexGuard<'static, ()>,
+}
+
+static ONE_SERVER: std::sync::Mutex<()> = std::sync::Mutex::new(());
+
+impl Xvfb {
+    fn start() -> Self {
+        // -displayfd: Xvfb picks a free display itself and writes its number
+        // to stdout once it accepts connections, so stale sockets of killed
+        // servers and parallel tests cannot collide.
+        let guard = ONE_SERVER.lock().unwrap_or_else(|poisoned| poisoned.into_inner());
+        let mut child = Command::new("Xvfb")
+            // -noreset: by default the server resets whenever its last client
+            // leaves, and a connection made during the reset fails.
+            .args(["-displayfd", "1", "-noreset", "-screen", "0", "640x480x24", "-nolisten", "tcp"])
+            .stdout(Stdio::piped())
+            .stderr(Stdio::null())
+            .spawn()
+            .unwrap_or_else(|error| {
+                panic!("cannot start Xvfb ({error}): install it with scripts/test.sh or apt-get install xvfb")
+            });
+        let mut stdout = child.stdout.take().unwrap();
+        let mut number = String::new();
+        let mut byte = [0u8; 1];
+        while stdout.read(&mut byte).unwrap_or(0) == 1 && byte[0] != b'\n' {
+            number.push(byte[0] as char);
+        }
+        assert!(!number.trim().is_empty(), "Xvfb did not report its display");
+        Self { child, display: format!(":{}", number.trim()), _one_at_a_time: guard }
+    }
+
+    fn command(&self, program: &str) -> Command {
+        let mut command = Command::new(program);
+        command.env("DISPLAY", &self.display);
+        command
+    }
+
+    fn xdotool(&self, args: &[&str]) -> String {
+        let output = self
+            .command("xdotool")
+            .args(args)
+            .output()
+            .unwrap_or_else(|error| panic!("cannot run xdotool ({error}): apt-get install xdotool"));
+        String::from_utf8_lossy(&output.stdout).trim().to_string()
+    }
+
+    /// The root window's pixels as RGB, read through xwd.
+    fn screenshot(&self) -> image::RgbImage {
+        let output = self
+            .command("xwd")
+            .args(["-root", "-silent"])
+            .output()
+            .unwrap_or_else(|error| panic!("cannot run xwd ({error}): apt-get install x11-apps"));
+        parse_xwd(&output.stdout)
+    }
+}
+
+impl Drop for Xvfb {
+    fn drop(&mut self) {
+        // SIGTERM lets Xvfb remove its socket and lock file; SIGKILL would not.
+        let _ = Command::new("kill").arg(self.child.id().to_string()).status();
+        let _ = self.child.wait();
+    }
+}
+
+fn wait_until(timeout: Duration, what: &str, mut condition: impl FnMut() -> bool) {
+    let start = Instant::now();
+    while !condition() {
+        assert!(start.elapsed() < timeout, "timed out after {timeout:?} waiting for {what}");
+        std::thread::sleep(Duration::from_millis(100));
+    }
+}
+
+/// Decodes a 24-bit-depth, 32-bits-per-pixel ZPixmap XWD dump (what xwd
+/// writes for Xvfb's default visual).
+fn parse_xwd(bytes: &[u8]) -> image::RgbImage {
+    let field = |index: usize| u32::from_be_bytes(bytes[index * 4..index * 4 + 4].try_into().unwrap()) as usize;
+    let (header_size, width, height) = (field(0), field(4) as u32, field(5) as u32);
+    let (byte_order, bits_per_pixel, bytes_per_line, colour_count) = (field(7), field(11), field(12), field(19));
+    assert_eq!(bits_per_pixel, 32, "unexpected XWD pixel size");
+    let data = &bytes[header_size + colour_count * 12..];
+    image::RgbImage::from_fn(width, height, |x, y| {
+        let at = y as usize * bytes_per_line + x as usize * 4;
+        let pixel = &data[at..at + 4];
+        // LSB first: B, G, R, unused.
+        if byte_order == 0 {
+            image::Rgb([pixel[2], pixel[1], pixel[0]])
+        } else {
+            image::Rgb([pixel[1], pixel[2], pixel[3]])
+        }
+    })
+}
+
+/// Checks that the window's area shows a rendered room, not a blank or
+/// black surface: many distinct colours and a mid-range mean brightness.
+fn assert_shows_the_scene(screen: &image::RgbImage, width: u32, height: u32, when: &str) {
+    let window = image::imageops::crop_imm(screen, 0, 0, width, height).to_image();
+    let mut colours: Vec<[u8; 3]> = window.pixels().map(|pixel| pixel.0).collect();
+    let mean = colours.iter().map(|c| u64::from(c[0]) + u64::from(c[1]) + u64::from(c[2])).sum::<u64>() as f64
+        / (3.0 * colours.len() as f64);
+    colours.sort_unstable();
+    colours.dedup();
+    if colours.len() < 200 || !(15.0..240.0).contains(&mean) {
+        let path = std::env::temp_dir().join(format!("spheres-window-{when}.png"));
+        screen.save(&path).ok();
+        panic!(
+            "{when}: the window does not show the scene ({} colours, mean {mean:.0}); screen in {}",
+            colours.len(),
+            path.display()
+        );
+    }
+}
+
+fn window_area(screen: &image::RgbImage, width: u32, height: u32) -> image::RgbImage {
+    image::imageops::crop_imm(screen, 0, 0, width, height).to_image()
+}
+
+/// Waits until the title contains `text` (the title follows the frames).
+fn wait_for_title(xvfb: &Xvfb, window: &str, text: &str) {
+    wait_until(Duration::from_secs(30), &format!("the title to show {text:?}"), || {
+        xvfb.xdotool(&["getwindowname", window]).contains(text)
+    });
+}
+
+/// The demo running under an Xvfb, with its window found.
+/// The screenshot S wrote into `dir` (`spheres-<milliseconds>.png`), if any.
+fn find_screenshot(dir: &std::path::Path) -> Option<std::path::PathBuf> {
+    std::fs::read_dir(dir).unwrap().filter_map(|entry| entry.ok().map(|entry| entry.path())).find(|path| {
+        path.extension().is_some_and(|extension| extension == "png")
+            && path.file_name().is_some_and(|name| name.to_string_lossy().starts_with("spheres-"))
+    })
+}
+
+struct Demo {
+    app: Child,
+    window: String,
+}
+
+impl Demo {
+    /// Starts `spheres ARGS` in `dir` and waits until its window shows frames.
+    fn launch(xvfb: &Xvfb, args: &[&str], dir: &std::path::Path, env: &[(&str, &str)]) -> Self {
+        let mut app = xvfb
+            .command(env!("CARGO_BIN_EXE_spheres"))
+            .args(args)
+            .envs(env.iter().copied())
+            .env("XDG_RUNTIME_DIR", std::env::var("XDG_RUNTIME_DIR").unwrap_or_else(|_| "/tmp".into()))
+            .current_dir(dir)
+            .stdout(Stdio::null())
+            .stderr(Stdio::piped())
+            .spawn()
+            .expect("the spheres binary starts");
+        let mut window = String::new();
+        wait_until(Duration::from_secs(60), "the window to appear", || {
+            if app.try_wait().unwrap().is_some() {
+                let mut stderr = String::new();
+                app.stderr.take().unwrap().read_to_string(&mut stderr).unwrap();
+                panic!("spheres exited before its window appeared: {stderr}");
+            }
+            window = xvfb.xdotool(&["search", "--name", "Bouncing spheres"]).lines().next().unwrap_or("").to_string();
+            !window.is_empty()
+        });
+        // The title shows a frame time once frames have been presented.
+        wait_for_title(xvfb, &window, " ms ");
+        Self { app, window }
+    }
+
+    /// Focuses the window and presses `key` (an xdotool key name).
+    fn press(&self, xvfb: &Xvfb, key: &str) {
+        xvfb.xdotool(&["windowfocus", "--sync", &self.window, "key", key]);
+    }
+
+    /// Presses Esc and returns stderr once the demo has exited with success.
+    fn quit(&mut self, xvfb: &Xvfb) -> String {
+        self.press(xvfb, "Escape");
+        let mut status = None;
+        wait_until(Duration::from_secs(20), "spheres to quit on Esc", || {
+            status = self.app.try_wait().unwrap();
+            status.is_some()
+        });
+        let mut stderr = String::new();
+        self.app.stderr.take().unwrap().read_to_string(&mut stderr).unwrap();
+        assert!(status.unwrap().success(), "spheres failed: {stderr}");
+        assert!(!stderr.contains("panicked"), "{stderr}");
+        stderr
+    }
+}
+
+#[test]
+fn the_keys_pause_steer_toggle_and_save_a_screenshot_that_reproduces() {
+    let xvfb = Xvfb::start();
+    let (width, height) = (320, 180);
+    let dir = std::env::temp_dir().join(format!("spheres-window-keys-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let mut demo = Demo::launch(
+        &xvfb,
+        &["--size", &format!("{width}x{height}"), "--set", "ANTIALIASING_ENABLED=false"],
+        &dir,
+        &[],
+    );
+    let window = demo.window.clone();
+    let key = |name: &str| demo.press(&xvfb, name);
+
+    // Space pauses: the frame stands still.
+    key("space");
+    wait_for_title(&xvfb, &window, "paused");
+    std::thread::sleep(Duration::from_millis(500));
+    let paused = window_area(&xvfb.screenshot(), width, height);
+    std::thread::sleep(Duration::from_millis(700));
+    assert_eq!(paused, window_area(&xvfb.screenshot(), width, height), "a paused frame changes");
+
+    // A drag while paused steers the camera: the still frame changes.
+    xvfb.xdotool(&[
+        "mousemove",
+        "60",
+        "90",
+        "mousedown",
+        "1",
+        "mousemove",
+        "150",
+        "90",
+        "sleep",
+        "0.3",
+        "mousemove",
+        "260",
+        "90",
+        "sleep",
+        "0.5",
+        "mouseup",
+        "1",
+        "sleep",
+        "0.7",
+    ]);
+    let steered = window_area(&xvfb.screenshot(), width, height);
+    assert_ne!(paused, steered, "dragging did not move the camera");
+
+    // A toggles antialiasing, Up and Down change DEPTH; the title says so.
+    key("a");
+    wait_for_title(&xvfb, &window, "AA on");
+    key("Up");
+    key("Up");
+    wait_for_title(&xvfb, &window, "DEPTH 5");
+    key("Down");
+    wait_for_title(&xvfb, &window, "DEPTH 4");
+
+    // S saves the frame on screen with its provenance; `spheres render` with
+    // the recorded command draws the same pixels.
+    key("s");
+    wait_for_title(&xvfb, &window, "saved spheres-");
+    let screenshot = find_screenshot(&dir).expect("a screenshot PNG in the working directory");
+    let saved = image::open(&screenshot).unwrap().to_rgb8();
+    let on_screen = window_area(&xvfb.screenshot(), width, height);
+    assert_eq!(saved.dimensions(), (width, height));
+    let chunks = spheres::output::read_png_text(&screenshot).unwrap();
+    let command = chunks.iter().find(|(k, _)| k == "spheres.command").map(|(_, v)| v.clone()).unwrap();
+    assert!(command.contains("ANTIALIASING_ENABLED=true") && command.contains("DEPTH=4"), "{command}");
+    let again = dir.join("again.png");
+    let mut args: Vec<String> = command.split_whitespace().skip(1).map(str::to_string).collect();
+    args.extend(["--out".to_string(), again.to_str().unwrap().to_string()]);
+    let status = Command::new(env!("CARGO_BIN_EXE_spheres")).args(&args).stderr(Stdio::null()).status().unwrap();
+    assert!(status.success(), "{command}");
+    assert_eq!(image::open(&again).unwrap().to_rgb8(), saved, "the recorded command reproduces the screenshot");
+    // And the screenshot is what the window shows (paused, so the same instant).
+    let differing = saved.pixels().zip(on_screen.pixels()).filter(|(a, b)| a != b).count();
+    assert!(
+        differing * 1000 <= (width * height) as usize,
+        "{differing} pixels differ between the window and its screenshot"
+    );
+
+    // R restarts time at 0 (still paused): a new screenshot says so.
+    std::fs::remove_file(&screenshot).unwrap();
+    key("r");
+    std::thread::sleep(Duration::from_millis(300));
+    key("s");
+    wait_until(Duration::from_secs(20), "a second screenshot", || find_screenshot(&dir).is_some());
+    let restarted = find_screenshot(&dir).unwrap();
+    wait_until(Duration::from_secs(10), "the screenshot to be written", || {
+        spheres::output::read_png_text(&restarted).is_ok()
+    });
+    let chunks = spheres::output::read_png_text(&restarted).unwrap();
+    assert!(chunks.iter().any(|(k, v)| k == "spheres.time" && v == "0"), "after R: {chunks:?}");
+
+    // Space resumes: the frame moves again.
+    key("space");
+    std::thread::sleep(Duration::from_millis(1500));
+    assert_ne!(on_screen, window_area(&xvfb.screenshot(), width, height), "resuming did not animate");
+
+    demo.quit(&xvfb);
+    std::fs::remove_dir_all(dir).ok();
+}
+
+#[test]
+fn the_window_shows_the_scene_and_survives_drag_resize_and_minimize() {
+    let xvfb = Xvfb::start();
+    let (width, height) = (320, 180);
+    let mut demo = Demo::launch(&xvfb, &["--size", &format!("{width}x{height}")], &std::env::temp_dir(), &[]);
+    let window = demo.window.clone();
+    assert_shows_the_scene(&xvfb.screenshot(), width, height, "after-start");
+
+    // A drag with the left button, as a user steers the camera.
+    xvfb.xdotool(&[
+        "mousemove",
+        "100",
+        "90",
+        "mousedown",
+        "1",
+        "mousemove",
+        "160",
+        "95",
+        "sleep",
+        "0.3",
+        "mousemove",
+        "220",
+        "100",
+        "mouseup",
+        "1",
+    ]);
+    // A sliver, then a storm of sizes, then an unmap/map as a minimize does.
+    xvfb.xdotool(&["windowsize", &window, "1", "1", "sleep", "0.5"]);
+    for (w, h) in [(2, 300), (300, 2), (640, 480), (17, 33), (1, 1), (500, 90)] {
+        xvfb.xdotool(&["windowsize", &window, &w.to_string(), &h.to_string()]);
+    }
+    xvfb.xdotool(&["windowminimize", &window, "sleep", "0.3"]);
+    xvfb.xdotool(&["windowunmap", &window, "sleep", "1", "windowmap", &window]);
+    xvfb.xdotool(&["windowsize", &window, &width.to_string(), &height.to_string(), "sleep", "2"]);
+    assert!(demo.app.try_wait().unwrap().is_none(), "spheres died during resizing and minimizing");
+    assert!(
+        xvfb.xdotool(&["getwindowname", &window]).contains(&format!("{width}×{height}")),
+        "the title reports the restored size"
+    );
+    assert_shows_the_scene(&xvfb.screenshot(), width, height, "after-resize");
+
+    // Esc quits with success.
+    demo.quit(&xvfb);
+}
+
+#[test]
+fn the_compute_pass_shows_the_scene_through_resizes() {
+    let xvfb = Xvfb::start();
+    let (width, height) = (320, 180);
+    let args = ["--size", &format!("{width}x{height}"), "--set", "PASS=compute", "--set", "ANTIALIASING_ENABLED=false"];
+    let mut demo = Demo::launch(&xvfb, &args, &std::env::temp_dir(), &[]);
+    let window = demo.window.clone();
+    assert_shows_the_scene(&xvfb.screenshot(), width, height, "compute-after-start");
+    // Each new size rebuilds the storage texture the compute entry point writes.
+    for (w, h) in [(1, 1), (333, 187), (17, 33), (width, height)] {
+        xvfb.xdotool(&["windowsize", &window, &w.to_string(), &h.to_string(), "sleep", "0.5"]);
+    }
+    std::thread::sleep(Duration::from_secs(1));
+    assert!(demo.app.try_wait().unwrap().is_none(), "spheres died while resizing the compute pass");
+    assert_shows_the_scene(&xvfb.screenshot(), width, height, "compute-after-resize");
+    demo.quit(&xvfb);
+}
+
+#[test]
+fn a_config_edit_applies_live_and_a_broken_one_is_reported_and_survived() {
+    let xvfb = Xvfb::start();
+    let dir = std::env::temp_dir().join(format!("spheres-window-config-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let config = dir.join("live.toml");
+    std::fs::write(&config, "ANTIALIASING_ENABLED = false\nDEPTH = 3\n").unwrap();
+    let mut demo =
+        Demo::launch(&xvfb, &["--size", "160x90", "--config", config.to_str().unwrap()], &std::env::temp_dir(), &[]);
+    let window = demo.window.clone();
+    wait_for_title(&xvfb, &window, "DEPTH 3");
+
+    std::fs::write(&config, "ANTIALIASING_ENABLED = false\nDEPTH = 0\n").unwrap();
+    wait_for_title(&xvfb, &window, "config error");
+    let title = xvfb.xdotool(&["getwindowname", &window]);
+    assert!(title.contains("DEPTH = 0 is out of range") && title.contains("DEPTH 3"), "{title}");
+    std::thread::sleep(Duration::from_millis(500));
+    assert!(demo.app.try_wait().unwrap().is_none(), "a broken edit stopped spheres");
+
+    std::fs::write(&config, "ANTIALIASING_ENABLED = false\nDEPTH = 6\n").unwrap();
+    wait_for_title(&xvfb, &window, "DEPTH 6");
+    assert!(!xvfb.xdotool(&["getwindowname", &window]).contains("config error"));
+
+    let stderr = demo.quit(&xvfb);
+    assert!(stderr.contains("live.toml:2:1: DEPTH = 0 is out of range"), "the error is on stderr too: {stderr}");
+    std::fs::remove_dir_all(dir).ok();
+}
+
+#[test]
+fn a_shader_file_reloads_on_save_and_a_broken_one_keeps_the_last_good() {
+    let xvfb = Xvfb::start();
+    let dir = std::env::temp_dir().join(format!("spheres-window-shader-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let shader = dir.join("live.wgsl");
+    let shipped = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/shaders/raytracer.wgsl")).unwrap();
+    std::fs::write(&shader, &shipped).unwrap();
+    let mut demo = Demo::launch(
+        &xvfb,
+        &["--size", "160x90", "--set", "ANTIALIASING_ENABLED=false", "--shader", shader.to_str().unwrap()],
+        &dir,
+        &[],
+    );
+    let window = demo.window.clone();
+
+    std::fs::write(&shader, shipped.replacen("fn trace(", "fn trace(;", 1)).unwrap();
+    wait_for_title(&xvfb, &window, "shader error");
+    assert!(demo.app.try_wait().unwrap().is_none(), "a broken shader stopped spheres");
+    assert_shows_the_scene(&xvfb.screenshot(), 160, 90, "broken-shader");
+
+    // A shader that draws only the background: the window turns magenta.
+    let magenta = shipped
+        .replace(
+            "const BACKGROUND_COLOUR: vec3<f32> = vec3<f32>(0.2, 0.2, 0.2);",
+            "const BACKGROUND_COLOUR: vec3<f32> = vec3<f32>(1.0, 0.0, 1.0);",
+        )
+        .replace(
+            "fn sphere_intersect(sphere: Sphere, origin: vec3<f32>, direction: vec3<f32>) -> f32 {",
+            "fn sphere_intersect(sphere: Sphere, origin: vec3<f32>, direction: vec3<f32>) -> f32 {\n    return NO_HIT;",
+        );
+    std::fs::write(&shader, magenta).unwrap();
+    wait_for_title(&xvfb, &window, "reloaded");
+    std::thread::sleep(Duration::from_millis(300));
+    let screen = window_area(&xvfb.screenshot(), 160, 90);
+    assert!(screen.pixels().all(|pixel| pixel.0 == [255, 0, 255]), "the reloaded shader is not on screen");
+
+    // S saves what is on screen, the reloaded shader's frame, and records the file.
+    demo.press(&xvfb, "s");
+    wait_for_title(&xvfb, &window, "saved spheres-");
+    let saved = find_screenshot(&dir).expect("a screenshot");
+    assert!(image::open(&saved).unwrap().to_rgb8().pixels().all(|pixel| pixel.0 == [255, 0, 255]));
+    let chunks = spheres::output::read_png_text(&saved).unwrap();
+    assert!(chunks.iter().any(|(k, v)| k == "spheres.shader" && v.ends_with("live.wgsl")), "{chunks:?}");
+
+    let stderr = demo.quit(&xvfb);
+    let line = shipped.lines().position(|line| line.starts_with("fn trace(")).unwrap() + 1;
+    assert!(stderr.contains(&format!("live.wgsl:{line}:10")), "naga's diagnostic on stderr: {stderr}");
+    std::fs::remove_dir_all(dir).ok();
+}
+
+#[test]
+fn a_lost_device_is_recovered_and_the_scene_comes_back() {
+    let xvfb = Xvfb::start();
+    let mut demo = Demo::launch(
+        &xvfb,
+        &["--size", "160x90", "--set", "ANTIALIASING_ENABLED=false"],
+        &std::env::temp_dir(),
+        &[("SPHERES_TEST_KEYS", "1")],
+    );
+    let window = demo.window.clone();
+    // L (test builds only, through SPHERES_TEST_KEYS) destroys the device.
+    demo.press(&xvfb, "l");
+    wait_for_title(&xvfb, &window, "device was lost");
+    std::thread::sleep(Duration::from_millis(1000));
+    assert!(demo.app.try_wait().unwrap().is_none(), "spheres died with its device");
+    assert_shows_the_scene(&xvfb.screenshot(), 160, 90, "after-device-loss");
+
+    demo.quit(&xvfb);
+}
+
+#[test]
+fn c_while_paused_converges_to_what_render_accumulate_draws() {
+    let xvfb = Xvfb::start();
+    let (width, height) = (160, 90);
+    let dir = std::env::temp_dir().join(format!("spheres-window-converge-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let mut demo = Demo::launch(
+        &xvfb,
+        &["--size", &format!("{width}x{height}"), "--set", "ANTIALIASING_ENABLED=false"],
+        &dir,
+        &[],
+    );
+    let window = demo.window.clone();
+    let key = |name: &str| demo.press(&xvfb, name);
+    // C while running only says to pause first.
+    key("c");
+    wait_for_title(&xvfb, &window, "pause with Space first");
+    key("space");
+    wait_for_title(&xvfb, &window, "paused");
+    key("s");
+    wait_for_title(&xvfb, &window, "saved spheres-");
+    let screenshot = find_screenshot(&dir).expect("a screenshot");
+    let still = image::open(&screenshot).unwrap().to_rgb8();
+    key("c");
+    wait_for_title(&xvfb, &window, "converging: 64/64");
+    std::thread::sleep(Duration::from_millis(300));
+    let converged = window_area(&xvfb.screenshot(), width, height);
+    assert_ne!(converged, still, "converging did not change the frame");
+
+    // The same instant through `spheres render --accumulate 64`.
+    let chunks = spheres::output::read_png_text(&screenshot).unwrap();
+    let command = chunks.iter().find(|(k, _)| k == "spheres.command").map(|(_, v)| v.clone()).unwrap();
+    let again = dir.join("accumulated.png");
+    let mut args: Vec<String> = command.split_whitespace().skip(1).map(str::to_string).collect();
+    args.extend(["--accumulate", "64", "--out", again.to_str().unwrap()].map(str::to_string));
+    let status = Command::new(env!("CARGO_BIN_EXE_spheres")).args(&args).stderr(Stdio::null()).status().unwrap();
+    assert!(status.success(), "{args:?}");
+    let accumulated = image::open(&again).unwrap().to_rgb8();
+    let worst = accumulated
+        .pixels()
+        .zip(converged.pixels())
+        .map(|(a, b)| (0..3).map(|c| a[c].abs_diff(b[c])).max().unwrap())
+        .max()
+        .unwrap();
+    assert!(worst <= 1, "the window's converged frame and render --accumulate 64 differ by {worst} levels");
+
+    // Space resumes and ends the converging.
+    key("space");
+    wait_for_title(&xvfb, &window, "drag to steer");
+    demo.quit(&xvfb);
+    std::fs::remove_dir_all(dir).ok();
+}
