@@ -12,7 +12,7 @@
 # build, so the script runs where cargo is missing, given the binary. Each
 # VARIANT shader is timed the same way right after the built-in one, with
 # the GLSL host beside it in each run as the common yardstick
-# (scripts/gpu-variants.py writes two). FRAMES sets
+# (for example the shipped shader of an earlier commit). FRAMES sets
 # the frames per run (30), SWEEP=0 skips the sweep, SWEEP_SIZE, SWEEP_FRAMES
 # and SWEEP_REFERENCE_GRID shape it.
 set -uo pipefail

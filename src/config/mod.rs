@@ -18,5 +18,6 @@ pub mod watch;
 pub use frame_values::{parse_mouse, parse_size, parse_time, FrameValueError};
 pub use options::{Intersection, MouseMode, Options, TracePass, FOV_LIMITS, OPTION_SPECS};
 pub use parse::{load, ConfigBuilder, ConfigError, Location, DEFAULT_CONFIG_FILE};
-pub use table::{format_number, CheckedValue, OptionSpec, OptionValue, Reach, ValueKind};
+pub use table::{format_number, OptionSpec, Reach, ValueKind};
+pub(crate) use table::{CheckedValue, OptionValue};
 pub use text::{describe_kind, example_config, help_text, markdown_table};

@@ -18,9 +18,6 @@ use super::uniforms::UniformBinding;
 use super::FrameInputs;
 use crate::config::Options;
 
-/// Path of the original's GLSL relative to the repository root, for messages.
-pub const ORIGINAL_GLSL_PATH: &str = "shaders/original.glsl";
-
 /// The original's algorithm in GLSL, embedded at build time.
 pub const ORIGINAL_GLSL: &str = include_str!("../../shaders/original.glsl");
 

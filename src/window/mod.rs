@@ -28,14 +28,12 @@ use winit::event::{ElementState, MouseButton, WindowEvent};
 use winit::event_loop::{ActiveEventLoop, ControlFlow, EventLoop};
 use winit::window::WindowId;
 
-pub use clock::AnimationClock;
-pub use converge::CONVERGE_FRAMES;
 pub use keys::key_help;
-pub use mouse::ShadertoyMouse;
 
 use crate::config::watch::{ConfigChange, ConfigWatcher, FileWatcher, POLL_INTERVAL};
 use crate::config::Options;
 use crate::render::WgslSource;
+use mouse::ShadertoyMouse;
 use state::WindowState;
 
 /// The original page's canvas size.

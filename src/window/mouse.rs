@@ -92,10 +92,6 @@ impl ShadertoyMouse {
         self.button_down = false;
     }
 
-    pub fn is_dragging(&self) -> bool {
-        self.button_down
-    }
-
     /// The `iMouse` value for the frame about to be drawn.
     pub fn uniform(&self) -> [f32; 4] {
         let [click_x, click_y] = self.click_position;

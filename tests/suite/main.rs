@@ -11,6 +11,7 @@ mod cli;
 mod compute_pass;
 mod config_fuzz;
 mod config_parsing;
+mod docs;
 mod golden_frames;
 mod numerics;
 mod reference_match;
