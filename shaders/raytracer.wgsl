@@ -19,6 +19,17 @@ override ANTIALIASING_ENABLED: bool = true;
 /// spread evenly over the whole pixel instead (the port's own, for trading
 /// speed against accuracy beyond the seed's two settings).
 override SAMPLE_GRID: u32 = 0u;
+/// While ANTIALIASING_ENABLED: 0 "grid", the seed's nine samples everywhere;
+/// 1 "adaptive", the centre sample first (`fs_probe`) and the other eight only
+/// where they can change the pixel (`fs_resolve`).
+override ANTIALIASING_MODE: u32 = 0u;
+const ANTIALIASING_ADAPTIVE: u32 = 1u;
+/// Adaptive: how many 8-bit levels the centre samples of a pixel's 3×3
+/// neighbourhood may differ by, per channel, for it to take the centre
+/// sample with a curvature correction instead of all nine.
+override ANTIALIASING_THRESHOLD: f32 = 6.0;
+/// Adaptive: tint the pixels that traced all nine samples magenta.
+override ANTIALIASING_DEBUG: bool = false;
 /// Rays per sample: the primary ray plus up to DEPTH − 1 reflections (chapter 8).
 override DEPTH: u32 = 3u;
 /// Field of view in degrees, centre of its oscillation (chapter 3.3).
@@ -194,30 +205,68 @@ fn bounce_heights(time: f32) -> vec4<f32> {
                      bounce_height(time, 2.0, 0.4), bounce_height(time, 1.5, 0.7));
 }
 
-/// The ten spheres, the bouncing ones at `heights`: four bouncing ones, then
-/// the six huge spheres whose surfaces form the room's floor, ceiling and
-/// walls.
-fn build_scene(heights: vec4<f32>) -> array<Sphere, SPHERE_COUNT> {
+/// The scene: of its ten spheres only the four bouncing ones' heights change
+/// from frame to frame, so the scene is those heights, and `scene_sphere`
+/// builds sphere `index` from constants. GPUs keep a function-local array
+/// that is indexed by a variable (as the hit sphere is) in slow local
+/// memory; a switch over constants stays in registers, and where the index
+/// is a loop counter the unrolled loop folds it away.
+struct Scene {
+    heights: vec4<f32>,
+}
+
+fn build_scene(heights: vec4<f32>) -> Scene {
+    return Scene(heights);
+}
+
+/// Room sphere 4 + 2·`pair` + `positive`: of the pair on one axis (0: floor
+/// and ceiling, y; 1: left and right wall, x; 2: front and back wall, z),
+/// the one facing a ray that heads towards positive coordinates, or the
+/// other. The choice is a select, so making it per ray costs no branch.
+fn room_wall(pair: u32, positive: bool) -> IndexedSphere {
     let white = vec3<f32>(0.9, 0.9, 0.9);
-    return array<Sphere, SPHERE_COUNT>(
+    let index = 4u + 2u * pair + u32(positive);
+    switch pair {
+        // Floor (surface at y = 0) or ceiling (y = 5).
+        case 0u: {
+            return IndexedSphere(index, wall_sphere(select(vec3<f32>(0.0, 0.0, 0.0), vec3<f32>(0.0, 5.0, 0.0), positive),
+                select(vec3<f32>(0.0, 1.0, 0.0), vec3<f32>(0.0, -1.0, 0.0), positive), white, 0.1));
+        }
+        // Left wall, red (x = −5), or right wall, blue (x = 5).
+        case 1u: {
+            return IndexedSphere(index, wall_sphere(select(vec3<f32>(-5.0, 0.0, 0.0), vec3<f32>(5.0, 0.0, 0.0), positive),
+                select(vec3<f32>(1.0, 0.0, 0.0), vec3<f32>(-1.0, 0.0, 0.0), positive),
+                select(vec3<f32>(1.0, 0.0, 0.0), vec3<f32>(0.0, 0.0, 1.0), positive), 0.3));
+        }
+        // Front wall (z = −5) or back wall (z = 15).
+        default: {
+            return IndexedSphere(index, wall_sphere(select(vec3<f32>(0.0, 0.0, -5.0), vec3<f32>(0.0, 0.0, 15.0), positive),
+                select(vec3<f32>(0.0, 0.0, 1.0), vec3<f32>(0.0, 0.0, -1.0), positive), white,
+                select(0.3, 0.5, positive)));
+        }
+    }
+}
+
+struct IndexedSphere {
+    index: u32,
+    sphere: Sphere,
+}
+
+/// Sphere `index` of the scene: the four bouncing ones first, then the six
+/// huge spheres whose surfaces form the room's floor, ceiling and walls.
+fn scene_sphere(scene: Scene, index: u32) -> Sphere {
+    switch index {
         // Big, blue, slightly matt.
-        bouncing_sphere(vec3<f32>(-1.0, heights.x, 0.0), 1.0, vec3<f32>(0.1, 0.3, 0.7), 0.1, 128.0, 0.3),
+        case 0u: { return bouncing_sphere(vec3<f32>(-1.0, scene.heights.x, 0.0), 1.0, vec3<f32>(0.1, 0.3, 0.7), 0.1, 128.0, 0.3); }
         // Small, purple.
-        bouncing_sphere(vec3<f32>(1.0, heights.y, 0.0), 0.3, vec3<f32>(0.5, 0.1, 0.4), 0.1, 32.0, 0.3),
+        case 1u: { return bouncing_sphere(vec3<f32>(1.0, scene.heights.y, 0.0), 0.3, vec3<f32>(0.5, 0.1, 0.4), 0.1, 32.0, 0.3); }
         // Medium-small, green.
-        bouncing_sphere(vec3<f32>(-4.0, heights.z, 2.0), 0.4, vec3<f32>(0.2, 0.8, 0.2), 0.2, 32.0, 0.3),
+        case 2u: { return bouncing_sphere(vec3<f32>(-4.0, scene.heights.z, 2.0), 0.4, vec3<f32>(0.2, 0.8, 0.2), 0.2, 32.0, 0.3); }
         // Medium-big, an almost perfect mirror.
-        bouncing_sphere(vec3<f32>(0.5, heights.w, 4.3), 0.7, vec3<f32>(0.1, 0.1, 0.1), 0.5, 32.0, 1.0),
-        // Floor (surface at y = 0) and ceiling (y = 5).
-        wall_sphere(vec3<f32>(0.0, 0.0, 0.0), vec3<f32>(0.0, 1.0, 0.0), white, 0.1),
-        wall_sphere(vec3<f32>(0.0, 5.0, 0.0), vec3<f32>(0.0, -1.0, 0.0), white, 0.1),
-        // Left wall, red (x = −5), and right wall, blue (x = 5).
-        wall_sphere(vec3<f32>(-5.0, 0.0, 0.0), vec3<f32>(1.0, 0.0, 0.0), vec3<f32>(1.0, 0.0, 0.0), 0.3),
-        wall_sphere(vec3<f32>(5.0, 0.0, 0.0), vec3<f32>(-1.0, 0.0, 0.0), vec3<f32>(0.0, 0.0, 1.0), 0.3),
-        // Front wall (z = −5) and back wall (z = 15).
-        wall_sphere(vec3<f32>(0.0, 0.0, -5.0), vec3<f32>(0.0, 0.0, 1.0), white, 0.3),
-        wall_sphere(vec3<f32>(0.0, 0.0, 15.0), vec3<f32>(0.0, 0.0, -1.0), white, 0.5),
-    );
+        case 3u: { return bouncing_sphere(vec3<f32>(0.5, scene.heights.w, 4.3), 0.7, vec3<f32>(0.1, 0.1, 0.1), 0.5, 32.0, 1.0); }
+        // The room: floor, ceiling, left, right, front and back wall.
+        default: { return room_wall((index - 4u) / 2u, (index & 1u) == 1u).sphere; }
+    }
 }
 
 // ---------------------------------------------------------------------------
@@ -313,14 +362,29 @@ fn sphere_intersect(sphere: Sphere, origin: vec3<f32>, direction: vec3<f32>) -> 
 /// from the centre (b' ≥ 0) or starting inside or on the sphere (c ≤ 0) has
 /// no positive nearer root, exactly as in the textbook form.
 fn sphere_intersect_robust(sphere: Sphere, origin: vec3<f32>, direction: vec3<f32>) -> f32 {
+    return nearer_root(robust_quadratic(sphere, origin, direction));
+}
+
+/// The robust form's terms for one ray and one sphere.
+struct Quadratic {
+    half_b: f32,
+    c: f32,
+    discriminant: f32,
+}
+
+fn robust_quadratic(sphere: Sphere, origin: vec3<f32>, direction: vec3<f32>) -> Quadratic {
     let from_anchor = origin - sphere.anchor;
     let half_b = dot(direction, from_anchor) + sphere.radius * dot(direction, sphere.facing);
     let c = dot(from_anchor, from_anchor) + 2.0 * sphere.radius * dot(from_anchor, sphere.facing);
-    let discriminant = half_b * half_b - c;
-    if half_b >= 0.0 || c <= 0.0 || discriminant <= 0.0 {
+    return Quadratic(half_b, c, half_b * half_b - c);
+}
+
+/// t₁ = c / (√(b'² − c) − b'), or NO_HIT.
+fn nearer_root(quadratic: Quadratic) -> f32 {
+    if quadratic.half_b >= 0.0 || quadratic.c <= 0.0 || quadratic.discriminant <= 0.0 {
         return NO_HIT;
     }
-    return c / (sqrt(discriminant) - half_b);
+    return quadratic.c / (sqrt(quadratic.discriminant) - quadratic.half_b);
 }
 
 /// The original's form: the quadratic with the full centre, as Formel 11
@@ -348,15 +412,32 @@ struct Hit {
     distance: f32,
 }
 
-/// The nearest sphere along the ray (chapter 5): every sphere is tried and the
-/// smallest positive distance wins.
-fn closest_hit(scene: ptr<function, array<Sphere, SPHERE_COUNT>>, origin: vec3<f32>, direction: vec3<f32>) -> Hit {
+/// The nearest sphere along the ray (chapter 5): every sphere that can be
+/// hit is tried and the smallest positive distance wins.
+///
+/// Of the room's six spheres, the ray can reach only the three it heads
+/// towards, one per axis: each room sphere lies behind its surface, and a
+/// ray running away from a surface (D·n ≥ 0) never meets it before the
+/// surface ahead of it, if at all (its nearer root is negative or, at a
+/// grazing angle, far beyond the room). So three walls are tried instead of
+/// six, chosen per ray without a branch; the nearest hit is the same.
+fn closest_hit(scene: Scene, origin: vec3<f32>, direction: vec3<f32>) -> Hit {
     var hit = Hit(-1, NO_HIT);
-    for (var index = 0u; index < SPHERE_COUNT; index++) {
-        let distance = sphere_intersect((*scene)[index], origin, direction);
-        if distance != NO_HIT && (distance < hit.distance || hit.distance == NO_HIT) {
-            hit = Hit(i32(index), distance);
-        }
+    for (var index = 0u; index < BOUNCING_SPHERE_COUNT; index++) {
+        hit = nearer_hit(hit, i32(index), sphere_intersect(scene_sphere(scene, index), origin, direction));
+    }
+    let heading = vec3<bool>(direction.y > 0.0, direction.x > 0.0, direction.z > 0.0);
+    for (var pair = 0u; pair < 3u; pair++) {
+        let wall = room_wall(pair, heading[pair]);
+        hit = nearer_hit(hit, i32(wall.index), sphere_intersect(wall.sphere, origin, direction));
+    }
+    return hit;
+}
+
+/// `hit`, or sphere `index` at `distance` when that is a hit and nearer.
+fn nearer_hit(hit: Hit, index: i32, distance: f32) -> Hit {
+    if distance != NO_HIT && (distance < hit.distance || hit.distance == NO_HIT) {
+        return Hit(index, distance);
     }
     return hit;
 }
@@ -387,26 +468,26 @@ fn surface_normal(sphere: Sphere, point: vec3<f32>) -> vec3<f32> {
 /// wall's sagitta (at most 20² / (8 · WALL_RADIUS), 0.05 at radius 1000) behind
 /// one, from where its ray to the light leaves the wall. Below radius 1000
 /// the walls are tested after all.
-fn in_shadow(scene: ptr<function, array<Sphere, SPHERE_COUNT>>, point: vec3<f32>, to_light: vec3<f32>) -> bool {
+fn in_shadow(scene: Scene, point: vec3<f32>, to_light: vec3<f32>) -> bool {
     let light_distance = length(LIGHT_POSITION - point);
     let occluders = select(BOUNCING_SPHERE_COUNT, SPHERE_COUNT, SHADOW_RAYS_TEST_WALLS || WALL_RADIUS < 1000.0);
     var occluded = false;
     for (var index = 0u; index < occluders; index++) {
-        let distance = sphere_intersect((*scene)[index], point, to_light);
+        let distance = sphere_intersect(scene_sphere(scene, index), point, to_light);
         occluded = occluded | (distance != NO_HIT && distance < light_distance);
     }
     return occluded;
 }
 
-/// Colour of `point` on `sphere` under the Phong model (Formeln 12–19).
-/// In shadow only the ambient term remains (Formel 19): the port follows the
-/// document here, not the original's comma-expression slip that let a shadowed
-/// reflection keep the previous bounce's diffuse term.
-fn shade(scene: ptr<function, array<Sphere, SPHERE_COUNT>>, sphere: Sphere, point: vec3<f32>,
-         normal: vec3<f32>, camera_position: vec3<f32>) -> vec3<f32> {
-    let to_light = normalize(LIGHT_POSITION - point);
+/// Colour of `point` on `sphere` under the Phong model (Formeln 12–19), lit
+/// from `to_light` unless `shadowed`. In shadow only the ambient term remains
+/// (Formel 19): the port follows the document here, not the original's
+/// comma-expression slip that let a shadowed reflection keep the previous
+/// bounce's diffuse term.
+fn shade(sphere: Sphere, point: vec3<f32>, normal: vec3<f32>, camera_position: vec3<f32>,
+         to_light: vec3<f32>, shadowed: bool) -> vec3<f32> {
     var intensity = sphere.ambient_strength;
-    if !in_shadow(scene, point, to_light) {
+    if !shadowed {
         let diffuse = max(0.0, dot(to_light, normal));
         // Formeln 15–18. The camera position serves every bounce, also for
         // reflected rays, as in the original.
@@ -418,25 +499,67 @@ fn shade(scene: ptr<function, array<Sphere, SPHERE_COUNT>>, sphere: Sphere, poin
     return sphere.colour * LIGHT_COLOUR * intensity;
 }
 
+/// What tracing one ray found: its colour and, when probing, what the
+/// adaptive antialiasing needs to know about the rays around it.
+struct Traced {
+    colour: vec3<f32>,
+    /// A hash of the path: the sphere each bounce hit (or none) and whether
+    /// it was in shadow. Rays with the same path see the same surfaces under
+    /// the same light, so their colours vary smoothly between them.
+    path: u32,
+    /// Some ray of the probed cone may take another path, or see a
+    /// highlight the centre misses (see `cone_may_differ`).
+    near_edge: bool,
+}
+
 /// Colour seen along one primary ray, with up to DEPTH − 1 reflections
 /// (chapter 8, Formel 22), iteratively since WGSL has no recursion: the first
 /// hit gives c₀ and the weight f₀; each later hit adds weight · cₖ and then
 /// scales the weight by its own reflectiveness. A ray that escapes adds nothing
 /// more, so the loop ends there.
-fn trace(scene: ptr<function, array<Sphere, SPHERE_COUNT>>, camera_position: vec3<f32>, primary_direction: vec3<f32>) -> vec3<f32> {
+///
+/// With `probing`, the ray also stands for the cone `primary_cone` around it
+/// (the rays of one pixel's samples): the path is hashed and each bounce that
+/// can still change the pixel checks whether the cone meets an edge. The
+/// colour is computed the same way either way; `trace` leaves probing out.
+fn trace_ray(scene: Scene, camera_position: vec3<f32>,
+             primary_direction: vec3<f32>, probing: bool, primary_cone: Cone) -> Traced {
     var colour = BACKGROUND_COLOUR;
     var weight = 1.0;
     var origin = camera_position;
     var direction = primary_direction;
+    var path = PATH_HASH_START;
+    var near_edge = false;
+    var cone = primary_cone;
+    // The sphere the ray leaves (none for the primary ray).
+    var left_sphere = -1;
     for (var bounce = 0u; bounce < DEPTH; bounce++) {
         let hit = closest_hit(scene, origin, direction);
         if hit.sphere_index < 0 {
+            path = extend_path(path, 0u);
             break;
         }
-        let sphere = (*scene)[hit.sphere_index];
+        let sphere = scene_sphere(scene, u32(hit.sphere_index));
         let point = origin + direction * hit.distance;
         let normal = surface_normal(sphere, point);
-        let hit_colour = shade(scene, sphere, point, normal, camera_position);
+        let to_light = normalize(LIGHT_POSITION - point);
+        let shadowed = in_shadow(scene, point, to_light);
+        let hit_colour = shade(sphere, point, normal, camera_position, to_light, shadowed);
+        if probing {
+            path = extend_path(path, u32(hit.sphere_index + 1) | (u32(shadowed) << 4u));
+            // The cone's radius across the ray where it arrives, and the
+            // length it covers on the surface (longer where the ray grazes).
+            let across = cone.width + cone.spread * hit.distance;
+            let along_surface = across / max(abs(dot(direction, normal)), GRAZING_COSINE);
+            if !near_edge && weight * BRIGHTEST_HIT >= EDGE_LEVEL {
+                near_edge = cone_may_differ(scene, hit, left_sphere, origin, direction, point, normal, to_light,
+                                            cone, across, along_surface, camera_position, weight);
+            }
+            // A sphere of radius r turns the normals across a footprint of
+            // length l by up to l / r, and the reflected rays by twice that;
+            // reflection keeps the bundle's width across the ray.
+            cone = Cone(across, cone.spread + 2.0 * along_surface / sphere.radius);
+        }
         if bounce == 0u {
             colour = hit_colour;
         } else {
@@ -451,8 +574,189 @@ fn trace(scene: ptr<function, array<Sphere, SPHERE_COUNT>>, camera_position: vec
         }
         origin = point;
         direction = reflect(direction, normal);
+        left_sphere = hit.sphere_index;
     }
-    return colour;
+    return Traced(colour, path, near_edge);
+}
+
+/// The colour along one primary ray (see `trace_ray`).
+fn trace(scene: Scene, camera_position: vec3<f32>, primary_direction: vec3<f32>) -> vec3<f32> {
+    return trace_ray(scene, camera_position, primary_direction, false, Cone(0.0, 0.0)).colour;
+}
+
+// ---------------------------------------------------------------------------
+// Adaptive antialiasing: where can a pixel's nine samples differ?
+// ---------------------------------------------------------------------------
+//
+// The probe traces a pixel's centre sample as the axis of a cone that holds
+// all nine sample rays, and asks at every bounce that can still change the
+// pixel whether some ray of the cone may take another path than the axis:
+// hit another sphere (a silhouette, a corner of the room), cross a shadow's
+// edge, or catch a highlight the axis misses. That test is what keeps thin
+// features: one narrower than a pixel, between the centres of two pixels, is
+// invisible to their centre samples but not to the cone around them.
+
+/// The bundle of a pixel's sample rays, as a cone around the centre ray:
+/// `width` at the ray's origin, growing by `spread` per unit of distance.
+struct Cone {
+    width: f32,
+    spread: f32,
+}
+
+/// The cone's radius at the screen, in pixels: the samples lie 0.3 px from
+/// the centre in x and y, 0.42 px on the diagonal; the margin covers what the
+/// cone's first-order footprints leave out (a curved surface seen at a
+/// grazing angle spreads the samples farther than its tangent plane would).
+const CONE_PIXELS: f32 = 0.75;
+/// A bounce whose whole contribution is under this (one 8-bit level) cannot
+/// change the pixel visibly, whatever its cone meets.
+const EDGE_LEVEL: f32 = 1.0 / 255.0;
+/// Below this cosine between ray and normal a footprint is taken as this
+/// long: grazing footprints are long, and the tests grow with them.
+const GRAZING_COSINE: f32 = 0.05;
+/// Farther than anything in the room.
+const FAR: f32 = 1e30;
+/// FNV-1a, for hashing paths.
+const PATH_HASH_START: u32 = 2166136261u;
+const PATH_HASH_PRIME: u32 = 16777619u;
+
+fn extend_path(path: u32, step: u32) -> u32 {
+    return (path ^ step) * PATH_HASH_PRIME;
+}
+
+/// The quadratic of the same sphere with its surface moved outwards by
+/// `grow` (inwards when negative), the centre kept: with r' = r + g the
+/// terms become b' (unchanged), c − g(2r + g) and b'² − c + g(2r + g), so the
+/// grown sphere costs a few operations more than the sphere.
+fn grown_quadratic(quadratic: Quadratic, radius: f32, grow: f32) -> Quadratic {
+    let change = grow * (2.0 * radius + grow);
+    return Quadratic(quadratic.half_b, quadratic.c - change, quadratic.discriminant + change);
+}
+
+/// Whether the axis enters the sphere of `quadratic` before `t_max`. With
+/// f(t) = t² + 2b't + c, whose minimum is at t* = −b': already inside when
+/// c ≤ 0; never when heading away (t* ≤ 0); else at its nearest approach
+/// when that comes first (t* ≤ t_max, inside when b'² − c ≥ 0), or by
+/// t_max when f(t_max) ≤ 0. No square root and no division, so the tests
+/// below cost little next to the intersections themselves.
+fn enters_before(quadratic: Quadratic, t_max: f32) -> bool {
+    let nearest = -quadratic.half_b;
+    let at_end = t_max * t_max + 2.0 * quadratic.half_b * t_max + quadratic.c;
+    let within = select(at_end <= 0.0, quadratic.discriminant >= 0.0, nearest <= t_max);
+    return quadratic.c <= 0.0 || (nearest > 0.0 && within);
+}
+
+/// Whether some ray within `width` of the axis may touch the sphere of
+/// `quadratic` before `t_max`: the axis against the sphere grown by `width`.
+fn cone_touches(quadratic: Quadratic, radius: f32, width: f32, t_max: f32) -> bool {
+    return enters_before(grown_quadratic(quadratic, radius, width), t_max);
+}
+
+/// Whether every ray within `width` of the axis hits the sphere of
+/// `quadratic` before `t_max`: the axis against the sphere shrunk by `width`.
+fn cone_surely_hits(quadratic: Quadratic, radius: f32, width: f32, t_max: f32) -> bool {
+    let shrunk = grown_quadratic(quadratic, radius, -width);
+    return radius > width && shrunk.c > 0.0 && enters_before(shrunk, t_max);
+}
+
+/// How far `point` lies outside `sphere`'s surface (negative inside),
+/// without cancellation for huge spheres: |q + r·n| − r with q = point −
+/// anchor, written as (q·q + 2r q·n) / (|q + r·n| + r).
+fn distance_to_surface(sphere: Sphere, point: vec3<f32>) -> f32 {
+    let from_anchor = point - sphere.anchor;
+    let to_centre_length = length(from_anchor + sphere.radius * sphere.facing);
+    return (dot(from_anchor, from_anchor) + 2.0 * sphere.radius * dot(from_anchor, sphere.facing))
+           / (to_centre_length + sphere.radius);
+}
+
+/// Whether some ray of the cone that arrives around `point` on the hit
+/// sphere may see something else than the axis: another first hit, another
+/// shadow, or a brighter highlight. `across` is the cone's radius across the
+/// ray there, `along_surface` the length it covers on the surface, `weight`
+/// the bounce's share of the pixel. The cone leaves `left_sphere` (−1: the
+/// camera), which, being convex, none of its rays can hit again.
+fn cone_may_differ(scene: Scene, hit: Hit, left_sphere: i32, origin: vec3<f32>, direction: vec3<f32>,
+                   point: vec3<f32>, normal: vec3<f32>, to_light: vec3<f32>, cone: Cone, across: f32,
+                   along_surface: f32, camera_position: vec3<f32>, weight: f32) -> bool {
+    let hit_index = u32(hit.sphere_index);
+    let sphere = scene_sphere(scene, hit_index);
+    // Another first hit: the cone slips off the hit sphere's silhouette...
+    let own = robust_quadratic(sphere, origin, direction);
+    var differs = !cone_surely_hits(own, sphere.radius, across, FAR);
+    // ...or touches a bouncing sphere before it (rays that land farther
+    // along the surface than the axis travel up to `along_surface` more)...
+    let reach = hit.distance + along_surface;
+    let widest = cone.width + cone.spread * reach;
+    for (var index = 0u; index < BOUNCING_SPHERE_COUNT; index++) {
+        let other = scene_sphere(scene, index);
+        let touched = cone_touches(robust_quadratic(other, origin, direction), other.radius, widest, reach);
+        differs = differs | (index != hit_index && i32(index) != left_sphere && touched);
+    }
+    // ...or lands so close to a wall that part of it lands there (a corner;
+    // from inside the room a wall can come before the hit only there). The
+    // footprint is an ellipse on the surface: `along_surface` in the
+    // direction the ray runs along it, `across` crosswise.
+    let lengthwise = normalize(direction - dot(direction, normal) * normal + 1e-6 * normal.yzx);
+    let crosswise = cross(normal, lengthwise);
+    for (var index = BOUNCING_SPHERE_COUNT; index < SPHERE_COUNT; index++) {
+        let wall = scene_sphere(scene, index);
+        let towards_wall = -wall.facing;
+        let reach_towards = along_surface * abs(dot(lengthwise, towards_wall)) + across * abs(dot(crosswise, towards_wall));
+        let wall_near = distance_to_surface(wall, point) < reach_towards;
+        differs = differs | (index != hit_index && i32(index) != left_sphere && wall_near);
+    }
+    // Another shadow: where the hit sphere turns away from the light (or
+    // nearly: across the footprint the normals turn by up to footprint /
+    // radius, the light's direction by footprint / distance), a ray to the
+    // light starts into the sphere itself, and whether that counts as its
+    // own shadow is decided by the last bits of the intersection: the
+    // highlight, the one term the shadow then takes away, flickers there
+    // (below, with the highlight)...
+    let light_distance = length(LIGHT_POSITION - point);
+    let light_turn = along_surface / sphere.radius + along_surface / light_distance;
+    let may_shadow_itself = dot(normal, to_light) <= light_turn;
+    // ...or some ray to the light passes an occluder that the axis's ray
+    // misses, or the other way round. The footprint's rays to the light lie
+    // within its width across the light's direction, and they converge on
+    // the light: at an occluder whose nearest approach is at t* (less its
+    // radius, to be safe) they lie within that width times 1 − t* / distance.
+    let across_light = along_surface * length(cross(lengthwise, to_light))
+                     + across * length(cross(crosswise, to_light));
+    let occluders = select(BOUNCING_SPHERE_COUNT, SPHERE_COUNT, SHADOW_RAYS_TEST_WALLS || WALL_RADIUS < 1000.0);
+    for (var index = 0u; index < occluders; index++) {
+        if index != hit_index {
+            let occluder = scene_sphere(scene, index);
+            let quadratic = robust_quadratic(occluder, point, to_light);
+            let converged = clamp(1.0 - (-quadratic.half_b - occluder.radius) / light_distance, 0.0, 1.0);
+            let width = across_light * converged;
+            let touched = cone_touches(quadratic, occluder.radius, width, light_distance);
+            let covered = cone_surely_hits(quadratic, occluder.radius, width, light_distance);
+            differs = differs | (touched != covered);
+        }
+    }
+    // A brighter highlight: across the footprint the reflected light turns
+    // by up to twice the normal's turn (footprint / radius), and the
+    // directions to light and camera turn a little; the highlight's peak may
+    // lie that much closer than at the axis: cos(a − turn) = cos a cos turn
+    // + sin a sin turn, with cos and sin of the small turn to second order.
+    let to_camera = normalize(camera_position - point);
+    let reflected_light = normalize(reflect(-to_light, normal));
+    let cosine = clamp(dot(reflected_light, to_camera), -1.0, 1.0);
+    let turn = min(2.0 * along_surface / sphere.radius + along_surface / light_distance
+                   + along_surface / length(camera_position - point), 1.0);
+    let sine = sqrt(max(0.0, 1.0 - cosine * cosine));
+    let turned = select(cosine * (1.0 - 0.5 * turn * turn) + sine * turn, 1.0, sine <= turn);
+    let brightest = pow(max(0.0, turned), sphere.shininess);
+    let at_axis = pow(max(0.0, cosine), sphere.shininess);
+    let colour = sphere.colour * LIGHT_COLOUR;
+    let strongest = max(colour.r, max(colour.g, colour.b)) * sphere.specular_strength * weight;
+    // A highlight much wider than the turn (its lobe pow(cos a, n) is about
+    // 1 / √n wide) is resolved by the neighbouring centres, whose colours
+    // then decide; only a narrower one can hide between them.
+    let unresolved = turn * sqrt(sphere.shininess) > 1.0 / 3.0;
+    differs = differs | (unresolved && strongest * (brightest - at_axis) > EDGE_LEVEL);
+    differs = differs | (may_shadow_itself && strongest * brightest > EDGE_LEVEL);
+    return differs;
 }
 
 // ---------------------------------------------------------------------------
@@ -509,7 +813,7 @@ fn vs_main(@builtin(vertex_index) vertex_index: u32) -> FullScreenVertex {
 fn pixel_colour(pixel_centre: vec2<f32>, constants: FrameConstants) -> vec3<f32> {
     let resolution = frame.resolution;
     let frag_coord = pixel_centre + frame.jitter;
-    var scene = build_scene(constants.bounce_heights);
+    let scene = build_scene(constants.bounce_heights);
     let camera = constants.camera;
     var colour = vec3<f32>(0.0);
     if SAMPLE_GRID > 0u {
@@ -519,7 +823,7 @@ fn pixel_colour(pixel_centre: vec2<f32>, constants: FrameConstants) -> vec3<f32>
             for (var j = 0u; j < SAMPLE_GRID; j++) {
                 let offset = (vec2<f32>(f32(i), f32(j)) + 0.5) / cells - 0.5;
                 let direction = primary_ray_direction(frag_coord + offset, resolution, camera);
-                colour += trace(&scene, camera.position, direction);
+                colour += trace(scene, camera.position, direction);
             }
         }
         colour /= cells * cells;
@@ -529,13 +833,13 @@ fn pixel_colour(pixel_centre: vec2<f32>, constants: FrameConstants) -> vec3<f32>
             for (var j = -1; j <= 1; j++) {
                 let offset = vec2<f32>(f32(i) * 0.3, f32(j) * 0.3);
                 let direction = primary_ray_direction(frag_coord + offset, resolution, camera);
-                colour += trace(&scene, camera.position, direction);
+                colour += trace(scene, camera.position, direction);
             }
         }
         colour /= 9.0;
     } else {
         let direction = primary_ray_direction(frag_coord, resolution, camera);
-        colour = trace(&scene, camera.position, direction);
+        colour = trace(scene, camera.position, direction);
     }
     return colour;
 }
@@ -545,11 +849,8 @@ fn pixel_colour(pixel_centre: vec2<f32>, constants: FrameConstants) -> vec3<f32>
 fn fs_main(vertex: FullScreenVertex) -> @location(0) vec4<f32> {
     // WGSL's position has its origin top-left; Shadertoy's fragCoord bottom-left.
     let frag_coord = vec2<f32>(vertex.position.x, frame.resolution.y - vertex.position.y);
-    let camera = Camera(vertex.camera_position, mat3x3<f32>(vertex.rotation_x, vertex.rotation_y, vertex.rotation_z),
-                        vertex.distance_to_plane);
-    let constants = FrameConstants(camera, vertex.bounce_heights);
     // Linear values straight into the 8-bit target, as the original does.
-    return vec4<f32>(pixel_colour(frag_coord, constants), 1.0);
+    return vec4<f32>(pixel_colour(frag_coord, vertex_constants(vertex)), 1.0);
 }
 
 /// The target of the compute entry point (unused by the fragment pass).
@@ -567,4 +868,117 @@ fn cs_main(@builtin(global_invocation_id) id: vec3<u32>) {
     let frag_coord = vec2<f32>(f32(id.x) + 0.5, frame.resolution.y - (f32(id.y) + 0.5));
     // Without a vertex stage, each invocation computes the frame's constants.
     textureStore(compute_target, id.xy, vec4<f32>(pixel_colour(frag_coord, frame_constants()), 1.0));
+}
+
+// ---------------------------------------------------------------------------
+// Adaptive antialiasing's two passes (ANTIALIASING_MODE = "adaptive").
+// ---------------------------------------------------------------------------
+
+/// The flag bit of a probe's path word: its cone may meet an edge.
+const NEAR_EDGE_BIT: u32 = 0x80000000u;
+
+/// The frame's constants as the vertex stage hands them over.
+fn vertex_constants(vertex: FullScreenVertex) -> FrameConstants {
+    let camera = Camera(vertex.camera_position, mat3x3<f32>(vertex.rotation_x, vertex.rotation_y, vertex.rotation_z),
+                        vertex.distance_to_plane);
+    return FrameConstants(camera, vertex.bounce_heights);
+}
+
+/// Shadertoy's fragCoord of the fragment at WGSL's `position` (origin
+/// top-left; Shadertoy's is bottom-left), with the frame's jitter.
+fn shadertoy_coord(position: vec4<f32>) -> vec2<f32> {
+    return vec2<f32>(position.x, frame.resolution.y - position.y) + frame.jitter;
+}
+
+/// Pass 1: the centre sample of every pixel, as the axis of its samples'
+/// cone: the colour's bits in xyz, the path's hash in w with NEAR_EDGE_BIT.
+@fragment
+fn fs_probe(vertex: FullScreenVertex) -> @location(0) vec4<u32> {
+    let constants = vertex_constants(vertex);
+    let scene = build_scene(constants.bounce_heights);
+    let camera = constants.camera;
+    let direction = primary_ray_direction(shadertoy_coord(vertex.position), frame.resolution, camera);
+    // One pixel spans 1 / (distance · height) radians at the screen's centre
+    // (the plane is 1 high) and less away from it.
+    let pixel_angle = 1.0 / (camera.distance_to_plane * frame.resolution.y);
+    let traced = trace_ray(scene, camera.position, direction, true, Cone(0.0, CONE_PIXELS * pixel_angle));
+    let flag = select(0u, NEAR_EDGE_BIT, traced.near_edge);
+    return vec4<u32>(bitcast<vec3<u32>>(traced.colour), (traced.path & ~NEAR_EDGE_BIT) | flag);
+}
+
+/// Pass 1's results, read by pass 2 at the same pixels.
+@group(0) @binding(2) var probes: texture_2d<u32>;
+
+fn load_probe(pixel: vec2<i32>) -> vec4<u32> {
+    let last = vec2<i32>(textureDimensions(probes)) - 1;
+    return textureLoad(probes, clamp(pixel, vec2<i32>(0), last), 0);
+}
+
+/// Pass 2: a pixel whose cone met no edge sees one path in all nine
+/// samples (the cone's tests are conservative), so its samples' colours
+/// change smoothly, and where they change by at most ANTIALIASING_THRESHOLD
+/// levels across the neighbours of the same path, the nine samples' mean is
+/// the centre plus 0.03 times the Laplacian (the samples lie 0.3 px apart, so
+/// their squared offsets average 0.06 in x and in y; exact for colours that
+/// change quadratically), each direction's second difference taken only
+/// where both neighbours share the path. Every other pixel traces the
+/// other eight samples and averages all nine, as the grid does.
+@fragment
+fn fs_resolve(vertex: FullScreenVertex) -> @location(0) vec4<f32> {
+    let pixel = vec2<i32>(vertex.position.xy);
+    let centre = load_probe(pixel);
+    let colour = bitcast<vec3<f32>>(centre.xyz);
+    let path = centre.w & ~NEAR_EDGE_BIT;
+    var agrees = (centre.w & NEAR_EDGE_BIT) == 0u;
+    var lowest = clamp(colour, vec3<f32>(0.0), vec3<f32>(1.0));
+    var highest = lowest;
+    // The four edge neighbours' colours, and whether each shares the path.
+    var sides: array<vec3<f32>, 4>;
+    var sides_share: array<bool, 4>;
+    for (var dy = -1; dy <= 1; dy++) {
+        for (var dx = -1; dx <= 1; dx++) {
+            let neighbour = load_probe(pixel + vec2<i32>(dx, dy));
+            let value = bitcast<vec3<f32>>(neighbour.xyz);
+            let stored = clamp(value, vec3<f32>(0.0), vec3<f32>(1.0));
+            let same_path = (neighbour.w & ~NEAR_EDGE_BIT) == path;
+            lowest = select(lowest, min(lowest, stored), same_path);
+            highest = select(highest, max(highest, stored), same_path);
+            if (dx == 0) != (dy == 0) {
+                // 0 left, 1 right, 2 below, 3 above (in WGSL's rows).
+                let side = select(u32(dy + 1) / 2u + 2u, u32(dx + 1) / 2u, dy == 0);
+                sides[side] = value;
+                sides_share[side] = same_path;
+            }
+        }
+    }
+    agrees = agrees && all((highest - lowest) * 255.0 <= vec3<f32>(ANTIALIASING_THRESHOLD));
+    let along_x = select(vec3<f32>(0.0), sides[0] + sides[1] - 2.0 * colour, sides_share[0] && sides_share[1]);
+    let along_y = select(vec3<f32>(0.0), sides[2] + sides[3] - 2.0 * colour, sides_share[2] && sides_share[3]);
+    let laplacian = along_x + along_y;
+    var result: vec3<f32>;
+    if agrees {
+        result = colour + 0.03 * laplacian;
+    } else {
+        let constants = vertex_constants(vertex);
+        let scene = build_scene(constants.bounce_heights);
+        let camera = constants.camera;
+        let frag_coord = shadertoy_coord(vertex.position);
+        var sum = vec3<f32>(0.0);
+        for (var i = -1; i <= 1; i++) {
+            for (var j = -1; j <= 1; j++) {
+                if i == 0 && j == 0 {
+                    sum += colour;
+                } else {
+                    let offset = vec2<f32>(f32(i) * 0.3, f32(j) * 0.3);
+                    let direction = primary_ray_direction(frag_coord + offset, frame.resolution, camera);
+                    sum += trace(scene, camera.position, direction);
+                }
+            }
+        }
+        result = sum / 9.0;
+        if ANTIALIASING_DEBUG {
+            result = mix(result, vec3<f32>(1.0, 0.0, 1.0), 0.5);
+        }
+    }
+    return vec4<f32>(result, 1.0);
 }

@@ -19,8 +19,8 @@ pub struct BenchRequest {
     pub shader: WgslSource,
     pub size: (u32, u32),
     pub frames: u32,
-    /// Built-in tracers; when empty and no GLSL file is named, the one
-    /// `PASS` names.
+    /// Built-in tracers; when empty and no GLSL file is named, the one the
+    /// options choose.
     pub entries: Vec<Entry>,
     /// Shadertoy `mainImage` files timed through the Shadertoy host.
     pub glsl_files: Vec<PathBuf>,
@@ -31,7 +31,7 @@ pub fn run(request: &BenchRequest) -> anyhow::Result<()> {
     let gpu = Gpu::new()?;
     let options = &request.options;
     let entries = if request.entries.is_empty() && request.glsl_files.is_empty() {
-        vec![Entry::of_pass(options.pass)]
+        vec![Entry::chosen_by(options)]
     } else {
         request.entries.clone()
     };

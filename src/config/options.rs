@@ -19,6 +19,17 @@ choice_enum! {
 }
 
 choice_enum! {
+    /// Where antialiasing traces its nine samples.
+    pub enum AntialiasingMode {
+        /// The seed's 3×3 grid in every pixel.
+        Grid = "grid",
+        /// The centre sample first, the other eight only where they can
+        /// change the pixel.
+        Adaptive = "adaptive",
+    }
+}
+
+choice_enum! {
     /// How a new drag in the window relates to the last one.
     pub enum MouseMode {
         /// A new drag continues from where the last one left the camera.
@@ -94,6 +105,24 @@ option_table! {
             kind: ValueKind::Integer { min: 0, max: 16 },
             reaches: Shader,
             help: "Samples per pixel: 0 keeps the seed's (1, or 9 with ANTIALIASING_ENABLED); n from 1 to 16 takes n × n spread evenly over the pixel",
+        }
+        ANTIALIASING_MODE {
+            field: antialiasing_mode: AntialiasingMode = "grid",
+            kind: AntialiasingMode::KIND,
+            reaches: Shader,
+            help: "With ANTIALIASING_ENABLED: \"grid\" traces the seed's nine samples in every pixel, \"adaptive\" the centre sample first and the other eight only where they can change the pixel (edges, shadows, highlights, fast change)",
+        }
+        ANTIALIASING_THRESHOLD {
+            field: antialiasing_threshold: f64 = 6.0,
+            kind: ValueKind::Number { min: 0.0, max: 255.0 },
+            reaches: Shader,
+            help: "Adaptive antialiasing: how many 8-bit levels a pixel's neighbourhood may vary by for its centre sample to stand for all nine; 0 traces all nine everywhere, higher is faster and less exact",
+        }
+        ANTIALIASING_DEBUG {
+            field: antialiasing_debug: bool = false,
+            kind: ValueKind::Boolean,
+            reaches: Shader,
+            help: "Adaptive antialiasing: tint the pixels that traced all nine samples magenta, to show where the work goes",
         }
         INTERSECTION {
             field: intersection: Intersection = "robust",

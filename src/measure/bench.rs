@@ -11,18 +11,23 @@
 
 use std::time::Instant;
 
-use crate::config::{Options, TracePass};
+use crate::config::{AntialiasingMode, Options, TracePass};
 use crate::gpu::Gpu;
 use crate::render::{
-    ComputeTracer, FragmentTracer, FrameInputs, GlslError, OffscreenError, PassTimestamps, ShadertoyHost, Tracer,
+    AdaptiveTracer, ComputeTracer, FragmentTracer, FrameInputs, GlslError, OffscreenError, PassTimestamps, ShadertoyHost, Tracer,
     WgslSource, COMPUTE_FORMAT,
 };
 
 /// The built-in tracers `spheres bench --entry` names.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
 pub enum Entry {
-    /// The product's full-screen fragment pass.
+    /// The product's full-screen fragment pass, in one pass: with
+    /// antialiasing, the seed's grid in every pixel.
     Fragment,
+    /// `ANTIALIASING_MODE = "adaptive"` (with antialiasing on): the centre
+    /// samples, then the other eight only where they can change the pixel;
+    /// both passes timed.
+    Adaptive,
     /// `PASS = "compute"`: the same functions from `cs_main` into a storage
     /// texture. Only that pass is timed, not the copy onto the target that
     /// follows it in the window and `render`: on lavapipe, timestamps around
@@ -34,9 +39,12 @@ pub enum Entry {
 }
 
 impl Entry {
-    /// The entry `PASS` makes the window and `render` use.
-    pub fn of_pass(pass: TracePass) -> Self {
-        match pass {
+    /// The entry the options make the window and `render` use.
+    pub fn chosen_by(options: &Options) -> Self {
+        if crate::render::adapts(options) {
+            return Entry::Adaptive;
+        }
+        match options.pass {
             TracePass::Fragment => Entry::Fragment,
             TracePass::Compute => Entry::Compute,
         }
@@ -46,6 +54,7 @@ impl Entry {
     pub fn name(self) -> &'static str {
         match self {
             Entry::Fragment => "Fragment",
+            Entry::Adaptive => "Adaptive",
             Entry::Compute => "Compute",
             Entry::Glsl => "Glsl",
         }
@@ -56,6 +65,15 @@ impl Entry {
     pub fn tracer(self, device: &wgpu::Device, options: &Options, source: &WgslSource) -> Box<dyn Tracer> {
         match self {
             Entry::Fragment => Box::new(FragmentTracer::new(device, COMPUTE_FORMAT, options, source)),
+            Entry::Adaptive => {
+                let adaptive = Options {
+                    antialiasing_enabled: true,
+                    sample_grid: 0,
+                    antialiasing_mode: AntialiasingMode::Adaptive,
+                    ..*options
+                };
+                Box::new(AdaptiveTracer::new(device, COMPUTE_FORMAT, &adaptive, source))
+            }
             Entry::Compute => Box::new(ComputeTracer::new(device, options, source)),
             Entry::Glsl => Box::new(ShadertoyHost::original(device, COMPUTE_FORMAT, options)),
         }
@@ -151,15 +169,10 @@ pub const WARM_UP_FRAMES: usize = 5;
 const START_TIME: f64 = 1.0;
 const TIME_STEP: f64 = 1.0 / 60.0;
 
-/// Times `frames` frames of `options` at `size` through `entry`.
-pub fn measure(
-    gpu: &Gpu,
-    options: &Options,
-    size: (u32, u32),
-    frames: usize,
-    entry: Entry,
-) -> Result<Measurement, MeasureError> {
-    let tracer = NamedTracer::entry(&gpu.device, entry, options, &WgslSource::embedded());
+/// Times `frames` frames of `options` at `size` through the tracer they
+/// choose (see [`Entry::chosen_by`]).
+pub fn measure(gpu: &Gpu, options: &Options, size: (u32, u32), frames: usize) -> Result<Measurement, MeasureError> {
+    let tracer = NamedTracer::entry(&gpu.device, Entry::chosen_by(options), options, &WgslSource::embedded());
     let mut measurements = measure_side_by_side(gpu, size, frames, &[tracer])?;
     Ok(measurements.remove(0))
 }

@@ -12,7 +12,7 @@
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 
-use super::bench::{self, Entry, MeasureError, Measurement, TimingSource};
+use super::bench::{self, MeasureError, Measurement, TimingSource};
 use super::chart::{self, ChartPoint};
 use super::compare;
 use super::reference::Frame;
@@ -163,7 +163,7 @@ pub fn run(
     let mut rows = Vec::with_capacity(cases.len());
     for case in cases {
         progress(&case.name);
-        let timing = bench::measure(gpu, &case.options, case.size, frames, Entry::Fragment)?;
+        let timing = bench::measure(gpu, &case.options, case.size, frames)?;
         let error = if case.measure_error { Some(measure_error(gpu, case, reference)?) } else { None };
         rows.push(SweepRow { case: case.clone(), timing, error, pareto: false });
     }

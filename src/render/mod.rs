@@ -6,6 +6,7 @@
 //! measurements or files.
 
 mod accumulate;
+mod adaptive;
 mod compute;
 mod compute_copy;
 mod fragment;
@@ -20,12 +21,13 @@ mod tracer;
 mod uniforms;
 
 pub use accumulate::{accumulate, Accumulator};
+pub use adaptive::AdaptiveTracer;
 pub use compute::{ComputeTracer, COMPUTE_FORMAT};
 pub use fragment::FragmentTracer;
 pub use frame::{FrameInputs, FrameUniforms, ANIMATION_PERIOD};
 pub use offscreen::{render_frame, OffscreenError, OffscreenRenderer, LINEAR_FORMAT, OFFSCREEN_FORMAT};
 pub use pixels::linear_to_rgba8;
-pub use renderer::Renderer;
+pub use renderer::{adapts, Renderer};
 pub use shader::{ShaderError, WgslSource};
 pub use shadertoy::{GlslError, ShadertoyHost, ORIGINAL_GLSL};
 pub use tracer::{PassTimestamps, Tracer};

@@ -6,12 +6,13 @@
 //! changing one rebuilds the tracer (milliseconds) while each frame only
 //! uploads 48 bytes of uniforms and draws.
 
+use super::adaptive::AdaptiveTracer;
 use super::compute_copy::ComputeCopyTracer;
 use super::fragment::FragmentTracer;
 use super::shader::{ShaderError, WgslSource};
 use super::tracer::{PassTimestamps, Tracer};
 use super::FrameInputs;
-use crate::config::{Options, TracePass};
+use crate::config::{AntialiasingMode, Options, TracePass};
 
 /// The compiled raytracer for one target format, one set of options and
 /// one shader.
@@ -73,6 +74,12 @@ impl Renderer {
 
 }
 
+/// Whether `options` ask for adaptive antialiasing: the seed's grid
+/// (antialiasing on, no `SAMPLE_GRID`) in adaptive mode.
+pub fn adapts(options: &Options) -> bool {
+    options.antialiasing_enabled && options.sample_grid == 0 && options.antialiasing_mode == AntialiasingMode::Adaptive
+}
+
 fn build_tracer(
     device: &wgpu::Device,
     target_format: wgpu::TextureFormat,
@@ -81,6 +88,10 @@ fn build_tracer(
 ) -> Box<dyn Tracer> {
     // RGBA or BGRA in 8 bits: 4 bytes a pixel; the float targets have more.
     let finer_than_8_bits = target_format.block_copy_size(None).is_some_and(|bytes| bytes > 4);
+    if adapts(options) {
+        // Its two passes are fragment passes, whatever PASS says.
+        return Box::new(AdaptiveTracer::new(device, target_format, options, source));
+    }
     match options.pass {
         TracePass::Compute if !finer_than_8_bits => Box::new(ComputeCopyTracer::new(device, target_format, options, source)),
         _ => Box::new(FragmentTracer::new(device, target_format, options, source)),

@@ -15,6 +15,11 @@ pub const RAYTRACER_WGSL: &str = include_str!("../../shaders/raytracer.wgsl");
 pub const VERTEX_ENTRY: &str = "vs_main";
 pub const FRAGMENT_ENTRY: &str = "fs_main";
 
+/// Adaptive antialiasing's two passes: the centre samples with their
+/// paths, then the pixels resolved from them.
+pub const PROBE_ENTRY: &str = "fs_probe";
+pub const RESOLVE_ENTRY: &str = "fs_resolve";
+
 /// The compute entry point that traces the same pixels (`PASS = "compute"`,
 /// `spheres bench --entry compute`).
 pub const COMPUTE_ENTRY: &str = "cs_main";
@@ -103,7 +108,7 @@ impl WgslSource {
         naga::valid::Validator::new(naga::valid::ValidationFlags::all(), naga::valid::Capabilities::all())
             .validate(&module)
             .map_err(|error| invalid(error.emit_to_string_with_path(&self.code, &self.path)))?;
-        for entry in [VERTEX_ENTRY, FRAGMENT_ENTRY, COMPUTE_ENTRY] {
+        for entry in [VERTEX_ENTRY, FRAGMENT_ENTRY, PROBE_ENTRY, RESOLVE_ENTRY, COMPUTE_ENTRY] {
             if !module.entry_points.iter().any(|point| point.name == entry) {
                 return Err(ShaderError::MissingEntryPoint { path: self.path.clone(), entry });
             }

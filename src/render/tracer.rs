@@ -24,6 +24,24 @@ impl<'a> PassTimestamps<'a> {
         }
     }
 
+    /// The first query on the first of several render passes.
+    pub fn beginning_of(self) -> wgpu::RenderPassTimestampWrites<'a> {
+        wgpu::RenderPassTimestampWrites {
+            query_set: self.query_set,
+            beginning_of_pass_write_index: Some(self.beginning),
+            end_of_pass_write_index: None,
+        }
+    }
+
+    /// The second query on the last of several render passes.
+    pub fn end_of(self) -> wgpu::RenderPassTimestampWrites<'a> {
+        wgpu::RenderPassTimestampWrites {
+            query_set: self.query_set,
+            beginning_of_pass_write_index: None,
+            end_of_pass_write_index: Some(self.end),
+        }
+    }
+
     /// Both queries on one compute pass.
     pub fn compute_pass(self) -> wgpu::ComputePassTimestampWrites<'a> {
         wgpu::ComputePassTimestampWrites {

@@ -51,7 +51,8 @@ fn the_file_sets_every_key() {
     let options = from_toml(
         "ANTIALIASING_ENABLED = false\nDEPTH = 8\nSTART_FOV = 70\nVARIANCE_FOV = 5.5\n\
          CAMERA_HEIGHT = 1.5\nRADIUS_OF_CAMERA_ORBIT = 3\nJUMP_HEIGHT = 0.5\n\
-         WALL_RADIUS = 1e6\nSAMPLE_GRID = 4\nINTERSECTION = \"textbook\"\nMOUSE_MODE = \"original\"\nPASS = \"compute\"\n",
+         WALL_RADIUS = 1e6\nSAMPLE_GRID = 4\nANTIALIASING_MODE = \"adaptive\"\nANTIALIASING_THRESHOLD = 2.5\n\
+         ANTIALIASING_DEBUG = true\nINTERSECTION = \"textbook\"\nMOUSE_MODE = \"original\"\nPASS = \"compute\"\n",
     )
     .unwrap();
     assert_eq!(
@@ -66,6 +67,9 @@ fn the_file_sets_every_key() {
             jump_height: 0.5,
             wall_radius: 1e6,
             sample_grid: 4,
+            antialiasing_mode: config::AntialiasingMode::Adaptive,
+            antialiasing_threshold: 2.5,
+            antialiasing_debug: true,
             intersection: config::Intersection::Textbook,
             shadow_rays_test_walls: false,
             mouse_mode: spheres::config::MouseMode::Original,

@@ -7,6 +7,7 @@
 mod common;
 
 mod accuracy_trade;
+mod adaptive;
 mod cli;
 mod compute_pass;
 mod config_fuzz;
