@@ -977,7 +977,7 @@ fn fs_resolve(vertex: FullScreenVertex) -> @location(0) vec4<f32> {
         }
         result = sum / 9.0;
         if ANTIALIASING_DEBUG {
-            result = mix(result, vec3<f32>(1.0, 0.0, 1.0), 0.5);
+            result = mix(clamp(result, vec3<f32>(0.0), vec3<f32>(1.0)), vec3<f32>(1.0, 0.0, 1.0), 0.5);
         }
     }
     return vec4<f32>(result, 1.0);

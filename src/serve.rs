@@ -201,6 +201,7 @@ fn settings_response(query: &str) -> Response {
                 "time": settings.time,
                 "mouse": settings.mouse,
                 "mouseMode": settings.options.mouse_mode.name(),
+                "adaptive": crate::render::adapts(&settings.options),
                 "present": if settings.present_by_copy { "copy" } else { "canvas" },
                 "options": described.join(" "),
             });

@@ -124,8 +124,17 @@ class PassTimer {
     this.times = [];
   }
 
-  passWrites() {
-    return { querySet: this.querySet, beginningOfPassWriteIndex: 0, endOfPassWriteIndex: 1 };
+  // The queries for pass `index` of `count`: the first begins the frame,
+  // the last ends it.
+  passWrites(index = 0, count = 1) {
+    const writes = { querySet: this.querySet };
+    if (index === 0) {
+      writes.beginningOfPassWriteIndex = 0;
+    }
+    if (index === count - 1) {
+      writes.endOfPassWriteIndex = 1;
+    }
+    return writes;
   }
 
   // Records the copy; returns whether this frame is being timed.
@@ -193,7 +202,11 @@ async function createDevice() {
   return { device, timestamps };
 }
 
-async function createPipeline(device, constants, format) {
+// The raytracer's pipelines for `format`: its one fragment pass, or, with
+// adaptive antialiasing (settings.adaptive), the probe pass into an
+// rgba32uint texture and the resolve pass, as src/render/adaptive.rs builds
+// them.
+async function createPipelines(device, settings, format) {
   const shaderUrl = new URL('../shaders/raytracer.wgsl', location.href);
   const response = await fetch(shaderUrl, { cache: 'no-store' });
   if (!response.ok) {
@@ -205,35 +218,62 @@ async function createPipeline(device, constants, format) {
     throw new Error('shaders/raytracer.wgsl does not compile:\n' +
       errors.map((message) => `${message.lineNum}:${message.linePos}: ${message.message}`).join('\n'));
   }
-  device.pushErrorScope('validation');
-  const pipeline = device.createRenderPipeline({
-    label: 'raytracer',
+  const { constants } = settings;
+  const pipeline = (entryPoint, targetFormat) => device.createRenderPipeline({
+    label: entryPoint,
     layout: 'auto',
     vertex: { module, entryPoint: 'vs_main', constants },
-    fragment: { module, entryPoint: 'fs_main', constants, targets: [{ format }] },
+    fragment: { module, entryPoint, constants, targets: [{ format: targetFormat }] },
     primitive: { topology: 'triangle-list' },
   });
+  device.pushErrorScope('validation');
+  const passes = settings.adaptive
+    ? [pipeline('fs_probe', PROBE_FORMAT), pipeline('fs_resolve', format)]
+    : [pipeline('fs_main', format)];
   const error = await device.popErrorScope();
   if (error) {
     throw new Error(`WebGPU refused the pipeline: ${error.message}`);
   }
-  return pipeline;
+  return passes;
 }
+
+// What adaptive antialiasing's first pass writes: the centre samples'
+// colour bits and paths.
+const PROBE_FORMAT = 'rgba32uint';
 
 // Everything one frame needs besides its target.
 class Raytracer {
-  constructor(device, pipeline, timer) {
+  constructor(device, passes, timer) {
     this.device = device;
-    this.pipeline = pipeline;
+    this.passes = passes;
     this.timer = timer;
+    this.probeSize = [0, 0];
     this.uniforms = device.createBuffer({
       size: UNIFORM_FLOATS * 4,
       usage: GPUBufferUsage.UNIFORM | GPUBufferUsage.COPY_DST,
     });
-    this.bindGroup = device.createBindGroup({
+    this.bindGroups = [this.bindGroup(passes[0], [])];
+  }
+
+  bindGroup(pipeline, extra) {
+    return this.device.createBindGroup({
       layout: pipeline.getBindGroupLayout(0),
-      entries: [{ binding: 0, resource: { buffer: this.uniforms } }],
+      entries: [{ binding: 0, resource: { buffer: this.uniforms } }, ...extra],
     });
+  }
+
+  // The probe texture and the resolve pass's bind group, for `size`.
+  resizeProbes(size) {
+    if (size[0] === this.probeSize[0] && size[1] === this.probeSize[1]) {
+      return;
+    }
+    this.probeSize = size;
+    this.probes = this.device.createTexture({
+      size,
+      format: PROBE_FORMAT,
+      usage: GPUTextureUsage.RENDER_ATTACHMENT | GPUTextureUsage.TEXTURE_BINDING,
+    });
+    this.bindGroups[1] = this.bindGroup(this.passes[1], [{ binding: 2, resource: this.probes.createView() }]);
   }
 
   // Records one frame into `view`; returns whether it is being timed.
@@ -241,14 +281,20 @@ class Raytracer {
     const data = new Float32Array(UNIFORM_FLOATS);
     data.set([width, height, shaderTime(time), 0, ...mouse, 0, 0, 0, 0]);
     this.device.queue.writeBuffer(this.uniforms, 0, data);
-    const pass = encoder.beginRenderPass({
-      colorAttachments: [{ view, loadOp: 'clear', storeOp: 'store', clearValue: [0, 0, 0, 1] }],
-      timestampWrites: this.timer ? this.timer.passWrites() : undefined,
+    if (this.passes.length > 1) {
+      this.resizeProbes([width, height]);
+    }
+    const targets = this.passes.length > 1 ? [this.probes.createView(), view] : [view];
+    this.passes.forEach((pipeline, index) => {
+      const pass = encoder.beginRenderPass({
+        colorAttachments: [{ view: targets[index], loadOp: 'clear', storeOp: 'store', clearValue: [0, 0, 0, 1] }],
+        timestampWrites: this.timer ? this.timer.passWrites(index, this.passes.length) : undefined,
+      });
+      pass.setPipeline(pipeline);
+      pass.setBindGroup(0, this.bindGroups[index]);
+      pass.draw(3);
+      pass.end();
     });
-    pass.setPipeline(this.pipeline);
-    pass.setBindGroup(0, this.bindGroup);
-    pass.draw(3);
-    pass.end();
     return this.timer ? this.timer.record(encoder) : false;
   }
 }
@@ -392,8 +438,8 @@ async function main() {
   const { device, timestamps } = await createDevice();
   const still = settings.time !== null;
   const format = still || settings.present === 'copy' ? 'rgba8unorm' : navigator.gpu.getPreferredCanvasFormat();
-  const pipeline = await createPipeline(device, settings.constants, format);
-  const raytracer = new Raytracer(device, pipeline, timestamps ? new PassTimer(device) : null);
+  const passes = await createPipelines(device, settings, format);
+  const raytracer = new Raytracer(device, passes, timestamps ? new PassTimer(device) : null);
   if (still) {
     await drawStill(device, raytracer, settings.time, settings.mouse || [0, 0, 0, 0]);
   } else {

@@ -1,8 +1,9 @@
 //! `spheres bench --sweep`: the speed/accuracy trade, measured.
 //!
-//! Sweeps what users trade (samples per pixel, `DEPTH`, textbook against
-//! robust intersection, resolution), and for each configuration records the
-//! median GPU time per frame (see [`crate::bench`]) and the error against a
+//! Sweeps what users trade (samples per pixel, `DEPTH`, adaptive
+//! antialiasing's threshold, textbook against robust intersection,
+//! resolution), and for each configuration records the median GPU time per
+//! frame (see [`super::bench`]) and the error against a
 //! converged reference: the f64 renderer with many samples spread over each
 //! pixel and a deep bounce limit. The error is FLIP mean and 99th percentile,
 //! PSNR, the largest difference in 8-bit levels, and the NaN count of a float
@@ -16,7 +17,7 @@ use super::bench::{self, MeasureError, Measurement, TimingSource};
 use super::chart::{self, ChartPoint};
 use super::compare;
 use super::reference::Frame;
-use crate::config::{Intersection, Options};
+use crate::config::{AntialiasingMode, Intersection, Options};
 use crate::gpu::Gpu;
 use crate::render::{linear_to_rgba8, OffscreenRenderer, LINEAR_FORMAT};
 
@@ -37,6 +38,8 @@ pub struct SweepCase {
 }
 
 impl SweepCase {
+    /// Samples per pixel of the grid traced (adaptive antialiasing traces
+    /// them only where they can change the pixel).
     pub fn samples_per_pixel(&self) -> u32 {
         match self.options.sample_grid {
             0 if self.options.antialiasing_enabled => 9,
@@ -66,8 +69,9 @@ pub struct SweepRow {
     pub pareto: bool,
 }
 
-/// The default sweep at `size`: samples per pixel, DEPTH 1 to 8, the two
-/// intersections, and half and double the resolution.
+/// The default sweep at `size`: samples per pixel, DEPTH 1 to 8, adaptive
+/// antialiasing at three thresholds, the two intersections, and half and
+/// double the resolution.
 pub fn default_cases(size: (u32, u32)) -> Vec<SweepCase> {
     let seed = Options::default();
     let case = |group, name: String, options: Options, case_size: (u32, u32)| SweepCase {
@@ -91,6 +95,19 @@ pub fn default_cases(size: (u32, u32)) -> Vec<SweepCase> {
     }
     for depth in [1, 2, 4, 5, 6, 7, 8] {
         cases.push(case("DEPTH", format!("9 spp, DEPTH {depth}"), Options { depth, ..seed }, size));
+    }
+    // Adaptive antialiasing: the seed's grid where it can change the pixel,
+    // at thresholds from strict to loose.
+    for depth in [3, 8] {
+        for threshold in [2.0, 6.0, 24.0] {
+            let options = Options {
+                antialiasing_mode: AntialiasingMode::Adaptive,
+                antialiasing_threshold: threshold,
+                depth,
+                ..seed
+            };
+            cases.push(case("adaptive", format!("9 spp adaptive ≤{threshold} levels, DEPTH {depth}"), options, size));
+        }
     }
     cases.push(case(
         "intersection",
@@ -367,6 +384,7 @@ mod tests {
             assert!(cases.iter().any(|c| c.options.depth == depth && c.options.sample_grid == 0), "DEPTH {depth}");
         }
         assert!(cases.iter().any(|c| c.options.intersection == Intersection::Textbook));
+        assert!(cases.iter().any(|c| c.options.antialiasing_mode == AntialiasingMode::Adaptive && c.measure_error));
         assert!(cases.iter().any(|c| c.size != (320, 180) && !c.measure_error));
     }
 }

@@ -11,6 +11,10 @@ pub enum Action {
     ToggleConverging,
     Restart,
     ToggleAntialiasing,
+    /// `ANTIALIASING_MODE`: grid or adaptive.
+    ToggleAntialiasingMode,
+    /// `ANTIALIASING_DEBUG`: tint the pixels adaptive antialiasing traced in full.
+    ToggleAntialiasingDebug,
     DepthUp,
     DepthDown,
     Screenshot,
@@ -57,6 +61,18 @@ const BINDINGS: &[Binding] = &[
         action: Action::ToggleAntialiasing,
         repeats: false,
         help: Some("A antialiasing"),
+    },
+    Binding {
+        keys: &[KeyName::Character("m")],
+        action: Action::ToggleAntialiasingMode,
+        repeats: false,
+        help: Some("M adaptive antialiasing"),
+    },
+    Binding {
+        keys: &[KeyName::Character("d")],
+        action: Action::ToggleAntialiasingDebug,
+        repeats: false,
+        help: Some("D show where it traces all nine"),
     },
     Binding {
         keys: &[KeyName::Named(NamedKey::ArrowUp), KeyName::Character("+"), KeyName::Character("=")],
@@ -127,8 +143,8 @@ mod tests {
     fn the_help_names_every_documented_key() {
         assert_eq!(
             key_help(),
-            "Space pause, C converge (while paused), R restart, A antialiasing, Up/Down depth, S screenshot, \
-             F fullscreen, Esc quit"
+            "Space pause, C converge (while paused), R restart, A antialiasing, M adaptive antialiasing, \
+             D show where it traces all nine, Up/Down depth, S screenshot, F fullscreen, Esc quit"
         );
     }
 }

@@ -16,7 +16,7 @@ use super::keys::{self, Action};
 use super::mouse::ShadertoyMouse;
 use super::surface::GpuParts;
 use super::title::{Activity, TitleBar};
-use crate::config::Options;
+use crate::config::{AntialiasingMode, Options};
 use crate::output::{write_png, Provenance};
 use crate::render::{FrameInputs, OffscreenRenderer, Tracer as _, WgslSource, OFFSCREEN_FORMAT};
 
@@ -167,6 +167,13 @@ impl WindowState {
             Action::TogglePause => self.clock.toggle_pause(now),
             Action::Restart => self.clock.restart(now),
             Action::ToggleAntialiasing => options.antialiasing_enabled = !options.antialiasing_enabled,
+            Action::ToggleAntialiasingMode => {
+                options.antialiasing_mode = match options.antialiasing_mode {
+                    AntialiasingMode::Grid => AntialiasingMode::Adaptive,
+                    AntialiasingMode::Adaptive => AntialiasingMode::Grid,
+                }
+            }
+            Action::ToggleAntialiasingDebug => options.antialiasing_debug = !options.antialiasing_debug,
             Action::DepthUp => options.depth = (options.depth + 1).min(16),
             Action::DepthDown => options.depth = options.depth.saturating_sub(1).max(1),
             Action::Screenshot => self.save_screenshot(),

@@ -98,7 +98,11 @@ impl TitleBar {
             1000.0 / median,
             size.0,
             size.1,
-            if options.antialiasing_enabled { "on" } else { "off" },
+            match (options.antialiasing_enabled, options.antialiasing_mode) {
+                (false, _) => "off",
+                (true, crate::config::AntialiasingMode::Grid) => "on",
+                (true, crate::config::AntialiasingMode::Adaptive) => "on (adaptive)",
+            },
             options.depth,
         ))
     }

@@ -5,6 +5,7 @@
 use crate::common::{gpu, render};
 use spheres::config::{AntialiasingMode, Options};
 use spheres::measure::compare::{self, Difference};
+use spheres::render::{OffscreenRenderer, LINEAR_FORMAT};
 
 fn adaptive(options: Options) -> Options {
     Options { antialiasing_mode: AntialiasingMode::Adaptive, ..options }
@@ -36,4 +37,76 @@ fn adaptive_frames_match_the_grid_at_many_instants() {
     }
     eprintln!("{cases} frames: max {worst} levels, at most {:.4} % off by more than 2, FLIP at most {flip:.6}", differing * 100.0);
     assert!(worst <= 4 && differing <= 0.0001 && flip <= 0.001);
+}
+
+/// Sizes at which the spheres, their shadows and their reflections are a
+/// few pixels or less: features that fall between pixel centres, which only
+/// the cone test can keep.
+#[test]
+fn thin_features_between_pixel_centres_are_kept() {
+    let mut worst = 0u8;
+    for size in [(32, 18), (48, 27), (64, 36), (97, 55)] {
+        for step in 0..6 {
+            let time = 0.9 * f64::from(step) + 0.2;
+            let mouse_x = (step * 111 % 640) as f32;
+            let difference = both(Options::default(), size, time, mouse_x);
+            eprintln!("{size:?} time {time:.1}, mouse {mouse_x}: {difference}");
+            worst = worst.max(difference.max_level_difference);
+            assert!(difference.max_level_difference <= 4 && difference.flip_mean <= 0.001, "{size:?}: {difference}");
+        }
+    }
+    assert!(worst <= 4, "largest difference {worst} levels");
+}
+
+/// Highlights alone (DEPTH 1: no reflections to hide them in) and the
+/// deepest reflections, where the cone widens at every curved mirror.
+#[test]
+fn highlights_and_deep_reflections_match_the_grid() {
+    for depth in [1, 8] {
+        for (time, mouse_x) in [(0.4, 0.0), (2.2, 180.0), (5.5, 420.0)] {
+            let options = Options { depth, ..Options::default() };
+            let difference = both(options, (320, 180), time, mouse_x);
+            eprintln!("DEPTH {depth}, time {time}, mouse {mouse_x}: {difference}");
+            assert!(
+                difference.max_level_difference <= 4
+                    && difference.differing_fraction <= 0.0001
+                    && difference.flip_mean <= 0.001,
+                "DEPTH {depth}, time {time}: {difference}"
+            );
+        }
+    }
+}
+
+#[test]
+fn adaptive_frames_have_no_nan() {
+    let gpu = gpu();
+    let options = adaptive(Options { depth: 8, wall_radius: 1e7, ..Options::default() });
+    let renderer = OffscreenRenderer::with_format(&gpu, &options, (160, 90), LINEAR_FORMAT).unwrap();
+    for time in [0.0, 1.0, 42.0] {
+        let pixels = renderer.render_linear(&gpu, time, [0.0; 4]).unwrap();
+        let nan = pixels.iter().flatten().filter(|value| !value.is_finite()).count();
+        assert_eq!(nan, 0, "time {time}");
+    }
+}
+
+/// The debug view tints exactly the pixels that traced all nine samples:
+/// some pixels change, the rest are the adaptive frame unchanged, and the
+/// tinted ones lean to magenta.
+#[test]
+fn the_debug_view_tints_the_pixels_that_took_the_full_path() {
+    let gpu = gpu();
+    let plain = adaptive(Options::default());
+    let frame = render(&gpu, &plain, (160, 90), 1.0, 0.0);
+    let tinted = render(&gpu, &Options { antialiasing_debug: true, ..plain }, (160, 90), 1.0, 0.0);
+    let mut changed = 0;
+    for (before, after) in frame.pixels().zip(tinted.pixels()) {
+        if before != after {
+            changed += 1;
+            // mix(colour, magenta, 0.5): red and blue at least half, green at most half.
+            assert!(after[0] >= 127 && after[2] >= 127 && after[1] <= 128, "{before:?} → {after:?}");
+        }
+    }
+    let share = f64::from(changed) / f64::from(160 * 90);
+    eprintln!("{:.1} % of pixels took the full path", share * 100.0);
+    assert!(share > 0.01 && share < 0.9, "{share}");
 }

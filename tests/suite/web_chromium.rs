@@ -244,13 +244,17 @@ fn the_page_draws_the_native_golden_frames() {
         ("t42_m640_noaa_depth8", "time=42&mouse=640,0&ANTIALIASING_ENABLED=false&DEPTH=8"),
         ("t1_aa_depth3_textbook", "time=1&INTERSECTION=textbook"),
         ("t0_aa_depth3", "time=0"),
+        // Adaptive antialiasing's two passes draw the grid's frame.
+        ("t1_aa_depth3", "time=1&ANTIALIASING_MODE=adaptive"),
+        ("t3.9_m0_aa_depth3", "time=3.9&ANTIALIASING_MODE=adaptive"),
     ] {
         let url = format!("{}?{query}", page_url());
         let title = browser.open(&url);
         assert_eq!(title, "rendered", "{url}");
         let frame = browser.screenshot();
         assert_eq!(frame.dimensions(), GOLDEN_SIZE, "{url}: the screenshot is the viewport, exactly the frame");
-        let difference = compare_with_golden(golden, &format!("web_{golden}"), &frame, LAVAPIPE);
+        let label = format!("web_{golden}{}", if query.contains("adaptive") { "_adaptive" } else { "" });
+        let difference = compare_with_golden(golden, &label, &frame, LAVAPIPE);
         eprintln!("browser {query} against {golden}: {difference}");
     }
 }
