@@ -6,6 +6,9 @@
 #                        for the window tests (only with --tests)
 #   chromium             headless Chromium with WebGPU on SwiftShader, for
 #                        the browser page's test (only with --tests)
+#   ffmpeg               MP4 and WebM clips of `spheres record`, and their
+#                        tests, which decode them (only with --tests; the
+#                        demo asks for it when a clip needs it)
 set -euo pipefail
 
 packages=()
@@ -18,6 +21,7 @@ if [ "${1:-}" = "--tests" ]; then
   command -v xdotool >/dev/null 2>&1 || packages+=(xdotool)
   command -v xwd >/dev/null 2>&1 || packages+=(x11-apps)
   command -v chromium >/dev/null 2>&1 || [ -n "${SPHERES_CHROMIUM:-}" ] || packages+=(chromium)
+  command -v ffmpeg >/dev/null 2>&1 || packages+=(ffmpeg)
 fi
 [ ${#packages[@]} -eq 0 ] && exit 0
 

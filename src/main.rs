@@ -5,14 +5,16 @@
 use std::io::Write as _;
 use std::path::PathBuf;
 use std::process::ExitCode;
+use std::sync::atomic::{AtomicBool, Ordering};
 
 use clap::{Args, Parser, Subcommand};
 
 use spheres::commands::bench::BenchRequest;
-use spheres::commands::record::RecordRequest;
+use spheres::commands::record::{RecordRequest, Recorded, Span};
 use spheres::commands::render::RenderRequest;
 use spheres::config::{self, watch::ConfigWatcher};
 use spheres::measure::bench::Entry;
+use spheres::output::ClipTarget;
 use spheres::render::{FrameInputs, WgslSource};
 use spheres::window::{self, WindowSetup};
 
@@ -47,7 +49,8 @@ enum Command {
     /// or with --sweep measure the speed/accuracy trade over many.
     #[command(after_help = options_help())]
     Bench(BenchArgs),
-    /// Render a deterministic PNG sequence: a fixed time step, every frame written, none dropped.
+    /// Record a clip: PNG frames, MP4, WebM, GIF or raw frames on stdout, at a fixed time step, every frame
+    /// written, none dropped; --loop records one seamless period.
     #[command(after_help = RECORD_HELP)]
     Record(RecordArgs),
     /// Serve the browser page (web/, WebGPU) and the shader on http://127.0.0.1; options come from its URL,
@@ -133,9 +136,15 @@ struct RenderArgs {
     options: OptionArgs,
 }
 
-const RECORD_HELP: &str = "Frames are named frame-000000.png, frame-000001.png, … and carry their provenance.\n\
-Turn them into a video with ffmpeg, for example:\n  \
-ffmpeg -framerate 30 -i DIR/frame-%06d.png -c:v libx264 -pix_fmt yuv420p clip.mp4";
+const RECORD_HELP: &str = "--out chooses what is written, by its name:\n  \
+DIR        PNG frames frame-000000.png, frame-000001.png, … with their provenance (the folder is created)\n  \
+CLIP.mp4   H.264 video through ffmpeg (Debian package ffmpeg); --crf sets its quality (default 18)\n  \
+CLIP.webm  VP9 video through ffmpeg; --crf default 30\n  \
+CLIP.gif   a GIF that repeats forever, a 256-colour palette per frame, at most 50 fps\n  \
+-          raw RGBA frames on stdout, for a pipe:\n             \
+spheres record --loop --size 640x360 --fps 30 --out - | ffmpeg -f rawvideo -pix_fmt rgba -s 640x360 -r 30 -i - clip.mkv\n\
+A clip file is written under a hidden temporary name beside it and renamed when complete, so a failure or \
+Ctrl+C leaves nothing half-written under its name.";
 
 #[derive(Args)]
 struct RecordArgs {
@@ -143,9 +152,13 @@ struct RecordArgs {
     #[arg(long, default_value_t = 0.0, value_parser = config::parse_time, allow_negative_numbers = true)]
     from: f64,
     /// Time of the end of the clip in seconds (not included).
-    #[arg(long, value_parser = config::parse_time, allow_negative_numbers = true)]
-    to: f64,
-    /// Frames per second of animation time.
+    #[arg(long, value_parser = config::parse_time, allow_negative_numbers = true, required_unless_present = "loop_once", conflicts_with = "loop_once")]
+    to: Option<f64>,
+    /// Record exactly one period of the animation (2π seconds) in a whole number of frames, so that the clip
+    /// loops without a seam or a repeated frame: round(2π · fps) frames, 2π / that apart.
+    #[arg(long = "loop", id = "loop_once")]
+    loop_once: bool,
+    /// Frames per second.
     #[arg(long, default_value_t = 30, value_parser = clap::value_parser!(u32).range(1..=1000))]
     fps: u32,
     /// Frame size in pixels.
@@ -154,9 +167,13 @@ struct RecordArgs {
     /// Shadertoy's iMouse for every frame: X,Y (or X,Y,Z,W).
     #[arg(long, default_value = "0,0", value_parser = config::parse_mouse, allow_hyphen_values = true)]
     mouse: [f32; 4],
-    /// The folder for the frames (created when missing).
-    #[arg(long, value_name = "DIR")]
+    /// A folder for PNG frames, a .mp4, .webm or .gif file, or - for raw RGBA frames on stdout.
+    #[arg(long, value_name = "DIR|CLIP.mp4|CLIP.webm|CLIP.gif|-", allow_hyphen_values = true)]
     out: PathBuf,
+    /// MP4 and WebM quality as ffmpeg's constant rate factor: 0 is lossless, higher is smaller (default 18
+    /// for MP4, 30 for WebM).
+    #[arg(long, value_name = "CRF")]
+    crf: Option<u32>,
     #[command(flatten)]
     options: OptionArgs,
 }
@@ -280,18 +297,47 @@ fn run_bench(args: &BenchArgs) -> anyhow::Result<()> {
     })
 }
 
+/// Set by Ctrl+C while a clip is recorded.
+static STOP: AtomicBool = AtomicBool::new(false);
+
+/// Exit code of a command stopped by Ctrl+C, as shells report SIGINT.
+const INTERRUPTED: u8 = 130;
+
 fn run_record(args: &RecordArgs) -> anyhow::Result<()> {
     let request = RecordRequest {
         options: args.options.options()?,
         shader: args.options.shader()?,
         from: args.from,
-        to: args.to,
+        span: match args.to {
+            Some(to) => Span::Until(to),
+            None => Span::OnePeriod,
+        },
         fps: args.fps,
         size: args.size,
         mouse: args.mouse,
         out: args.out.clone(),
+        crf: args.crf,
     };
-    spheres::commands::record::run(&request)
+    // A second Ctrl+C, or one before the handler is in place, ends the
+    // process as usual.
+    let _ = ctrlc::set_handler(|| STOP.store(true, Ordering::SeqCst));
+    match spheres::commands::record::run(&request, &STOP)? {
+        Recorded::Complete(frames) => {
+            let target = if args.out.as_os_str() == "-" { "stdout".to_string() } else { args.out.display().to_string() };
+            eprintln!("wrote {frames} frames to {target} ({} fps, {}×{})", args.fps, args.size.0, args.size.1);
+        }
+        // The reader of a pipe went away: a pipe's normal end.
+        Recorded::ReaderLeft(_) => {}
+        Recorded::Stopped(frames) => {
+            let left = match ClipTarget::from_out(&args.out) {
+                Ok(ClipTarget::PngFolder(_)) => "the frames written so far are complete",
+                _ => "the partial clip was removed",
+            };
+            eprintln!("stopped by Ctrl+C after {frames} frames; {left}");
+            std::process::exit(i32::from(INTERRUPTED));
+        }
+    }
+    Ok(())
 }
 
 fn run_serve(args: &ServeArgs) -> anyhow::Result<()> {

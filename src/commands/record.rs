@@ -1,75 +1,157 @@
-//! `spheres record`: a deterministic PNG sequence, frame i at
-//! from + i / fps exactly (no accumulated step error), none dropped.
+//! `spheres record`: a deterministic clip, frame i at from + i · step
+//! exactly (no accumulated step error), none dropped, into the target
+//! `--out` names (a PNG folder, MP4, WebM, GIF, or raw frames on stdout).
+//! With `--loop` the clip is one period of the animation, in a whole number
+//! of frames, so that it loops without a seam or a repeated frame.
 
 use std::path::PathBuf;
-
-use anyhow::Context as _;
+use std::sync::atomic::{AtomicBool, Ordering};
 
 use super::progress_bar;
 use crate::config::Options;
 use crate::gpu::Gpu;
-use crate::output::{write_png, Provenance};
-use crate::render::{FrameInputs, OffscreenRenderer, WgslSource, OFFSCREEN_FORMAT};
+use crate::output::{open_sink, ClipError, ClipSettings, ClipTarget, Provenance};
+use crate::render::{FrameInputs, OffscreenRenderer, WgslSource, ANIMATION_PERIOD, OFFSCREEN_FORMAT};
 
 /// The most frames one command writes.
 const MAX_FRAMES: f64 = 10_000_000.0;
+
+/// Which stretch of time the clip covers.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Span {
+    /// From `from` up to `to` (not included), at `fps`.
+    Until(f64),
+    /// One period of the animation from `from`: round(2π · fps) frames.
+    OnePeriod,
+}
 
 /// A clip to record.
 pub struct RecordRequest {
     pub options: Options,
     pub shader: WgslSource,
-    /// Time of the first frame, and of the end of the clip (not included).
+    /// Time of the first frame.
     pub from: f64,
-    pub to: f64,
+    pub span: Span,
     pub fps: u32,
     pub size: (u32, u32),
     pub mouse: [f32; 4],
-    /// The folder for the frames, created when missing.
     pub out: PathBuf,
+    /// MP4 and WebM quality (None: the format's default).
+    pub crf: Option<u32>,
 }
 
 impl RecordRequest {
-    /// The time of frame `index`.
-    pub fn frame_time(&self, index: u64) -> f64 {
-        self.from + index as f64 / f64::from(self.fps)
+    /// The number of frames and the time between them.
+    pub fn frames(&self) -> anyhow::Result<(u64, f64)> {
+        let fps = f64::from(self.fps);
+        match self.span {
+            Span::OnePeriod => {
+                let count = (ANIMATION_PERIOD * fps).round().max(1.0);
+                Ok((count as u64, ANIMATION_PERIOD / count))
+            }
+            Span::Until(to) => {
+                anyhow::ensure!(to > self.from, "--to ({to}) must be later than --from ({})", self.from);
+                let estimate = ((to - self.from) * fps).ceil();
+                anyhow::ensure!(estimate <= MAX_FRAMES, "{estimate} frames is more than this command will write");
+                // Every index whose time lies before --to.
+                let mut count = (estimate as u64).saturating_sub(1);
+                while self.from + count as f64 / fps < to {
+                    count += 1;
+                }
+                Ok((count, 1.0 / fps))
+            }
+        }
     }
 
-    /// How many frames lie in [from, to): every index whose time is before `to`.
-    pub fn frame_count(&self) -> anyhow::Result<u64> {
-        anyhow::ensure!(self.to > self.from, "--to ({}) must be later than --from ({})", self.to, self.from);
-        let estimate = ((self.to - self.from) * f64::from(self.fps)).ceil();
-        anyhow::ensure!(estimate <= MAX_FRAMES, "{estimate} frames is more than this command will write");
-        let mut count = (estimate as u64).saturating_sub(1);
-        while self.frame_time(count) < self.to {
-            count += 1;
+    /// The time of frame `index`: from + index · step, computed afresh each
+    /// time, so that no error accumulates.
+    pub fn frame_time(&self, index: u64, step: f64) -> f64 {
+        match self.span {
+            Span::OnePeriod => self.from + index as f64 * step,
+            Span::Until(_) => self.from + index as f64 / f64::from(self.fps),
         }
-        Ok(count)
+    }
+
+    /// The `spheres record` command that makes this clip again, for the
+    /// clip's metadata.
+    pub fn command(&self) -> String {
+        let [x, y, z, w] = self.mouse;
+        let mouse = if z == 0.0 && w == 0.0 { format!("{x},{y}") } else { format!("{x},{y},{z},{w}") };
+        let span = match self.span {
+            Span::Until(to) => format!("--to={to}"),
+            Span::OnePeriod => "--loop".to_string(),
+        };
+        let mut command = format!(
+            "spheres record --from={} {span} --fps {} --size {}x{} --mouse={mouse}",
+            self.from, self.fps, self.size.0, self.size.1
+        );
+        if !self.shader.is_embedded() {
+            command.push_str(&format!(" --shader {}", self.shader.path()));
+        }
+        if let Some(crf) = self.crf {
+            command.push_str(&format!(" --crf {crf}"));
+        }
+        for (key, value) in self.options.key_values() {
+            command.push_str(&format!(" --set {key}={value}"));
+        }
+        command.push_str(&format!(" --out {}", self.out.display()));
+        command
     }
 }
 
-/// Renders and writes every frame, with a progress bar on stderr.
-pub fn run(request: &RecordRequest) -> anyhow::Result<()> {
-    let count = request.frame_count()?;
-    std::fs::create_dir_all(&request.out).with_context(|| format!("cannot create {}", request.out.display()))?;
+/// How a recording ended, when it did not fail.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Recorded {
+    /// Every frame written.
+    Complete(u64),
+    /// The reader of stdout went away after this many frames: a pipe's
+    /// normal end, not a failure.
+    ReaderLeft(u64),
+    /// `stop` was set (Ctrl+C) after this many frames; the partial clip was
+    /// removed.
+    Stopped(u64),
+}
+
+/// Renders and writes every frame, with a progress bar on stderr, until
+/// done or `stop` is set.
+pub fn run(request: &RecordRequest, stop: &AtomicBool) -> anyhow::Result<Recorded> {
+    let (count, step) = request.frames()?;
+    let target = ClipTarget::from_out(&request.out)?;
+    let settings = ClipSettings { size: request.size, fps: request.fps, crf: request.crf, comment: request.command() };
     let gpu = Gpu::new()?;
     let renderer =
         OffscreenRenderer::with_shader(&gpu, &request.options, request.size, OFFSCREEN_FORMAT, &request.shader)?;
     let adapter = gpu.adapter_description();
+    let mut sink = open_sink(&target, &settings)?;
     let bar = progress_bar(count, "frame {pos}/{len}");
     for index in 0..count {
-        let inputs = FrameInputs::new(request.frame_time(index), request.size, request.mouse);
-        let image = renderer.render(&gpu, inputs.time, inputs.mouse)?;
-        let path = request.out.join(format!("frame-{index:06}.png"));
-        write_png(&path, &image, &Provenance::new(&inputs, &request.options, &adapter, &request.shader))?;
-        bar.inc(1);
+        if stop.load(Ordering::SeqCst) {
+            bar.finish_and_clear();
+            sink.abort();
+            return Ok(Recorded::Stopped(index));
+        }
+        let inputs = FrameInputs::new(request.frame_time(index, step), request.size, request.mouse);
+        let written = renderer
+            .render(&gpu, inputs.time, inputs.mouse)
+            .map_err(anyhow::Error::from)
+            .and_then(|image| {
+                let provenance = Provenance::new(&inputs, &request.options, &adapter, &request.shader);
+                Ok(sink.write_frame(index, &image, &provenance)?)
+            });
+        match written {
+            Ok(()) => bar.inc(1),
+            Err(error) => {
+                bar.finish_and_clear();
+                if matches!(error.downcast_ref::<ClipError>(), Some(ClipError::ClosedPipe)) {
+                    sink.abort();
+                    return Ok(Recorded::ReaderLeft(index));
+                }
+                sink.abort();
+                return Err(error);
+            }
+        }
     }
     bar.finish_and_clear();
-    eprintln!(
-        "wrote {count} frames to {} ({} fps, {}×{})",
-        request.out.display(),
-        request.fps,
-        request.size.0,
-        request.size.1
-    );
-    Ok(())
+    sink.finish()?;
+    Ok(Recorded::Complete(count))
 }

@@ -156,8 +156,8 @@ pub enum MeasureError {
     Offscreen(#[from] OffscreenError),
     #[error("{name} is not a Shadertoy shader the host can run:\n{error}")]
     Glsl { name: String, error: GlslError },
-    #[error("cannot write {path}: {source}")]
-    Write { path: String, source: std::io::Error },
+    #[error("cannot write {path}: {reason}")]
+    Write { path: String, reason: std::io::Error },
     #[error("cannot draw the chart {path}: {message}")]
     Chart { path: String, message: String },
 }

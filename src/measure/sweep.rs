@@ -212,7 +212,7 @@ pub fn write_outputs(
 ) -> Result<Vec<PathBuf>, MeasureError> {
     let failed = |path: &Path| {
         let path = path.display().to_string();
-        move |source| MeasureError::Write { path, source }
+        move |reason| MeasureError::Write { path, reason }
     };
     std::fs::create_dir_all(dir).map_err(failed(dir))?;
     let markdown = dir.join("results.md");

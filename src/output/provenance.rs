@@ -28,14 +28,14 @@ pub struct Provenance {
 /// Why a PNG could not be written or read.
 #[derive(Debug, thiserror::Error)]
 pub enum PngError {
-    #[error("cannot create {path}: {source}")]
-    Create { path: String, source: std::io::Error },
-    #[error("cannot open {path}: {source}")]
-    Open { path: String, source: std::io::Error },
-    #[error("cannot write {path}: {source}")]
-    Encode { path: String, source: png::EncodingError },
-    #[error("cannot read {path}: {source}")]
-    Decode { path: String, source: png::DecodingError },
+    #[error("cannot create {path}: {reason}")]
+    Create { path: String, reason: std::io::Error },
+    #[error("cannot open {path}: {reason}")]
+    Open { path: String, reason: std::io::Error },
+    #[error("cannot write {path}: {reason}")]
+    Encode { path: String, reason: png::EncodingError },
+    #[error("cannot read {path}: {reason}")]
+    Decode { path: String, reason: png::DecodingError },
 }
 
 impl Provenance {
@@ -99,8 +99,8 @@ impl Provenance {
 /// Writes `image` as an RGBA PNG with the provenance chunks.
 pub fn write_png(path: &Path, image: &image::RgbaImage, provenance: &Provenance) -> Result<(), PngError> {
     let shown = || path.display().to_string();
-    let encode = |source| PngError::Encode { path: shown(), source };
-    let file = std::fs::File::create(path).map_err(|source| PngError::Create { path: shown(), source })?;
+    let encode = |reason| PngError::Encode { path: shown(), reason };
+    let file = std::fs::File::create(path).map_err(|reason| PngError::Create { path: shown(), reason })?;
     let mut encoder = png::Encoder::new(BufWriter::new(file), image.width(), image.height());
     encoder.set_color(png::ColorType::Rgba);
     encoder.set_depth(png::BitDepth::Eight);
@@ -116,12 +116,12 @@ pub fn write_png(path: &Path, image: &image::RgbaImage, provenance: &Provenance)
 /// The iTXt chunks of a PNG file, keyword and text.
 pub fn read_png_text(path: &Path) -> Result<Vec<(String, String)>, PngError> {
     let shown = || path.display().to_string();
-    let file = std::fs::File::open(path).map_err(|source| PngError::Open { path: shown(), source })?;
+    let file = std::fs::File::open(path).map_err(|reason| PngError::Open { path: shown(), reason })?;
     let decoder = png::Decoder::new(std::io::BufReader::new(file));
-    let reader = decoder.read_info().map_err(|source| PngError::Decode { path: shown(), source })?;
+    let reader = decoder.read_info().map_err(|reason| PngError::Decode { path: shown(), reason })?;
     let mut chunks = Vec::new();
     for chunk in &reader.info().utf8_text {
-        let text = chunk.get_text().map_err(|source| PngError::Decode { path: shown(), source })?;
+        let text = chunk.get_text().map_err(|reason| PngError::Decode { path: shown(), reason })?;
         chunks.push((chunk.keyword.clone(), text));
     }
     Ok(chunks)

@@ -33,8 +33,8 @@ pub const COMPUTE_WORKGROUP_SIDE: u32 = 8;
 /// Why a shader cannot be used.
 #[derive(Debug, thiserror::Error)]
 pub enum ShaderError {
-    #[error("{path}: cannot read the shader: {source}")]
-    Unreadable { path: String, source: std::io::Error },
+    #[error("{path}: cannot read the shader: {reason}")]
+    Unreadable { path: String, reason: std::io::Error },
     /// naga's diagnostic, with file, line and column.
     #[error("{0}")]
     Invalid(String),
@@ -65,7 +65,7 @@ impl WgslSource {
     pub fn from_file(path: &std::path::Path) -> Result<Self, ShaderError> {
         let shown = path.display().to_string();
         let code = std::fs::read_to_string(path)
-            .map_err(|source| ShaderError::Unreadable { path: shown.clone(), source })?;
+            .map_err(|reason| ShaderError::Unreadable { path: shown.clone(), reason })?;
         Self::from_code(&shown, code)
     }
 

@@ -140,7 +140,7 @@ impl WindowState {
             Some(code) => WgslSource::from_code(path, code).and_then(|source| self.parts.renderer.set_shader(&source)),
             None => Err(crate::render::ShaderError::Unreadable {
                 path: path.to_string(),
-                source: std::io::Error::new(std::io::ErrorKind::NotFound, "missing or unreadable"),
+                reason: std::io::Error::new(std::io::ErrorKind::NotFound, "missing or unreadable"),
             }),
         };
         match result {

@@ -9,6 +9,7 @@ mod common;
 mod accuracy_trade;
 mod adaptive;
 mod cli;
+mod clips;
 mod compute_pass;
 mod config_fuzz;
 mod config_parsing;
