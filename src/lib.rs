@@ -8,6 +8,7 @@
 //! | --- | --- | --- |
 //! | 1 | [`config`] | the options (one table), the TOML file, `--set`, live watching |
 //! | 1 | [`gpu`] | adapter and device, with errors a user can act on |
+//! | 1 | [`font`] | the system font the chart and the panel draw with |
 //! | 2 | [`render`] | the tracers, the renderer, offscreen frames, accumulation |
 //! | 3 | [`measure`] | the benchmark and its sweep, the f64 reference, frame comparison |
 //! | 3 | [`output`] | PNGs with their provenance |
@@ -22,6 +23,7 @@
 
 pub mod commands;
 pub mod config;
+pub mod font;
 pub mod gpu;
 pub mod measure;
 pub mod output;

@@ -323,7 +323,8 @@ fn run_record(args: &RecordArgs) -> anyhow::Result<()> {
     let _ = ctrlc::set_handler(|| STOP.store(true, Ordering::SeqCst));
     match spheres::commands::record::run(&request, &STOP)? {
         Recorded::Complete(frames) => {
-            let target = if args.out.as_os_str() == "-" { "stdout".to_string() } else { args.out.display().to_string() };
+            let target =
+                if args.out.as_os_str() == "-" { "stdout".to_string() } else { args.out.display().to_string() };
             eprintln!("wrote {frames} frames to {target} ({} fps, {}×{})", args.fps, args.size.0, args.size.1);
         }
         // The reader of a pipe went away: a pipe's normal end.

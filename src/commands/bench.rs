@@ -38,8 +38,8 @@ pub fn run(request: &BenchRequest) -> anyhow::Result<()> {
     let mut tracers: Vec<NamedTracer> =
         entries.iter().map(|entry| NamedTracer::entry(&gpu.device, *entry, options, &request.shader)).collect();
     for path in &request.glsl_files {
-        let source = std::fs::read_to_string(path)
-            .with_context(|| format!("cannot read the GLSL shader {}", path.display()))?;
+        let source =
+            std::fs::read_to_string(path).with_context(|| format!("cannot read the GLSL shader {}", path.display()))?;
         tracers.push(NamedTracer::glsl(&gpu.device, &path.display().to_string(), &source, options)?);
     }
     let measurements = bench::measure_side_by_side(&gpu, request.size, request.frames as usize, &tracers)?;

@@ -11,8 +11,9 @@ pub mod render;
 
 /// A progress bar on stderr with an estimate of the time left.
 pub(crate) fn progress_bar(length: u64, message: &str) -> indicatif::ProgressBar {
-    let style =
-        indicatif::ProgressStyle::with_template(&format!("{{bar:40}} {message} ({{elapsed}} so far, about {{eta}} left)"))
-            .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar());
+    let style = indicatif::ProgressStyle::with_template(&format!(
+        "{{bar:40}} {message} ({{elapsed}} so far, about {{eta}} left)"
+    ))
+    .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar());
     indicatif::ProgressBar::new(length).with_style(style)
 }

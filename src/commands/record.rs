@@ -131,13 +131,10 @@ pub fn run(request: &RecordRequest, stop: &AtomicBool) -> anyhow::Result<Recorde
             return Ok(Recorded::Stopped(index));
         }
         let inputs = FrameInputs::new(request.frame_time(index, step), request.size, request.mouse);
-        let written = renderer
-            .render(&gpu, inputs.time, inputs.mouse)
-            .map_err(anyhow::Error::from)
-            .and_then(|image| {
-                let provenance = Provenance::new(&inputs, &request.options, &adapter, &request.shader);
-                Ok(sink.write_frame(index, &image, &provenance)?)
-            });
+        let written = renderer.render(&gpu, inputs.time, inputs.mouse).map_err(anyhow::Error::from).and_then(|image| {
+            let provenance = Provenance::new(&inputs, &request.options, &adapter, &request.shader);
+            Ok(sink.write_frame(index, &image, &provenance)?)
+        });
         match written {
             Ok(()) => bar.inc(1),
             Err(error) => {

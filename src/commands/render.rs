@@ -27,16 +27,10 @@ pub fn run(request: &RenderRequest) -> anyhow::Result<()> {
     let RenderRequest { options, shader, inputs, .. } = request;
     let image = if request.accumulate > 1 {
         let bar = progress_bar(u64::from(request.accumulate), "accumulating {pos}/{len} frames");
-        let image = accumulate(
-            &gpu,
-            options,
-            shader,
-            inputs.size,
-            inputs.time,
-            inputs.mouse,
-            request.accumulate,
-            |done| bar.set_position(u64::from(done)),
-        )?;
+        let image =
+            accumulate(&gpu, options, shader, inputs.size, inputs.time, inputs.mouse, request.accumulate, |done| {
+                bar.set_position(u64::from(done))
+            })?;
         bar.finish_and_clear();
         image
     } else {
@@ -50,12 +44,6 @@ pub fn run(request: &RenderRequest) -> anyhow::Result<()> {
     let provenance = Provenance::new(inputs, options, &adapter, shader).accumulated(request.accumulate);
     write_png(&request.out, &image, &provenance)
         .with_context(|| format!("cannot write the frame to {}", request.out.display()))?;
-    eprintln!(
-        "wrote {} ({}×{}, time {}, {adapter})",
-        request.out.display(),
-        inputs.size.0,
-        inputs.size.1,
-        inputs.time,
-    );
+    eprintln!("wrote {} ({}×{}, time {}, {adapter})", request.out.display(), inputs.size.0, inputs.size.1, inputs.time,);
     Ok(())
 }

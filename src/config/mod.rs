@@ -16,7 +16,9 @@ mod text;
 pub mod watch;
 
 pub use frame_values::{parse_mouse, parse_size, parse_time, FrameValueError};
-pub use options::{AntialiasingMode, Intersection, MouseMode, Options, TracePass, FOV_LIMITS, OPTION_SPECS};
+pub use options::{
+    AntialiasingMode, Intersection, MouseMode, Options, PresentMode, TracePass, FOV_LIMITS, OPTION_SPECS,
+};
 pub use parse::{load, ConfigBuilder, ConfigError, Location, DEFAULT_CONFIG_FILE};
 pub use table::{format_number, OptionSpec, Reach, ValueKind};
 pub(crate) use table::{CheckedValue, OptionValue};

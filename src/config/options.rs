@@ -50,6 +50,18 @@ choice_enum! {
     }
 }
 
+choice_enum! {
+    /// How the window hands its frames to the screen.
+    pub enum PresentMode {
+        /// Wait for the display's refresh: no tearing, at most its rate.
+        Vsync = "vsync",
+        /// Show each frame at once: the lowest latency, may tear.
+        Immediate = "immediate",
+        /// Replace the waiting frame with the newest: no tearing, low latency.
+        Mailbox = "mailbox",
+    }
+}
+
 option_table! {
     keys {
         ANTIALIASING_ENABLED {
@@ -136,6 +148,24 @@ option_table! {
             reaches: Host,
             help: "Window: \"continue\" starts a new drag where the last left the camera, \"original\" jumps to the cursor as the original page does",
         }
+        RENDER_SCALE {
+            field: render_scale: f64 = 1.0,
+            kind: ValueKind::Number { min: 0.25, max: 2.0 },
+            reaches: Host,
+            help: "Window: trace at this fraction of the window's width and height and scale to the window (0.5 traces a quarter of the pixels, for slow adapters; above 1 traces more and filters down); render and record keep their --size",
+        }
+        PRESENT_MODE {
+            field: present_mode: PresentMode = "vsync",
+            kind: PresentMode::KIND,
+            reaches: Host,
+            help: "Window: \"vsync\" waits for the display, \"immediate\" shows each frame at once (may tear), \"mailbox\" shows the newest without tearing; one the surface lacks falls back to vsync with a note",
+        }
+        MAX_FPS {
+            field: max_fps: f64 = 0.0,
+            kind: ValueKind::Number { min: 0.0, max: 1000.0 },
+            reaches: Host,
+            help: "Window: draw at most this many frames per second; 0 draws as fast as the present mode allows",
+        }
         PASS {
             field: pass: TracePass = "fragment",
             kind: TracePass::KIND,
@@ -158,10 +188,7 @@ impl Options {
     /// Every option as `KEY = value` pairs, in [`OPTION_SPECS`] order: for
     /// messages, the window title and PNG metadata.
     pub fn key_values(&self) -> Vec<(&'static str, String)> {
-        OPTION_SPECS
-            .iter()
-            .map(|spec| (spec.key, self.value_text(spec.key).expect("every spec is a field")))
-            .collect()
+        OPTION_SPECS.iter().map(|spec| (spec.key, self.value_text(spec.key).expect("every spec is a field"))).collect()
     }
 }
 
@@ -184,7 +211,8 @@ mod tests {
         // default's text back: each field's type matches its kind.
         let mut options = Options::default();
         for spec in OPTION_SPECS {
-            let value: toml::Value = toml::from_str::<toml::Table>(&format!("v = {}", spec.default)).unwrap()["v"].clone();
+            let value: toml::Value =
+                toml::from_str::<toml::Table>(&format!("v = {}", spec.default)).unwrap()["v"].clone();
             let checked = super::super::parse::check_value(spec, &value).unwrap();
             options.store(spec.key, checked);
             assert_eq!(options.value_text(spec.key).unwrap(), spec.default, "{}", spec.key);

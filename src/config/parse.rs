@@ -26,6 +26,8 @@ pub enum Location {
     Override(String),
     /// A `KEY=VALUE` parameter of the browser page's URL.
     UrlParameter(String),
+    /// A change in the window's options panel.
+    Panel(String),
 }
 
 impl fmt::Display for Location {
@@ -37,6 +39,7 @@ impl fmt::Display for Location {
             Location::File { path, .. } => write!(f, "{path}"),
             Location::Override(argument) => write!(f, "--set {argument}"),
             Location::UrlParameter(argument) => write!(f, "URL parameter {argument}"),
+            Location::Panel(argument) => write!(f, "options panel {argument}"),
         }
     }
 }
@@ -138,6 +141,12 @@ impl ConfigBuilder {
         self.apply_argument(&argument, Location::UrlParameter(argument.clone()))
     }
 
+    /// Applies one value set in the window's options panel, checked as any.
+    pub fn apply_panel_value(&mut self, key: &str, value: toml::Value) -> Result<(), ConfigError> {
+        let location = Location::Panel(format!("{key}={value}"));
+        self.apply_value(key, &value, location.clone(), location)
+    }
+
     fn apply_argument(&mut self, argument: &str, location: Location) -> Result<(), ConfigError> {
         let fail = |key: Option<String>, message: String| ConfigError { location: location.clone(), key, message };
         let Some((key, value_text)) = argument.split_once('=') else {
@@ -185,9 +194,8 @@ impl ConfigBuilder {
             let variance_origin = origin("VARIANCE_FOV");
             // Blame the key that was set last, or START_FOV when both are defaults.
             let (key, location) = match (&start_origin, &variance_origin) {
-                (_, Location::Override(_) | Location::UrlParameter(_)) | (Location::Default, _) => {
-                    ("VARIANCE_FOV", variance_origin.clone())
-                }
+                (_, Location::Override(_) | Location::UrlParameter(_) | Location::Panel(_))
+                | (Location::Default, _) => ("VARIANCE_FOV", variance_origin.clone()),
                 _ => ("START_FOV", start_origin.clone()),
             };
             return Err(ConfigError {

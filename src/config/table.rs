@@ -9,9 +9,15 @@
 pub enum ValueKind {
     Boolean,
     /// A whole number in `min..=max`.
-    Integer { min: i64, max: i64 },
+    Integer {
+        min: i64,
+        max: i64,
+    },
     /// A number (integer or float) in `min..=max`.
-    Number { min: f64, max: f64 },
+    Number {
+        min: f64,
+        max: f64,
+    },
     /// One of a few strings.
     Choice(&'static [&'static str]),
 }

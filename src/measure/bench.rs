@@ -14,8 +14,8 @@ use std::time::Instant;
 use crate::config::{AntialiasingMode, Options, TracePass};
 use crate::gpu::Gpu;
 use crate::render::{
-    AdaptiveTracer, ComputeTracer, FragmentTracer, FrameInputs, GlslError, OffscreenError, PassTimestamps, ShadertoyHost, Tracer,
-    WgslSource, COMPUTE_FORMAT,
+    AdaptiveTracer, ComputeTracer, FragmentTracer, FrameInputs, GlslError, OffscreenError, PassTimestamps,
+    ShadertoyHost, Tracer, WgslSource, COMPUTE_FORMAT,
 };
 
 /// The built-in tracers `spheres bench --entry` names.

@@ -1,8 +1,8 @@
 //! A chart of time per frame against error, the Pareto front marked: the
 //! sweep's picture of the trade, drawn from plain points.
 //!
-//! Drawn with plotters into a PNG. Text needs a TrueType font, read from
-//! Debian's fonts-dejavu-core, so no font library is linked.
+//! Drawn with plotters into a PNG, its text in DejaVu Sans (see
+//! [`crate::font`]).
 
 use std::path::Path;
 use std::sync::OnceLock;
@@ -24,7 +24,7 @@ pub struct ChartPoint {
 /// Why the chart could not be drawn.
 #[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
 pub enum ChartError {
-    #[error("no font for the chart at {0}: apt-get install fonts-dejavu-core")]
+    #[error("the chart has no font: {0}")]
     NoFont(String),
     #[error("the chart's font file is not a usable TrueType font")]
     BadFont,
@@ -40,19 +40,12 @@ impl<E: std::error::Error + Send + Sync> From<DrawingAreaErrorKind<E>> for Chart
     }
 }
 
-/// Where the chart's font is looked for.
-const FONT_PATHS: [&str; 2] =
-    ["/usr/share/fonts/truetype/dejavu/DejaVuSans.ttf", "/usr/share/fonts/TTF/DejaVuSans.ttf"];
-
 /// Registers DejaVu Sans as plotters' "sans-serif", once.
 fn register_font() -> Result<(), ChartError> {
     static REGISTERED: OnceLock<Result<(), ChartError>> = OnceLock::new();
     REGISTERED
         .get_or_init(|| {
-            let bytes = FONT_PATHS
-                .iter()
-                .find_map(|path| std::fs::read(path).ok())
-                .ok_or_else(|| ChartError::NoFont(FONT_PATHS.join(" or ")))?;
+            let bytes = crate::font::dejavu_sans().map_err(|error| ChartError::NoFont(error.to_string()))?;
             // plotters keeps fonts for the life of the process.
             let bytes: &'static [u8] = Box::leak(bytes.into_boxed_slice());
             plotters::style::register_font("sans-serif", FontStyle::Normal, bytes).map_err(|_| ChartError::BadFont)

@@ -164,7 +164,10 @@ mod tests {
             ClipTarget::from_out(Path::new("a/clip.MP4")).unwrap(),
             ClipTarget::Video(PathBuf::from("a/clip.MP4"), VideoFormat::Mp4)
         );
-        assert!(matches!(ClipTarget::from_out(Path::new("clip.webm")).unwrap(), ClipTarget::Video(_, VideoFormat::WebM)));
+        assert!(matches!(
+            ClipTarget::from_out(Path::new("clip.webm")).unwrap(),
+            ClipTarget::Video(_, VideoFormat::WebM)
+        ));
         assert_eq!(ClipTarget::from_out(Path::new("clip.gif")).unwrap(), ClipTarget::Gif(PathBuf::from("clip.gif")));
         assert_eq!(ClipTarget::from_out(Path::new("frames")).unwrap(), ClipTarget::PngFolder(PathBuf::from("frames")));
         let refused = ClipTarget::from_out(Path::new("clip.avi")).unwrap_err().to_string();

@@ -38,24 +38,34 @@ impl GifClip {
         }
         let (width, height) = settings.size;
         let too_large = || ClipError::Gif(format!("{width}×{height} is larger than a GIF's 65535×65535"));
-        let (width, height) = (u16::try_from(width).map_err(|_| too_large())?, u16::try_from(height).map_err(|_| too_large())?);
+        let (width, height) =
+            (u16::try_from(width).map_err(|_| too_large())?, u16::try_from(height).map_err(|_| too_large())?);
         let partial = partial_path(path)?;
-        let file = File::create(&partial).map_err(|reason| ClipError::Write { path: partial.display().to_string(), reason })?;
+        let file = File::create(&partial)
+            .map_err(|reason| ClipError::Write { path: partial.display().to_string(), reason })?;
         let gif_error = |error: gif::EncodingError| ClipError::Gif(error.to_string());
         let mut encoder = gif::Encoder::new(BufWriter::new(file), width, height, &[]).map_err(gif_error)?;
         encoder.set_repeat(gif::Repeat::Infinite).map_err(gif_error)?;
         // The comment goes in sub-blocks of at most 255 bytes.
         let comment: Vec<&[u8]> = settings.comment.as_bytes().chunks(255).collect();
-        encoder.write_raw_extension(gif::AnyExtension(COMMENT_LABEL), &comment).map_err(|error| ClipError::Gif(error.to_string()))?;
+        encoder
+            .write_raw_extension(gif::AnyExtension(COMMENT_LABEL), &comment)
+            .map_err(|error| ClipError::Gif(error.to_string()))?;
         let delay = (100.0 / f64::from(settings.fps)).round() as u16;
         Ok(Self { path: path.to_path_buf(), partial, encoder, delay })
     }
 }
 
 impl FrameSink for GifClip {
-    fn write_frame(&mut self, _index: u64, image: &image::RgbaImage, _provenance: &Provenance) -> Result<(), ClipError> {
+    fn write_frame(
+        &mut self,
+        _index: u64,
+        image: &image::RgbaImage,
+        _provenance: &Provenance,
+    ) -> Result<(), ClipError> {
         let mut pixels = image.as_raw().clone();
-        let mut frame = gif::Frame::from_rgba_speed(image.width() as u16, image.height() as u16, &mut pixels, QUANTIZER_SPEED);
+        let mut frame =
+            gif::Frame::from_rgba_speed(image.width() as u16, image.height() as u16, &mut pixels, QUANTIZER_SPEED);
         frame.delay = self.delay;
         self.encoder.write_frame(&frame).map_err(|error| ClipError::Gif(error.to_string()))
     }

@@ -25,7 +25,12 @@ fn pipe_error(error: std::io::Error) -> ClipError {
 }
 
 impl FrameSink for RawFrames {
-    fn write_frame(&mut self, _index: u64, image: &image::RgbaImage, _provenance: &Provenance) -> Result<(), ClipError> {
+    fn write_frame(
+        &mut self,
+        _index: u64,
+        image: &image::RgbaImage,
+        _provenance: &Provenance,
+    ) -> Result<(), ClipError> {
         let mut out = self.stdout.lock();
         out.write_all(image.as_raw()).map_err(pipe_error)?;
         out.flush().map_err(pipe_error)

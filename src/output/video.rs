@@ -48,10 +48,36 @@ impl VideoFormat {
         let crf = crf.to_string();
         let arguments: Vec<&str> = match self {
             VideoFormat::Mp4 => {
-                vec!["-c:v", "libx264", "-preset", "medium", "-crf", &crf, "-pix_fmt", "yuv420p", "-movflags", "+faststart", "-f", "mp4"]
+                vec![
+                    "-c:v",
+                    "libx264",
+                    "-preset",
+                    "medium",
+                    "-crf",
+                    &crf,
+                    "-pix_fmt",
+                    "yuv420p",
+                    "-movflags",
+                    "+faststart",
+                    "-f",
+                    "mp4",
+                ]
             }
             VideoFormat::WebM => {
-                vec!["-c:v", "libvpx-vp9", "-crf", &crf, "-b:v", "0", "-row-mt", "1", "-pix_fmt", "yuv420p", "-f", "webm"]
+                vec![
+                    "-c:v",
+                    "libvpx-vp9",
+                    "-crf",
+                    &crf,
+                    "-b:v",
+                    "0",
+                    "-row-mt",
+                    "1",
+                    "-pix_fmt",
+                    "yuv420p",
+                    "-f",
+                    "webm",
+                ]
             }
         };
         arguments.into_iter().map(String::from).collect()
@@ -115,7 +141,12 @@ impl VideoClip {
 }
 
 impl FrameSink for VideoClip {
-    fn write_frame(&mut self, _index: u64, image: &image::RgbaImage, _provenance: &Provenance) -> Result<(), ClipError> {
+    fn write_frame(
+        &mut self,
+        _index: u64,
+        image: &image::RgbaImage,
+        _provenance: &Provenance,
+    ) -> Result<(), ClipError> {
         let stdin = self.stdin.as_mut().expect("ffmpeg's stdin stays open until the clip ends");
         if stdin.write_all(image.as_raw()).is_err() {
             // ffmpeg stopped reading: what it said is the error.

@@ -25,6 +25,7 @@ pub use adaptive::AdaptiveTracer;
 pub use compute::{ComputeTracer, COMPUTE_FORMAT};
 pub use fragment::FragmentTracer;
 pub use frame::{FrameInputs, FrameUniforms, ANIMATION_PERIOD};
+pub use full_screen::{draw_full_screen, full_screen_pipeline};
 pub use offscreen::{render_frame, OffscreenError, OffscreenRenderer, LINEAR_FORMAT, OFFSCREEN_FORMAT};
 pub use pixels::linear_to_rgba8;
 pub use renderer::{adapts, Renderer};

@@ -71,7 +71,6 @@ impl Renderer {
             self.options = *options;
         }
     }
-
 }
 
 /// Whether `options` ask for adaptive antialiasing: the seed's grid
@@ -93,7 +92,9 @@ fn build_tracer(
         return Box::new(AdaptiveTracer::new(device, target_format, options, source));
     }
     match options.pass {
-        TracePass::Compute if !finer_than_8_bits => Box::new(ComputeCopyTracer::new(device, target_format, options, source)),
+        TracePass::Compute if !finer_than_8_bits => {
+            Box::new(ComputeCopyTracer::new(device, target_format, options, source))
+        }
         _ => Box::new(FragmentTracer::new(device, target_format, options, source)),
     }
 }

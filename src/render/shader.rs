@@ -64,8 +64,8 @@ impl WgslSource {
     /// A shader read from `path` and checked.
     pub fn from_file(path: &std::path::Path) -> Result<Self, ShaderError> {
         let shown = path.display().to_string();
-        let code = std::fs::read_to_string(path)
-            .map_err(|reason| ShaderError::Unreadable { path: shown.clone(), reason })?;
+        let code =
+            std::fs::read_to_string(path).map_err(|reason| ShaderError::Unreadable { path: shown.clone(), reason })?;
         Self::from_code(&shown, code)
     }
 

@@ -15,6 +15,8 @@ mod clock;
 mod converge;
 mod keys;
 mod mouse;
+mod panel;
+mod scale;
 mod state;
 mod surface;
 mod title;
@@ -94,7 +96,8 @@ impl ApplicationHandler for App {
         if self.state.is_some() {
             return;
         }
-        match WindowState::new(event_loop, &self.setup.options, self.setup.size, &self.setup.shader) {
+        let watched = self.setup.watch.as_ref().map(|watch| watch.path().to_path_buf());
+        match WindowState::new(event_loop, &self.setup.options, self.setup.size, &self.setup.shader, watched) {
             Ok(state) => {
                 state.window.request_redraw();
                 self.state = Some(state);
@@ -108,12 +111,17 @@ impl ApplicationHandler for App {
 
     fn window_event(&mut self, event_loop: &ActiveEventLoop, _id: WindowId, event: WindowEvent) {
         let Some(state) = self.state.as_mut() else { return };
+        // The panel first: a click or a key it takes is not the scene's.
+        let taken = state.panel_takes(&event);
         match event {
             WindowEvent::CloseRequested => event_loop.exit(),
+            WindowEvent::ModifiersChanged(modifiers) => state.modifiers = modifiers.state(),
             // Synthetic presses are keys that were already down when the
             // window gained focus: not presses meant for this window.
-            WindowEvent::KeyboardInput { event, is_synthetic: false, .. } if event.state == ElementState::Pressed => {
-                if let Some(action) = keys::action_for(&event.logical_key, event.repeat) {
+            WindowEvent::KeyboardInput { event, is_synthetic: false, .. }
+                if event.state == ElementState::Pressed && !taken =>
+            {
+                if let Some(action) = keys::action_for(&event.logical_key, state.modifiers, event.repeat) {
                     if !state.perform(action) {
                         event_loop.exit();
                     }
@@ -133,8 +141,10 @@ impl ApplicationHandler for App {
                 state.mouse.cursor_moved(ShadertoyMouse::to_shadertoy(position.x, position.y, height));
             }
             WindowEvent::CursorLeft { .. } => state.mouse.cursor_left(),
+            // A press on the panel does not steer; a release always ends a drag.
             WindowEvent::MouseInput { state: button_state, button: MouseButton::Left, .. } => match button_state {
-                ElementState::Pressed => state.mouse.button_pressed(),
+                ElementState::Pressed if !taken => state.mouse.button_pressed(),
+                ElementState::Pressed => {}
                 ElementState::Released => state.mouse.button_released(),
             },
             WindowEvent::RedrawRequested => {
@@ -164,6 +174,11 @@ impl ApplicationHandler for App {
         // Animate while visible; otherwise sleep until an event arrives, or
         // until a watched file is due to be looked at again.
         match self.state.as_ref() {
+            // MAX_FPS: wait until the next frame is due.
+            Some(state) if state.visible && state.next_frame_due().is_some_and(|due| due > Instant::now()) => {
+                let due = state.next_frame_due().expect("checked above");
+                event_loop.set_control_flow(ControlFlow::WaitUntil(due));
+            }
             Some(state) if state.visible => {
                 event_loop.set_control_flow(ControlFlow::Poll);
                 state.window.request_redraw();

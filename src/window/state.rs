@@ -12,8 +12,10 @@ use winit::window::{Fullscreen, Window};
 
 use super::clock::AnimationClock;
 use super::converge::{Converging, CONVERGE_FRAMES};
-use super::keys::{self, Action};
+use super::keys::{self, Action, FRAME_STEP};
 use super::mouse::ShadertoyMouse;
+use super::panel::{Panel, PanelRequest, PanelView};
+use super::scale::{traced_size, Scaler};
 use super::surface::GpuParts;
 use super::title::{Activity, TitleBar};
 use crate::config::{AntialiasingMode, Options};
@@ -35,6 +37,16 @@ pub struct WindowState {
     last_inputs: Option<FrameInputs>,
     /// While paused, after C.
     converging: Option<Converging>,
+    /// The options panel and the help overlay; None without a font.
+    panel: Option<Panel>,
+    /// Traces at RENDER_SCALE and filters onto the window.
+    scaler: Scaler,
+    /// The keyboard's modifiers, for Shift+arrows.
+    pub modifiers: winit::keyboard::ModifiersState,
+    /// The config file whose next save replaces the options, for the panel.
+    watched: Option<std::path::PathBuf>,
+    /// When the last frame was presented, for MAX_FPS and the panel's graph.
+    last_present: Option<Instant>,
 }
 
 impl WindowState {
@@ -43,6 +55,7 @@ impl WindowState {
         options: &Options,
         size: (u32, u32),
         shader: &WgslSource,
+        watched: Option<std::path::PathBuf>,
     ) -> anyhow::Result<Self> {
         let attributes = Window::default_attributes()
             .with_title("Bouncing spheres")
@@ -51,6 +64,11 @@ impl WindowState {
         let parts = GpuParts::new(&window, options, shader)?;
         let physical = window.inner_size();
         let now = Instant::now();
+        let mut title = TitleBar::new(now);
+        let panel = Panel::new(&window, &parts.gpu.device, parts.view_format)
+            .map_err(|error| title.show(format!("no options panel: {error}"), now))
+            .ok();
+        let scaler = Scaler::new(&parts.gpu.device, parts.view_format);
         let mut state = Self {
             window,
             parts,
@@ -58,10 +76,18 @@ impl WindowState {
             clock: AnimationClock::new(now),
             visible: true,
             hidden_since: None,
-            title: TitleBar::new(now),
+            title,
             last_inputs: None,
             converging: None,
+            panel,
+            scaler,
+            modifiers: winit::keyboard::ModifiersState::empty(),
+            watched,
+            last_present: None,
         };
+        if let Some(note) = state.parts.set_present_mode(options.present_mode) {
+            state.title.show(note, now);
+        }
         state.resize(physical.width, physical.height);
         Ok(state)
     }
@@ -82,6 +108,14 @@ impl WindowState {
         // The old surface goes first (field order), before its instance.
         self.parts = parts;
         self.converging = None;
+        // Whatever lived on the old device goes with it.
+        let (open, help_open) = self.panel.as_ref().map_or((false, false), |panel| (panel.open, panel.help_open));
+        self.panel = Panel::new(&self.window, &self.parts.gpu.device, self.parts.view_format).ok().map(|mut panel| {
+            panel.open = open;
+            panel.help_open = help_open;
+            panel
+        });
+        self.scaler = Scaler::new(&self.parts.gpu.device, self.parts.view_format);
         self.resize(width, height);
         self.title.show("the GPU device was lost; recovered with a new one".to_string(), Instant::now());
         Ok(())
@@ -129,8 +163,31 @@ impl WindowState {
     }
 
     fn set_options(&mut self, options: &Options) {
+        let present_mode_changed = options.present_mode != self.options().present_mode;
         self.parts.renderer.set_options(options);
         self.mouse.set_mode(options.mouse_mode);
+        if present_mode_changed {
+            if let Some(note) = self.parts.set_present_mode(options.present_mode) {
+                self.title.show(note, Instant::now());
+            }
+            let (width, height) = self.parts.size();
+            self.resize(width, height);
+        }
+    }
+
+    /// Whether the panel or the help overlay wants this event for itself.
+    pub fn panel_takes(&mut self, event: &winit::event::WindowEvent) -> bool {
+        match self.panel.as_mut() {
+            Some(panel) => panel.on_event(&self.window, event),
+            None => false,
+        }
+    }
+
+    /// When the next frame may be drawn under MAX_FPS (None: at once).
+    pub fn next_frame_due(&self) -> Option<Instant> {
+        let max_fps = self.options().max_fps;
+        let last = self.last_present?;
+        (max_fps > 0.0).then(|| last + std::time::Duration::from_secs_f64(1.0 / max_fps))
     }
 
     /// A saved shader: build it, or keep the last good one and say why.
@@ -163,8 +220,26 @@ impl WindowState {
     pub fn perform(&mut self, action: Action) -> bool {
         let now = Instant::now();
         let mut options = self.options();
+        let refused = |title: &mut TitleBar, result: Result<(), String>| {
+            if let Err(message) = result {
+                title.show(message, now);
+            }
+        };
         match action {
             Action::TogglePause => self.clock.toggle_pause(now),
+            Action::Seek(seconds) => refused(&mut self.title, self.clock.seek(now, seconds)),
+            Action::Step(frames) if self.clock.is_paused() => {
+                refused(&mut self.title, self.clock.seek(now, f64::from(frames) * FRAME_STEP))
+            }
+            Action::Step(_) => self.title.show("stepping works on a still frame: pause with Space first".into(), now),
+            Action::Slower => refused(&mut self.title, self.clock.set_speed(now, self.clock.speed() / 2.0)),
+            Action::Faster => refused(&mut self.title, self.clock.set_speed(now, self.clock.speed() * 2.0)),
+            Action::Reverse => refused(&mut self.title, self.clock.set_speed(now, -self.clock.speed())),
+            Action::TogglePanel | Action::ToggleHelp => match self.panel.as_mut() {
+                Some(panel) if action == Action::TogglePanel => panel.open = !panel.open,
+                Some(panel) => panel.help_open = !panel.help_open,
+                None => self.title.show(format!("no options panel: {}", crate::font::NoFont), now),
+            },
             Action::Restart => self.clock.restart(now),
             Action::ToggleAntialiasing => options.antialiasing_enabled = !options.antialiasing_enabled,
             Action::ToggleAntialiasingMode => {
@@ -194,6 +269,8 @@ impl WindowState {
         }
         let message = if !self.clock.is_paused() {
             "converging works on a still frame: pause with Space first".to_string()
+        } else if self.options().render_scale != 1.0 {
+            "converging shows the frame at the window's own size: set RENDER_SCALE to 1".to_string()
         } else if !self.parts.surface_accepts_copies {
             "this window's surface cannot show the converging frame".to_string()
         } else if let Some(inputs) = self.last_inputs {
@@ -289,29 +366,70 @@ impl WindowState {
     }
 
     /// The converging average when one belongs to this frame, else a new
-    /// frame; then presents it.
+    /// frame (traced at RENDER_SCALE and filtered onto the window when that
+    /// is not 1); then the panel over it; then presents it.
     fn present(&mut self, frame: wgpu::SurfaceTexture) {
         let view = frame.texture.create_view(&wgpu::TextureViewDescriptor {
             label: Some("window frame"),
             format: Some(self.parts.view_format),
             ..Default::default()
         });
-        let inputs = FrameInputs::new(self.clock.time(Instant::now()), self.parts.size(), self.mouse.uniform());
+        let now = Instant::now();
+        let window_size = self.parts.size();
+        let options = self.options();
+        let traced = traced_size(window_size, options.render_scale);
+        let inputs = FrameInputs::new(self.clock.time(now), traced, self.mouse.uniform());
+        let mut encoder = self
+            .parts
+            .gpu
+            .device
+            .create_command_encoder(&wgpu::CommandEncoderDescriptor { label: Some("window frame") });
         if !self.show_converging(&frame, &inputs) {
-            let mut encoder = self
-                .parts
-                .gpu
-                .device
-                .create_command_encoder(&wgpu::CommandEncoderDescriptor { label: Some("window frame") });
-            self.parts.renderer.encode(&self.parts.gpu.queue, &mut encoder, &view, &inputs, None);
-            self.parts.gpu.queue.submit([encoder.finish()]);
+            let queue = &self.parts.gpu.queue;
+            if traced == window_size {
+                self.parts.renderer.encode(queue, &mut encoder, &view, &inputs, None);
+            } else {
+                let target = self.scaler.target(traced);
+                self.parts.renderer.encode(queue, &mut encoder, target, &inputs, None);
+                self.scaler.draw(queue, &mut encoder, &view, window_size);
+            }
         }
+        if let Some(last) = self.last_present {
+            if let Some(panel) = self.panel.as_mut() {
+                panel.record_frame_time((now - last).as_secs_f64() * 1000.0);
+            }
+        }
+        let mut requests = Vec::new();
+        if let Some(panel) = self.panel.as_mut().filter(|panel| panel.shown()) {
+            let panel_view = PanelView {
+                options: &options,
+                time: inputs.time,
+                speed: self.clock.speed(),
+                paused: self.clock.is_paused(),
+                watched: self.watched.as_deref(),
+            };
+            let gpu = &self.parts.gpu;
+            requests = panel.draw(&self.window, &gpu.device, &gpu.queue, &mut encoder, &view, window_size, &panel_view);
+        }
+        self.parts.gpu.queue.submit([encoder.finish()]);
         self.window.pre_present_notify();
         self.parts.gpu.queue.present(frame);
+        self.last_present = Some(now);
         self.mouse.frame_drawn();
         self.last_inputs = Some(inputs);
         for error in self.parts.gpu.take_errors() {
             log::error!("{error}");
+        }
+        for request in requests {
+            match request {
+                PanelRequest::SetOptions(options) => {
+                    self.set_options(&options);
+                    self.title.refresh_soon(Instant::now());
+                }
+                PanelRequest::Act(action) => {
+                    self.perform(action);
+                }
+            }
         }
         let activity = match &self.converging {
             Some(converging) => Activity::Converging(converging.frames(), CONVERGE_FRAMES),
@@ -319,8 +437,9 @@ impl WindowState {
             None => Activity::Running,
         };
         let options = self.options();
+        let clock = (inputs.time, self.clock.speed());
         if let Some(title) =
-            self.title.frame_presented(Instant::now(), self.parts.size(), &options, activity, &keys::key_help())
+            self.title.frame_presented(Instant::now(), window_size, clock, &options, activity, &keys::key_help())
         {
             self.window.set_title(&title);
         }

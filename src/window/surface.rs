@@ -8,7 +8,7 @@ use std::sync::Arc;
 use anyhow::{anyhow, Context as _};
 use winit::window::Window;
 
-use crate::config::Options;
+use crate::config::{Options, PresentMode};
 use crate::gpu::{self, Gpu};
 use crate::render::{Renderer, WgslSource};
 
@@ -23,6 +23,8 @@ pub struct GpuParts {
     device_lost: Arc<AtomicBool>,
     /// Whether the surface accepts copies, which showing the average needs.
     pub surface_accepts_copies: bool,
+    /// The present modes the surface offers.
+    offered_present_modes: Vec<wgpu::PresentMode>,
 }
 
 impl GpuParts {
@@ -49,12 +51,14 @@ impl GpuParts {
         } else {
             wgpu::TextureUsages::RENDER_ATTACHMENT
         };
+        let offered_present_modes = capabilities.present_modes.clone();
+        let (present_mode, _) = choose_present_mode(options.present_mode, &offered_present_modes);
         let surface_config = wgpu::SurfaceConfiguration {
             usage,
             format,
             width: physical.width,
             height: physical.height,
-            present_mode: wgpu::PresentMode::AutoVsync,
+            present_mode,
             desired_maximum_frame_latency: 2,
             alpha_mode: capabilities.alpha_modes.first().copied().unwrap_or(wgpu::CompositeAlphaMode::Auto),
             view_formats: if view_format == format { vec![] } else { vec![view_format] },
@@ -63,7 +67,25 @@ impl GpuParts {
                 .ok_or_else(|| anyhow!("the adapter cannot present to this window"))?
         };
         let renderer = Renderer::new(&gpu.device, view_format, options, shader);
-        Ok(Self { surface, surface_config, view_format, gpu, renderer, device_lost, surface_accepts_copies })
+        Ok(Self {
+            surface,
+            surface_config,
+            view_format,
+            gpu,
+            renderer,
+            device_lost,
+            surface_accepts_copies,
+            offered_present_modes,
+        })
+    }
+
+    /// Presents frames the way `wanted` says, or falls back to vsync; the
+    /// note says so when the surface lacks the mode. Takes effect at the
+    /// next `configure`.
+    pub fn set_present_mode(&mut self, wanted: PresentMode) -> Option<String> {
+        let (mode, note) = choose_present_mode(wanted, &self.offered_present_modes);
+        self.surface_config.present_mode = mode;
+        note
     }
 
     /// Whether wgpu reported the device lost.
@@ -94,6 +116,26 @@ impl GpuParts {
     }
 }
 
+/// The wgpu mode for `wanted` when the surface offers it; else vsync, with
+/// a note that names what the surface offers.
+fn choose_present_mode(wanted: PresentMode, offered: &[wgpu::PresentMode]) -> (wgpu::PresentMode, Option<String>) {
+    let mode = match wanted {
+        PresentMode::Vsync => return (wgpu::PresentMode::AutoVsync, None),
+        PresentMode::Immediate => wgpu::PresentMode::Immediate,
+        PresentMode::Mailbox => wgpu::PresentMode::Mailbox,
+    };
+    if offered.contains(&mode) {
+        return (mode, None);
+    }
+    let names: Vec<String> = offered.iter().map(|mode| format!("{mode:?}")).collect();
+    let note = format!(
+        "PRESENT_MODE \"{}\" is not offered by this surface (it offers {}); presenting with vsync",
+        wanted.name(),
+        names.join(", ")
+    );
+    (wgpu::PresentMode::AutoVsync, Some(note))
+}
+
 /// The surface format and the view format to render through. The original's
 /// colours need a non-sRGB view; when the surface offers only sRGB formats,
 /// the non-sRGB view of the same texture is used instead.
@@ -113,6 +155,17 @@ fn choose_formats(formats: &[wgpu::TextureFormat]) -> Option<(wgpu::TextureForma
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn a_present_mode_the_surface_lacks_falls_back_to_vsync_with_a_note() {
+        let offered = [wgpu::PresentMode::Fifo, wgpu::PresentMode::Immediate];
+        assert_eq!(choose_present_mode(PresentMode::Immediate, &offered), (wgpu::PresentMode::Immediate, None));
+        let (mode, note) = choose_present_mode(PresentMode::Mailbox, &offered);
+        assert_eq!(mode, wgpu::PresentMode::AutoVsync);
+        let note = note.unwrap();
+        assert!(note.contains("\"mailbox\" is not offered") && note.contains("Fifo, Immediate"), "{note}");
+        assert_eq!(choose_present_mode(PresentMode::Vsync, &[]), (wgpu::PresentMode::AutoVsync, None));
+    }
 
     #[test]
     fn prefers_a_linear_surface_format() {

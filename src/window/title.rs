@@ -64,10 +64,12 @@ impl TitleBar {
 
     /// Counts a presented frame; returns the new title when it is time to
     /// refresh it.
+    /// `clock` is the frame's time and the playback speed.
     pub fn frame_presented(
         &mut self,
         now: Instant,
         size: (u32, u32),
+        clock: (f64, f64),
         options: &Options,
         activity: Activity,
         key_help: &str,
@@ -93,8 +95,11 @@ impl TitleBar {
                 Activity::Running => format!("drag to steer · {key_help}"),
             },
         };
+        let (time, speed) = clock;
+        let scale =
+            if options.render_scale == 1.0 { String::new() } else { format!(" at scale {}", options.render_scale) };
         Some(format!(
-            "Bouncing spheres · {median:.1} ms ({:.0} fps) · {}×{} · AA {} · DEPTH {} · {status}",
+            "Bouncing spheres · {median:.1} ms ({:.0} fps) · {}×{}{scale} · t {time:.2} s ×{speed} · AA {} · DEPTH {} · {status}",
             1000.0 / median,
             size.0,
             size.1,
@@ -118,17 +123,18 @@ mod tests {
         let mut title = TitleBar::new(start);
         let options = Options::default();
         let at = |ms: u64| start + Duration::from_millis(ms);
-        assert_eq!(title.frame_presented(at(0), (4, 3), &options, Activity::Running, "keys"), None);
+        assert_eq!(title.frame_presented(at(0), (4, 3), (0.0, 1.0), &options, Activity::Running, "keys"), None);
         title.show("saved x.png".into(), at(10));
-        let shown = title.frame_presented(at(20), (4, 3), &options, Activity::Paused, "keys").unwrap();
+        let shown = title.frame_presented(at(20), (4, 3), (2.5, -0.5), &options, Activity::Paused, "keys").unwrap();
         assert!(shown.contains("saved x.png") && shown.contains("4×3") && shown.contains("DEPTH 3"), "{shown}");
+        assert!(shown.contains("t 2.50 s ×-0.5"), "time and speed: {shown}");
         title.config_error = Some("DEPTH = 0 is out of range".into());
         title.refresh_soon(at(30));
-        let shown = title.frame_presented(at(40), (4, 3), &options, Activity::Paused, "keys").unwrap();
+        let shown = title.frame_presented(at(40), (4, 3), (2.5, 1.0), &options, Activity::Paused, "keys").unwrap();
         assert!(shown.contains("config error, last good settings kept: DEPTH = 0"), "{shown}");
         title.config_error = None;
         let later = at(10) + MESSAGE_TIME + TITLE_REFRESH;
-        let shown = title.frame_presented(later, (4, 3), &options, Activity::Paused, "keys").unwrap();
+        let shown = title.frame_presented(later, (4, 3), (2.5, 1.0), &options, Activity::Paused, "keys").unwrap();
         assert!(shown.ends_with("· paused"), "{shown}");
     }
 }

@@ -1,12 +1,11 @@
 //! The accuracy end of the trade: more samples per pixel and accumulated
 //! jittered frames converge towards the many-sample f64 reference.
 
-
 use crate::common::{gpu, render};
-use spheres::render::{self, WgslSource};
 use spheres::config::Options;
 use spheres::measure::compare;
 use spheres::measure::reference::Frame;
+use spheres::render::{self, WgslSource};
 
 const SIZE: (u32, u32) = (160, 90);
 

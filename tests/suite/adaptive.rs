@@ -35,7 +35,10 @@ fn adaptive_frames_match_the_grid_at_many_instants() {
         flip = flip.max(difference.flip_mean);
         cases += 1;
     }
-    eprintln!("{cases} frames: max {worst} levels, at most {:.4} % off by more than 2, FLIP at most {flip:.6}", differing * 100.0);
+    eprintln!(
+        "{cases} frames: max {worst} levels, at most {:.4} % off by more than 2, FLIP at most {flip:.6}",
+        differing * 100.0
+    );
     assert!(worst <= 4 && differing <= 0.0001 && flip <= 0.001);
 }
 

@@ -355,3 +355,14 @@ fn no_vulkan_driver_is_one_line_naming_the_package() {
     assert_eq!(message.trim().lines().count(), 1, "one line: {message}");
     assert!(message.contains("no GPU adapter found") && message.contains("mesa-vulkan-drivers"), "{message}");
 }
+
+#[test]
+fn the_help_names_the_window_keys_and_the_player_options() {
+    let output = spheres(&["--help"]);
+    assert!(output.status.success());
+    let help = String::from_utf8_lossy(&output.stdout);
+    for wanted in ["RENDER_SCALE", "PRESENT_MODE", "MAX_FPS", "ANTIALIASING_MODE", "P options panel", "Left/Right seek"]
+    {
+        assert!(help.contains(wanted), "--help lacks {wanted}: {help}");
+    }
+}

@@ -29,8 +29,10 @@ fn scratch_dir(name: &str) -> PathBuf {
 
 /// The files in `dir`, hidden partial ones included.
 fn files(dir: &Path) -> Vec<String> {
-    let mut names: Vec<String> =
-        std::fs::read_dir(dir).unwrap().map(|entry| entry.unwrap().file_name().to_string_lossy().into_owned()).collect();
+    let mut names: Vec<String> = std::fs::read_dir(dir)
+        .unwrap()
+        .map(|entry| entry.unwrap().file_name().to_string_lossy().into_owned())
+        .collect();
     names.sort();
     names
 }
@@ -96,7 +98,10 @@ fn a_looped_gif_holds_one_period_and_its_first_frame_is_render_at_time_zero() {
     assert!(mean <= PALETTE_MEAN_ERROR_BOUND, "mean difference {mean}, more than the palette's bound");
     assert!(psnr(&frames[0], expected.as_raw()) >= 32.0);
     let text = String::from_utf8_lossy(&std::fs::read(dir.join("clip.gif")).unwrap()).into_owned();
-    assert!(text.contains("spheres record --from=0 --loop --fps 10 --size 96x54"), "the comment says how to make it again");
+    assert!(
+        text.contains("spheres record --from=0 --loop --fps 10 --size 96x54"),
+        "the comment says how to make it again"
+    );
 }
 
 /// ffprobe's frame count and size of the first video stream.

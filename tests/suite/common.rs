@@ -103,9 +103,7 @@ pub fn compare_with_golden(name: &str, label: &str, actual: &image::RgbaImage, t
         let _ = std::fs::remove_file(&difference_path);
     } else {
         actual.save(&actual_path).expect("cannot write the actual image");
-        compare::difference_image(&golden, actual)
-            .save(&difference_path)
-            .expect("cannot write the difference image");
+        compare::difference_image(&golden, actual).save(&difference_path).expect("cannot write the difference image");
         panic!(
             "{label} against golden {name}: {difference}, allowed FLIP mean {} and {:.3} % of pixels off by more than {} levels.\n\
              Wrote {} and {}.\nIf the change is intended: {BLESS_VARIABLE}=1 cargo test --test suite golden_frames, then look at every image.",

@@ -2,11 +2,10 @@
 //! draw the fragment pass's pixels, at sizes that are not whole 8 × 8 tiles,
 //! after the frame size changes, and against the golden frames.
 
-
 use crate::common::{check_golden, gpu, render, GOLDEN_SIZE, LAVAPIPE};
 use spheres::config::{Options, TracePass};
-use spheres::render::{OffscreenRenderer, OFFSCREEN_FORMAT};
 use spheres::render::{FrameInputs, Renderer, WgslSource};
+use spheres::render::{OffscreenRenderer, OFFSCREEN_FORMAT};
 
 fn through(pass: TracePass, antialiasing_enabled: bool, depth: u32) -> Options {
     Options { pass, antialiasing_enabled, depth, ..Options::default() }
@@ -54,9 +53,10 @@ fn one_compute_renderer_follows_the_frame_size() {
 #[test]
 fn the_compute_pass_draws_the_golden_frames() {
     let gpu = gpu();
-    for (name, options, time) in
-        [("t1_aa_depth3", through(TracePass::Compute, true, 3), 1.0), ("t1_noaa_depth3", through(TracePass::Compute, false, 3), 1.0)]
-    {
+    for (name, options, time) in [
+        ("t1_aa_depth3", through(TracePass::Compute, true, 3), 1.0),
+        ("t1_noaa_depth3", through(TracePass::Compute, false, 3), 1.0),
+    ] {
         let frame = render(&gpu, &options, GOLDEN_SIZE, time, 0.0);
         eprintln!("{name} through the compute pass: {}", check_golden(name, &frame, LAVAPIPE));
     }

@@ -126,8 +126,7 @@ fn thousands_of_generated_configs_never_panic_and_every_error_says_where() {
                 );
                 if let Some(key) = &error.key {
                     let line = lines.get(line_number - 1).copied().unwrap_or_default();
-                    let blamed =
-                        if location.contains(" line ") { "START_FOV|VARIANCE_FOV" } else { key.as_str() };
+                    let blamed = if location.contains(" line ") { "START_FOV|VARIANCE_FOV" } else { key.as_str() };
                     assert!(
                         blamed.split('|').any(|name| line.contains(name)) || line.contains(&format!("[{key}")),
                         "case {case}: {error} points at line {line_number} {line:?}, which lacks {key}, in {text:?}"

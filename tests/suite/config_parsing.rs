@@ -52,7 +52,8 @@ fn the_file_sets_every_key() {
         "ANTIALIASING_ENABLED = false\nDEPTH = 8\nSTART_FOV = 70\nVARIANCE_FOV = 5.5\n\
          CAMERA_HEIGHT = 1.5\nRADIUS_OF_CAMERA_ORBIT = 3\nJUMP_HEIGHT = 0.5\n\
          WALL_RADIUS = 1e6\nSAMPLE_GRID = 4\nANTIALIASING_MODE = \"adaptive\"\nANTIALIASING_THRESHOLD = 2.5\n\
-         ANTIALIASING_DEBUG = true\nINTERSECTION = \"textbook\"\nMOUSE_MODE = \"original\"\nPASS = \"compute\"\n",
+         ANTIALIASING_DEBUG = true\nINTERSECTION = \"textbook\"\nMOUSE_MODE = \"original\"\nRENDER_SCALE = 0.5\n\
+         PRESENT_MODE = \"mailbox\"\nMAX_FPS = 30\nPASS = \"compute\"\n",
     )
     .unwrap();
     assert_eq!(
@@ -73,6 +74,9 @@ fn the_file_sets_every_key() {
             intersection: config::Intersection::Textbook,
             shadow_rays_test_walls: false,
             mouse_mode: spheres::config::MouseMode::Original,
+            render_scale: 0.5,
+            present_mode: config::PresentMode::Mailbox,
+            max_fps: 30.0,
             pass: config::TracePass::Compute,
         }
     );
@@ -200,13 +204,14 @@ fn pipeline_constants_carry_every_value() {
     assert!(constants.contains(&("ANTIALIASING_ENABLED", 0.0)));
     assert!(constants.contains(&("DEPTH", 6.0)));
     assert!(constants.contains(&("JUMP_HEIGHT", 1.25)));
-    // Every config key but the host's MOUSE_MODE and PASS, plus the
-    // test-only SHADOW_RAYS_TEST_WALLS.
+    // Every config key but the host's (the window's MOUSE_MODE,
+    // RENDER_SCALE, PRESENT_MODE and MAX_FPS, and PASS), plus the test-only
+    // SHADOW_RAYS_TEST_WALLS.
     let mut names: Vec<&str> = constants.iter().map(|(name, _)| *name).collect();
     let mut expected: Vec<&str> = OPTION_SPECS
         .iter()
         .map(|spec| spec.key)
-        .filter(|key| !matches!(*key, "MOUSE_MODE" | "PASS"))
+        .filter(|key| !matches!(*key, "MOUSE_MODE" | "RENDER_SCALE" | "PRESENT_MODE" | "MAX_FPS" | "PASS"))
         .chain(["SHADOW_RAYS_TEST_WALLS"])
         .collect();
     names.sort_unstable();

@@ -5,7 +5,6 @@
 //! f64 reference renderer (reference_match.rs), so a golden cannot
 //! quietly enshrine a bug of the GPU port.
 
-
 use crate::common::{check_golden, gpu, render, GOLDEN_SIZE, LAVAPIPE};
 use spheres::config::{Intersection, Options};
 

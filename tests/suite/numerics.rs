@@ -3,13 +3,12 @@
 //! each held to the f64 reference renderer, with NaNs counted in a float
 //! target.
 
-
 use crate::common::{gpu, render};
 use spheres::config::{Intersection, Options};
 use spheres::measure::compare::{self, Difference};
-use spheres::render::{OffscreenRenderer, LINEAR_FORMAT};
 use spheres::measure::reference::Frame;
 use spheres::render::linear_to_rgba8;
+use spheres::render::{OffscreenRenderer, LINEAR_FORMAT};
 
 /// Measured on lavapipe (Mesa 22.3.6) at 320×180 with the robust
 /// intersection: 0.00 % to 0.06 % of pixels off by more than 2 levels at every

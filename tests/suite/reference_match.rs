@@ -2,7 +2,6 @@
 //! pixels on object edges, where f32 rounding picks one object or the
 //! other, the two agree.
 
-
 use crate::common::{gpu, render};
 use spheres::config::Options;
 use spheres::measure::compare;

@@ -2,11 +2,10 @@
 //! `spheres bench --entry glsl`: it must draw the same frames as the port, or
 //! the speed comparison would compare different work.
 
-
 use crate::common::{compare_with_golden, gpu, GOLDEN_SIZE, LAVAPIPE};
 use spheres::measure::compare;
-use spheres::render::{OffscreenRenderer, OFFSCREEN_FORMAT};
 use spheres::render::FrameInputs;
+use spheres::render::{OffscreenRenderer, OFFSCREEN_FORMAT};
 use spheres::render::{ShadertoyHost, ORIGINAL_GLSL};
 
 /// Draws one frame of `host` at `time` and `mouse_x` into a golden-sized image.

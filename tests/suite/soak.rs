@@ -1,7 +1,6 @@
 //! A soak: thousands of offscreen frames on one renderer, with memory use
 //! flat once warm.
 
-
 use spheres::config::Options;
 use spheres::render::OffscreenRenderer;
 

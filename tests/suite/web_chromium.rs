@@ -10,7 +10,6 @@
 //! `rendered` (or `error: …`); screenshots and DOM dumps taken without
 //! waiting for that would capture an empty page.
 
-
 use std::fs::File;
 use std::io::{BufRead, BufReader, Write};
 use std::os::fd::{FromRawFd, RawFd};
@@ -19,8 +18,8 @@ use std::process::{Child, Command, Stdio};
 use std::sync::Mutex;
 use std::time::{Duration, Instant};
 
-use base64::Engine as _;
 use crate::common::{compare_with_golden, GOLDEN_SIZE, LAVAPIPE};
+use base64::Engine as _;
 use serde_json::{json, Value};
 use spheres::serve::PageServer;
 

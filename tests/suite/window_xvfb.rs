@@ -520,3 +520,152 @@ fn c_while_paused_converges_to_what_render_accumulate_draws() {
     demo.quit(&xvfb);
     std::fs::remove_dir_all(dir).ok();
 }
+
+/// The PNG that S wrote into `dir`, once it is complete, with its chunks.
+fn saved_screenshot(dir: &std::path::Path) -> (std::path::PathBuf, Vec<(String, String)>) {
+    wait_until(Duration::from_secs(20), "a screenshot", || find_screenshot(dir).is_some());
+    let path = find_screenshot(dir).unwrap();
+    wait_until(Duration::from_secs(10), "the screenshot to be written", || {
+        spheres::output::read_png_text(&path).is_ok()
+    });
+    let chunks = spheres::output::read_png_text(&path).unwrap();
+    (path, chunks)
+}
+
+/// Runs the `spheres render` command a screenshot records and asserts that
+/// it draws the screenshot's pixels exactly.
+fn assert_reproduces(dir: &std::path::Path, screenshot: &std::path::Path, chunks: &[(String, String)]) {
+    let command = chunks.iter().find(|(k, _)| k == "spheres.command").map(|(_, v)| v.clone()).unwrap();
+    let again = dir.join("again.png");
+    let mut args: Vec<String> = command.split_whitespace().skip(1).map(str::to_string).collect();
+    args.extend(["--out".to_string(), again.to_str().unwrap().to_string()]);
+    let status = Command::new(env!("CARGO_BIN_EXE_spheres")).args(&args).stderr(Stdio::null()).status().unwrap();
+    assert!(status.success(), "{command}");
+    assert_eq!(
+        image::open(&again).unwrap().to_rgb8(),
+        image::open(screenshot).unwrap().to_rgb8(),
+        "`{command}` draws the screenshot"
+    );
+}
+
+fn scratch(name: &str) -> std::path::PathBuf {
+    let dir = std::env::temp_dir().join(format!("spheres-window-{name}-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    dir
+}
+
+#[test]
+fn seeking_and_stepping_land_on_exact_render_frames() {
+    let xvfb = Xvfb::start();
+    let dir = scratch("player");
+    let mut demo = Demo::launch(&xvfb, &["--size", "320x180", "--set", "ANTIALIASING_ENABLED=false"], &dir, &[]);
+    let window = demo.window.clone();
+    let key = |name: &str| demo.press(&xvfb, name);
+    key("space");
+    wait_for_title(&xvfb, &window, "paused");
+    key("r");
+    key("Right");
+    key("Right");
+    key("shift+Right");
+    key("period");
+    key("period");
+    key("comma");
+    // 0 + 1 + 1 + 0.1 + 1/60 + 1/60 − 1/60, added as the clock adds them.
+    let expected = ((((0.0 + 1.0) + 1.0) + 0.1) + 1.0 / 60.0 + 1.0 / 60.0) - 1.0 / 60.0;
+    wait_for_title(&xvfb, &window, &format!("t {expected:.2} s"));
+    key("s");
+    let (screenshot, chunks) = saved_screenshot(&dir);
+    let time = chunks.iter().find(|(k, _)| k == "spheres.time").map(|(_, v)| v.clone()).unwrap();
+    assert_eq!(time, expected.to_string(), "the stepped frame's time");
+    assert_reproduces(&dir, &screenshot, &chunks);
+    // Speed: doubling past ×64 is refused with the reason; B reverses.
+    for _ in 0..7 {
+        key("bracketright");
+    }
+    wait_for_title(&xvfb, &window, "playback speed stays within");
+    key("b");
+    wait_for_title(&xvfb, &window, "×-64");
+    // Running, a step is refused with the reason.
+    key("space");
+    key("period");
+    wait_for_title(&xvfb, &window, "stepping works on a still frame");
+    demo.quit(&xvfb);
+    std::fs::remove_dir_all(dir).ok();
+}
+
+#[test]
+fn a_render_scale_traces_fewer_pixels_and_the_window_still_fills() {
+    let xvfb = Xvfb::start();
+    let dir = scratch("scale");
+    let (width, height) = (320, 180);
+    let mut demo = Demo::launch(&xvfb, &["--size", "320x180", "--set", "RENDER_SCALE=0.5"], &dir, &[]);
+    let window = demo.window.clone();
+    wait_for_title(&xvfb, &window, "320×180 at scale 0.5");
+    assert_shows_the_scene(&xvfb.screenshot(), width, height, "render-scale");
+    // The whole window is drawn, to its last row and column.
+    let screen = xvfb.screenshot();
+    let corner = window_area(&screen, width, height);
+    let bottom_right: Vec<u8> = (0..8).flat_map(|i| corner.get_pixel(width - 1 - i, height - 1).0).collect();
+    assert!(bottom_right.iter().any(|&value| value > 20), "the bottom-right corner is black: {bottom_right:?}");
+    // The frame traced is a quarter of the pixels: what S saves.
+    demo.press(&xvfb, "space");
+    wait_for_title(&xvfb, &window, "paused");
+    demo.press(&xvfb, "s");
+    let (screenshot, chunks) = saved_screenshot(&dir);
+    assert_eq!(image::open(&screenshot).unwrap().to_rgb8().dimensions(), (160, 90));
+    assert_reproduces(&dir, &screenshot, &chunks);
+    demo.quit(&xvfb);
+    std::fs::remove_dir_all(dir).ok();
+}
+
+#[test]
+fn the_panel_changes_an_option_live_and_stays_out_of_screenshots() {
+    let xvfb = Xvfb::start();
+    let dir = scratch("panel");
+    let (width, height) = (400, 300);
+    let mut demo = Demo::launch(&xvfb, &["--size", "400x300", "--set", "ANTIALIASING_ENABLED=false"], &dir, &[]);
+    let window = demo.window.clone();
+    demo.press(&xvfb, "space");
+    wait_for_title(&xvfb, &window, "paused");
+    std::thread::sleep(Duration::from_millis(500));
+    let without = window_area(&xvfb.screenshot(), width, height);
+    demo.press(&xvfb, "p");
+    wait_until(Duration::from_secs(20), "the panel to show", || {
+        window_area(&xvfb.screenshot(), width, height) != without
+    });
+    // Its first key, ANTIALIASING_ENABLED, is a checkbox at this place of a
+    // 400×300 window (DejaVu Sans, egui 0.38); a click turns it on.
+    xvfb.xdotool(&["mousemove", "204", "223", "click", "1"]);
+    wait_for_title(&xvfb, &window, "AA on");
+    // S with the panel open: the PNG is the frame, without the panel.
+    std::thread::sleep(Duration::from_millis(500));
+    let on_screen = window_area(&xvfb.screenshot(), width, height);
+    demo.press(&xvfb, "s");
+    let (screenshot, chunks) = saved_screenshot(&dir);
+    assert!(chunks.iter().any(|(k, v)| k == "spheres.ANTIALIASING_ENABLED" && v == "true"), "{chunks:?}");
+    assert_reproduces(&dir, &screenshot, &chunks);
+    let saved = image::open(&screenshot).unwrap().to_rgb8();
+    let panel_pixels = saved.pixels().zip(on_screen.pixels()).filter(|(a, b)| a != b).count();
+    assert!(panel_pixels > (width * height / 10) as usize, "the panel is on screen but not in the PNG: {panel_pixels}");
+    demo.quit(&xvfb);
+    std::fs::remove_dir_all(dir).ok();
+}
+
+#[test]
+fn each_present_mode_shows_frames_or_falls_back_with_a_note() {
+    let xvfb = Xvfb::start();
+    for mode in ["vsync", "immediate", "mailbox"] {
+        let mut demo = Demo::launch(
+            &xvfb,
+            &["--size", "160x90", "--set", &format!("PRESENT_MODE={mode}")],
+            &std::env::temp_dir(),
+            &[],
+        );
+        assert_shows_the_scene(&xvfb.screenshot(), 160, 90, &format!("present-{mode}"));
+        let stderr = demo.quit(&xvfb);
+        let fell_back = stderr.contains(&format!("PRESENT_MODE \"{mode}\" is not offered"));
+        eprintln!("PRESENT_MODE {mode}: {}", if fell_back { "not offered, fell back to vsync" } else { "offered" });
+        assert!(mode != "vsync" || !fell_back, "vsync is always there: {stderr}");
+    }
+}
