@@ -1,42 +1,70 @@
 #!/usr/bin/env bash
-# The GPU benchmark matrix behind the README's "On a real GPU" table: the
-# fragment pass, the compute entry point and the original's GLSL through the
-# Shadertoy host, side by side in one run, at 1920×1080 and 3840×2160 with
-# antialiasing on and off at the seed's DEPTH 3; then the speed/accuracy
-# sweep at 1920×1080.
+# The GPU benchmark matrix behind docs/speed.md's "On a real GPU": at
+# 1920×1080 and 3840×2160, the fragment pass, the compute entry point,
+# adaptive antialiasing in both forms, the original's algorithm restated in
+# GLSL and, when given, the original shader itself through the Shadertoy
+# host, side by side in one `spheres bench` each; antialiasing on and off at
+# the seed's DEPTH 3, and on at DEPTH 8; and what `PASS = "auto"` chooses.
+# Then the golden frames and a few adaptive ones rendered on this adapter
+# through each pass (tar'd into OUT_DIR/frames.tar), for
+# tests/suite/gpu_frames.rs to compare with the goldens once unpacked into
+# tests/gpu-frames/ADAPTER/.
 #
-#   scripts/gpu-bench.sh OUT_DIR [SPHERES_BINARY [VARIANT.wgsl ...]]
+#   scripts/gpu-bench.sh OUT_DIR [SPHERES_BINARY [ORIGINAL.glsl [BEFORE_BINARY]]]
 #
-# Every line of every run goes to OUT_DIR/bench.log; the sweep writes its
-# table, CSV and chart into OUT_DIR/sweep. The binary defaults to the release
-# build, so the script runs where cargo is missing, given the binary. Each
-# VARIANT shader is timed the same way right after the built-in one, with
-# the GLSL host beside it in each run as the common yardstick
-# (for example the shipped shader of an earlier commit). FRAMES sets
-# the frames per run (30), SWEEP=0 skips the sweep, SWEEP_SIZE, SWEEP_FRAMES
-# and SWEEP_REFERENCE_GRID shape it.
+# Every line goes to OUT_DIR/bench.log, the adapter's clocks to
+# OUT_DIR/smi.txt. The binary defaults to the release build, so the script
+# runs where cargo is missing. BEFORE_BINARY, an earlier build, is timed
+# first at each size for the before/after of a change. FRAMES sets the
+# frames per run (10).
 set -uo pipefail
-out=${1:?usage: scripts/gpu-bench.sh OUT_DIR [SPHERES_BINARY [VARIANT.wgsl ...]]}
+out=${1:?usage: scripts/gpu-bench.sh OUT_DIR [SPHERES_BINARY [ORIGINAL.glsl [BEFORE_BINARY]]]}
 spheres=${2:-target/release/spheres}
-variants=("${@:3}")
+original=${3:-}
+before=${4:-}
 mkdir -p "$out"
 export XDG_RUNTIME_DIR="${XDG_RUNTIME_DIR:-/tmp}"
 log="$out/bench.log"
 : >"$log"
+{ nvidia-smi && nvidia-smi -q -d CLOCK; } >"$out/smi.txt" 2>&1
+frames=${FRAMES:-10}
+glsl=()
+[ -n "$original" ] && glsl=(--glsl "$original")
+
+run() {
+  echo "== $*" | tee -a "$log"
+  timeout 300 "$@" 2>&1 | tee -a "$log"
+}
 
 for size in 1920x1080 3840x2160; do
-  for aa in true false; do
-    for shader in "" "${variants[@]}"; do
-      echo "== bench --size $size --set ANTIALIASING_ENABLED=$aa ${shader:+--shader $shader}" | tee -a "$log"
-      "$spheres" bench --size "$size" --frames "${FRAMES:-30}" --entry fragment --entry compute --entry glsl \
-        --set "ANTIALIASING_ENABLED=$aa" ${shader:+--shader "$shader"} 2>&1 | tee -a "$log"
-    done
-  done
+  [ -n "$before" ] && run "$before" bench --size "$size" --frames "$frames" --entry fragment --entry compute
+  run "$spheres" bench --size "$size" --frames "$frames" --entry fragment --entry compute --entry adaptive \
+    --entry adaptive-compute --entry glsl "${glsl[@]}"
+  run "$spheres" bench --size "$size" --frames "$frames" --entry fragment --entry compute "${glsl[@]}" \
+    --set ANTIALIASING_ENABLED=false
+  run "$spheres" bench --size "$size" --frames "$frames" --entry fragment --entry compute --entry adaptive \
+    --entry adaptive-compute "${glsl[@]}" --set DEPTH=8
+  run "$spheres" bench --size "$size" --frames "$frames" --set ANTIALIASING_MODE=adaptive
 done
-# The sweep comes last: it is the longest, and the table above matters most.
-# SWEEP=0 leaves it out.
-[ "${SWEEP:-1}" = 0 ] && exit 0
-sweep_size=${SWEEP_SIZE:-1920x1080}
-echo "== bench --sweep --size $sweep_size" | tee -a "$log"
-"$spheres" bench --sweep --size "$sweep_size" --frames "${SWEEP_FRAMES:-15}" \
-  --reference-grid "${SWEEP_REFERENCE_GRID:-6}" --out "$out/sweep" 2>&1 | tee -a "$log"
+
+# The golden frames (tests/suite/golden_frames.rs) and adaptive frames, as
+# this adapter draws them through each pass: NAME__PASS.png.
+frames_dir=$(mktemp -d)
+render() {
+  for pass in fragment compute; do
+    timeout 60 "$spheres" render --size 320x180 --out "$frames_dir/$1__$pass.png" --time "$2" --mouse "$3,0" \
+      --set PASS=$pass "${@:4}" >>"$out/render.log" 2>&1
+  done
+}
+render t0_aa_depth3 0 0
+render t1_noaa_depth3 1 0 --set ANTIALIASING_ENABLED=false
+render t1_aa_depth3 1 0
+render t7.3_m250_aa_depth1 7.3 250 --set DEPTH=1
+render t42_m640_noaa_depth8 42 640 --set ANTIALIASING_ENABLED=false --set DEPTH=8
+render t3.9_m0_aa_depth3 3.9 0
+render t1_aa_depth3_textbook 1 0 --set INTERSECTION=textbook
+render t1_noaa_depth3_radius1e7 1 0 --set ANTIALIASING_ENABLED=false --set WALL_RADIUS=1e7
+for golden in t0_aa_depth3:0 t1_aa_depth3:1 t3.9_m0_aa_depth3:3.9; do
+  render "adaptive_${golden%%:*}" "${golden##*:}" 0 --set ANTIALIASING_MODE=adaptive
+done
+tar cf "$out/frames.tar" -C "$frames_dir" .

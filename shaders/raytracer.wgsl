@@ -890,20 +890,25 @@ fn shadertoy_coord(position: vec4<f32>) -> vec2<f32> {
     return vec2<f32>(position.x, frame.resolution.y - position.y) + frame.jitter;
 }
 
-/// Pass 1: the centre sample of every pixel, as the axis of its samples'
+/// Pass 1 of either form: the centre sample of the pixel at `frag_coord`
+/// (Shadertoy's convention, jitter included), as the axis of its samples'
 /// cone: the colour's bits in xyz, the path's hash in w with NEAR_EDGE_BIT.
-@fragment
-fn fs_probe(vertex: FullScreenVertex) -> @location(0) vec4<u32> {
-    let constants = vertex_constants(vertex);
+fn probe_pixel(frag_coord: vec2<f32>, constants: FrameConstants) -> vec4<u32> {
     let scene = build_scene(constants.bounce_heights);
     let camera = constants.camera;
-    let direction = primary_ray_direction(shadertoy_coord(vertex.position), frame.resolution, camera);
+    let direction = primary_ray_direction(frag_coord, frame.resolution, camera);
     // One pixel spans 1 / (distance · height) radians at the screen's centre
     // (the plane is 1 high) and less away from it.
     let pixel_angle = 1.0 / (camera.distance_to_plane * frame.resolution.y);
     let traced = trace_ray(scene, camera.position, direction, true, Cone(0.0, CONE_PIXELS * pixel_angle));
     let flag = select(0u, NEAR_EDGE_BIT, traced.near_edge);
     return vec4<u32>(bitcast<vec3<u32>>(traced.colour), (traced.path & ~NEAR_EDGE_BIT) | flag);
+}
+
+/// Pass 1 as a fragment pass.
+@fragment
+fn fs_probe(vertex: FullScreenVertex) -> @location(0) vec4<u32> {
+    return probe_pixel(shadertoy_coord(vertex.position), vertex_constants(vertex));
 }
 
 /// Pass 1's results, read by pass 2 at the same pixels.
@@ -914,18 +919,22 @@ fn load_probe(pixel: vec2<i32>) -> vec4<u32> {
     return textureLoad(probes, clamp(pixel, vec2<i32>(0), last), 0);
 }
 
-/// Pass 2: a pixel whose cone met no edge sees one path in all nine
-/// samples (the cone's tests are conservative), so its samples' colours
-/// change smoothly, and where they change by at most ANTIALIASING_THRESHOLD
-/// levels across the neighbours of the same path, the nine samples' mean is
-/// the centre plus 0.03 times the Laplacian (the samples lie 0.3 px apart, so
-/// their squared offsets average 0.06 in x and in y; exact for colours that
-/// change quadratically), each direction's second difference taken only
-/// where both neighbours share the path. Every other pixel traces the
-/// other eight samples and averages all nine, as the grid does.
-@fragment
-fn fs_resolve(vertex: FullScreenVertex) -> @location(0) vec4<f32> {
-    let pixel = vec2<i32>(vertex.position.xy);
+/// Pass 2's cheap half at `pixel` (WGSL's rows, origin top-left): whether
+/// the centre sample stands for all nine, and then the pixel's colour.
+struct EasyPixel {
+    agrees: bool,
+    colour: vec3<f32>,
+}
+
+/// A pixel whose cone met no edge sees one path in all nine samples (the
+/// cone's tests are conservative), so its samples' colours change smoothly,
+/// and where they change by at most ANTIALIASING_THRESHOLD levels across the
+/// neighbours of the same path, the nine samples' mean is the centre plus
+/// 0.03 times the Laplacian (the samples lie 0.3 px apart, so their squared
+/// offsets average 0.06 in x and in y; exact for colours that change
+/// quadratically), each direction's second difference taken only where both
+/// neighbours share the path. Every other pixel needs the full grid.
+fn resolve_easy(pixel: vec2<i32>) -> EasyPixel {
     let centre = load_probe(pixel);
     let colour = bitcast<vec3<f32>>(centre.xyz);
     let path = centre.w & ~NEAR_EDGE_BIT;
@@ -954,31 +963,130 @@ fn fs_resolve(vertex: FullScreenVertex) -> @location(0) vec4<f32> {
     agrees = agrees && all((highest - lowest) * 255.0 <= vec3<f32>(ANTIALIASING_THRESHOLD));
     let along_x = select(vec3<f32>(0.0), sides[0] + sides[1] - 2.0 * colour, sides_share[0] && sides_share[1]);
     let along_y = select(vec3<f32>(0.0), sides[2] + sides[3] - 2.0 * colour, sides_share[2] && sides_share[3]);
-    let laplacian = along_x + along_y;
-    var result: vec3<f32>;
-    if agrees {
-        result = colour + 0.03 * laplacian;
-    } else {
-        let constants = vertex_constants(vertex);
-        let scene = build_scene(constants.bounce_heights);
-        let camera = constants.camera;
-        let frag_coord = shadertoy_coord(vertex.position);
-        var sum = vec3<f32>(0.0);
-        for (var i = -1; i <= 1; i++) {
-            for (var j = -1; j <= 1; j++) {
-                if i == 0 && j == 0 {
-                    sum += colour;
-                } else {
-                    let offset = vec2<f32>(f32(i) * 0.3, f32(j) * 0.3);
-                    let direction = primary_ray_direction(frag_coord + offset, frame.resolution, camera);
-                    sum += trace(scene, camera.position, direction);
-                }
+    return EasyPixel(agrees, colour + 0.03 * (along_x + along_y));
+}
+
+/// Pass 2's full path: the other eight samples of the pixel at
+/// `frag_coord` traced, averaged with the probed centre as the grid does
+/// (tinted for ANTIALIASING_DEBUG).
+fn resolve_full(frag_coord: vec2<f32>, centre: vec3<f32>, constants: FrameConstants) -> vec3<f32> {
+    let scene = build_scene(constants.bounce_heights);
+    let camera = constants.camera;
+    var sum = vec3<f32>(0.0);
+    for (var i = -1; i <= 1; i++) {
+        for (var j = -1; j <= 1; j++) {
+            if i == 0 && j == 0 {
+                sum += centre;
+            } else {
+                let offset = vec2<f32>(f32(i) * 0.3, f32(j) * 0.3);
+                let direction = primary_ray_direction(frag_coord + offset, frame.resolution, camera);
+                sum += trace(scene, camera.position, direction);
             }
         }
-        result = sum / 9.0;
-        if ANTIALIASING_DEBUG {
-            result = mix(clamp(result, vec3<f32>(0.0), vec3<f32>(1.0)), vec3<f32>(1.0, 0.0, 1.0), 0.5);
-        }
     }
-    return vec4<f32>(result, 1.0);
+    var result = sum / 9.0;
+    if ANTIALIASING_DEBUG {
+        result = mix(clamp(result, vec3<f32>(0.0), vec3<f32>(1.0)), vec3<f32>(1.0, 0.0, 1.0), 0.5);
+    }
+    return result;
+}
+
+/// Pass 2 as a fragment pass: every fragment takes its own path, so a warp
+/// with one full-path pixel waits for it (the compute form below gathers
+/// those pixels first).
+@fragment
+fn fs_resolve(vertex: FullScreenVertex) -> @location(0) vec4<f32> {
+    let pixel = vec2<i32>(vertex.position.xy);
+    let easy = resolve_easy(pixel);
+    if easy.agrees {
+        return vec4<f32>(easy.colour, 1.0);
+    }
+    let centre = bitcast<vec3<f32>>(load_probe(pixel).xyz);
+    return vec4<f32>(resolve_full(shadertoy_coord(vertex.position), centre, vertex_constants(vertex)), 1.0);
+}
+
+// The compute form (PASS = "compute"): the probe into a storage texture, the
+// cheap half of pass 2 for every pixel, writing the pixels it settles and
+// listing the others, then the full path over that list alone, dispatched
+// indirectly, so that every invocation of a warp traces eight samples.
+
+/// Pass 1's target in the compute form.
+@group(0) @binding(3) var probe_target: texture_storage_2d<rgba32uint, write>;
+
+/// The pixels that need the full path, and the indirect dispatch over them:
+/// (x, y, z) workgroups for `cs_resolve_full`, in rows of x workgroups (no
+/// dispatch may have more than 65535 in one direction) that the listing
+/// adds as the list grows; the host sets x and resets the rest to (0, 1, 0)
+/// before every frame. The listing writes it; the
+/// full path reads it through `listed`, the same buffer bound read-only,
+/// since wgpu lets a dispatch read its indirect arguments only from a buffer
+/// it does not also write.
+struct FullPathList {
+    groups_x: u32,
+    groups_y: atomic<u32>,
+    groups_z: u32,
+    count: atomic<u32>,
+    pixels: array<u32>,
+}
+@group(0) @binding(4) var<storage, read_write> full_path: FullPathList;
+
+struct ListedPixels {
+    groups_x: u32,
+    groups_y: u32,
+    groups_z: u32,
+    count: u32,
+    pixels: array<u32>,
+}
+@group(0) @binding(5) var<storage, read> listed: ListedPixels;
+
+/// Invocations per workgroup of `cs_resolve_full`.
+const FULL_PATH_GROUP: u32 = 64u;
+
+/// The compute pixel `id` (WGSL's rows) in Shadertoy's convention, jitter
+/// included.
+fn compute_coord(id: vec2<u32>) -> vec2<f32> {
+    return vec2<f32>(f32(id.x) + 0.5, frame.resolution.y - (f32(id.y) + 0.5)) + frame.jitter;
+}
+
+@compute @workgroup_size(8, 8)
+fn cs_probe(@builtin(global_invocation_id) id: vec3<u32>) {
+    let size = vec2<u32>(frame.resolution);
+    if id.x >= size.x || id.y >= size.y {
+        return;
+    }
+    textureStore(probe_target, id.xy, probe_pixel(compute_coord(id.xy), frame_constants()));
+}
+
+@compute @workgroup_size(8, 8)
+fn cs_resolve_easy(@builtin(global_invocation_id) id: vec3<u32>) {
+    let size = vec2<u32>(frame.resolution);
+    if id.x >= size.x || id.y >= size.y {
+        return;
+    }
+    let easy = resolve_easy(vec2<i32>(id.xy));
+    if easy.agrees {
+        textureStore(compute_target, id.xy, vec4<f32>(easy.colour, 1.0));
+        return;
+    }
+    let slot = atomicAdd(&full_path.count, 1u);
+    if slot < arrayLength(&full_path.pixels) {
+        full_path.pixels[slot] = (id.y << 16u) | id.x;
+        atomicMax(&full_path.groups_y, slot / (FULL_PATH_GROUP * full_path.groups_x) + 1u);
+    } else {
+        // A list too long for the device's largest buffer: traced here.
+        let centre = bitcast<vec3<f32>>(load_probe(vec2<i32>(id.xy)).xyz);
+        textureStore(compute_target, id.xy, vec4<f32>(resolve_full(compute_coord(id.xy), centre, frame_constants()), 1.0));
+    }
+}
+
+@compute @workgroup_size(64)
+fn cs_resolve_full(@builtin(global_invocation_id) id: vec3<u32>) {
+    let index = id.y * FULL_PATH_GROUP * listed.groups_x + id.x;
+    if index >= min(listed.count, arrayLength(&listed.pixels)) {
+        return;
+    }
+    let packed = listed.pixels[index];
+    let pixel = vec2<u32>(packed & 0xffffu, packed >> 16u);
+    let centre = bitcast<vec3<f32>>(load_probe(vec2<i32>(pixel)).xyz);
+    textureStore(compute_target, pixel, vec4<f32>(resolve_full(compute_coord(pixel), centre, frame_constants()), 1.0));
 }

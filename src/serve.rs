@@ -49,7 +49,7 @@ pub enum PageError {
     /// A config key's value, refused as `--set` refuses it.
     #[error(transparent)]
     Config(#[from] ConfigError),
-    #[error("URL parameter PASS: the page always draws the fragment pass; leave PASS out")]
+    #[error("URL parameter PASS: the page always draws the fragment pass; leave PASS out (or write auto or fragment)")]
     ComputePass,
 }
 
@@ -177,7 +177,7 @@ pub fn parse_query(query: &str) -> Result<PageSettings, PageError> {
         }
     }
     settings.options = builder.finish()?;
-    if settings.options.pass != TracePass::Fragment {
+    if settings.options.pass == TracePass::Compute {
         return Err(PageError::ComputePass);
     }
     Ok(settings)

@@ -10,6 +10,7 @@ use super::progress_bar;
 use crate::config::Options;
 use crate::gpu::Gpu;
 use crate::measure::bench::{self, Entry, NamedTracer};
+use crate::measure::pass_choice::resolve_pass;
 use crate::measure::sweep;
 use crate::render::WgslSource;
 
@@ -29,12 +30,10 @@ pub struct BenchRequest {
 /// Times the tracers and prints the report.
 pub fn run(request: &BenchRequest) -> anyhow::Result<()> {
     let gpu = Gpu::new()?;
-    let options = &request.options;
-    let entries = if request.entries.is_empty() && request.glsl_files.is_empty() {
-        vec![Entry::chosen_by(options)]
-    } else {
-        request.entries.clone()
-    };
+    let (options, choice) = resolve_pass(&gpu, &request.options, &request.shader)?;
+    let options = &options;
+    let chosen = request.entries.is_empty() && request.glsl_files.is_empty();
+    let entries = if chosen { vec![Entry::chosen_by(options)] } else { request.entries.clone() };
     let mut tracers: Vec<NamedTracer> =
         entries.iter().map(|entry| NamedTracer::entry(&gpu.device, *entry, options, &request.shader)).collect();
     for path in &request.glsl_files {
@@ -48,6 +47,9 @@ pub fn run(request: &BenchRequest) -> anyhow::Result<()> {
     println!("device: {}", gpu.adapter_description());
     println!("size: {}x{}, entry: {}, {}", request.size.0, request.size.1, names.join(" + "), settings.join(" "));
     println!("shader: {}", request.shader.path());
+    if chosen {
+        println!("pass: {}", choice.reason);
+    }
     let first = &measurements[0];
     println!("frames: {} after {} warm-up, timed by {}", first.frames, bench::WARM_UP_FRAMES, first.source.describe());
     for (tracer, measurement) in tracers.iter().zip(&measurements) {

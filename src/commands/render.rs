@@ -8,6 +8,7 @@ use anyhow::Context as _;
 use super::progress_bar;
 use crate::config::Options;
 use crate::gpu::Gpu;
+use crate::measure::pass_choice::resolve_pass;
 use crate::output::{write_png, Provenance};
 use crate::render::{accumulate, FrameInputs, OffscreenRenderer, WgslSource, OFFSCREEN_FORMAT};
 
@@ -24,7 +25,9 @@ pub struct RenderRequest {
 /// Renders the frame, writes the PNG and says so on stderr.
 pub fn run(request: &RenderRequest) -> anyhow::Result<()> {
     let gpu = Gpu::new()?;
-    let RenderRequest { options, shader, inputs, .. } = request;
+    let RenderRequest { shader, inputs, .. } = request;
+    let (options, _) = resolve_pass(&gpu, &request.options, shader)?;
+    let options = &options;
     let image = if request.accumulate > 1 {
         let bar = progress_bar(u64::from(request.accumulate), "accumulating {pos}/{len} frames");
         let image =

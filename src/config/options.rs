@@ -43,6 +43,9 @@ choice_enum! {
     /// Which entry point of the shader traces the frame. Both run the same
     /// functions and draw the same pixels.
     pub enum TracePass {
+        /// Whichever of the two this adapter runs faster, measured (see
+        /// `measure::pass_choice`).
+        Auto = "auto",
         /// The full-screen fragment pass the product is defined by.
         Fragment = "fragment",
         /// `cs_main` into a storage texture, then one copy pass to the target.
@@ -167,10 +170,10 @@ option_table! {
             help: "Window: draw at most this many frames per second; 0 draws as fast as the present mode allows",
         }
         PASS {
-            field: pass: TracePass = "fragment",
+            field: pass: TracePass = "auto",
             kind: TracePass::KIND,
             reaches: Host,
-            help: "How frames are traced: \"fragment\" is the product's full-screen fragment pass, \"compute\" the same shader functions from a compute entry point, then copied to the target (faster on some GPUs, slower on lavapipe)",
+            help: "How frames are traced: \"fragment\" is the product's full-screen fragment pass, \"compute\" the same shader functions from a compute entry point, then copied to the target (32 times faster on an H100, 1.1 to 1.3 times slower on lavapipe); \"auto\" takes the one this adapter runs faster, from a table of measured adapters or a short timing at start (the window's title and `spheres bench` say which)",
         }
     }
     internal {

@@ -14,8 +14,8 @@ use std::time::Instant;
 use crate::config::{AntialiasingMode, Options, TracePass};
 use crate::gpu::Gpu;
 use crate::render::{
-    AdaptiveTracer, ComputeTracer, FragmentTracer, FrameInputs, GlslError, OffscreenError, PassTimestamps,
-    ShadertoyHost, Tracer, WgslSource, COMPUTE_FORMAT,
+    AdaptiveComputeTracer, AdaptiveTracer, ComputeTracer, FragmentTracer, FrameInputs, GlslError, OffscreenError,
+    PassTimestamps, ShadertoyHost, Tracer, WgslSource, COMPUTE_FORMAT,
 };
 
 /// The built-in tracers `spheres bench --entry` names.
@@ -33,6 +33,9 @@ pub enum Entry {
     /// follows it in the window and `render`: on lavapipe, timestamps around
     /// a compute pass that a render pass follows read far too little.
     Compute,
+    /// Adaptive antialiasing in compute form (`PASS = "compute"`): the
+    /// probe, the listing and the full path over the list; all three timed.
+    AdaptiveCompute,
     /// Not the port: the original's algorithm restated in GLSL
     /// (`shaders/original.glsl`) through the Shadertoy host.
     Glsl,
@@ -41,12 +44,12 @@ pub enum Entry {
 impl Entry {
     /// The entry the options make the window and `render` use.
     pub fn chosen_by(options: &Options) -> Self {
-        if crate::render::adapts(options) {
-            return Entry::Adaptive;
-        }
-        match options.pass {
-            TracePass::Fragment => Entry::Fragment,
-            TracePass::Compute => Entry::Compute,
+        let compute = options.pass == TracePass::Compute;
+        match (crate::render::adapts(options), compute) {
+            (true, true) => Entry::AdaptiveCompute,
+            (true, false) => Entry::Adaptive,
+            (false, true) => Entry::Compute,
+            (false, false) => Entry::Fragment,
         }
     }
 
@@ -56,8 +59,15 @@ impl Entry {
             Entry::Fragment => "Fragment",
             Entry::Adaptive => "Adaptive",
             Entry::Compute => "Compute",
+            Entry::AdaptiveCompute => "AdaptiveCompute",
             Entry::Glsl => "Glsl",
         }
+    }
+
+    /// The value of `--entry` that names it (`adaptive-compute`).
+    pub fn flag(self) -> String {
+        use clap::ValueEnum;
+        self.to_possible_value().map_or_else(|| self.name().to_lowercase(), |value| value.get_name().to_string())
     }
 
     /// The tracer, drawing into [`COMPUTE_FORMAT`] targets; fragment and
@@ -65,19 +75,17 @@ impl Entry {
     pub fn tracer(self, device: &wgpu::Device, options: &Options, source: &WgslSource) -> Box<dyn Tracer> {
         match self {
             Entry::Fragment => Box::new(FragmentTracer::new(device, COMPUTE_FORMAT, options, source)),
-            Entry::Adaptive => {
-                let adaptive = Options {
-                    antialiasing_enabled: true,
-                    sample_grid: 0,
-                    antialiasing_mode: AntialiasingMode::Adaptive,
-                    ..*options
-                };
-                Box::new(AdaptiveTracer::new(device, COMPUTE_FORMAT, &adaptive, source))
-            }
+            Entry::Adaptive => Box::new(AdaptiveTracer::new(device, COMPUTE_FORMAT, &adaptive(options), source)),
             Entry::Compute => Box::new(ComputeTracer::new(device, options, source)),
+            Entry::AdaptiveCompute => Box::new(AdaptiveComputeTracer::new(device, &adaptive(options), source)),
             Entry::Glsl => Box::new(ShadertoyHost::original(device, COMPUTE_FORMAT, options)),
         }
     }
+}
+
+/// `options` with adaptive antialiasing on, whatever they said.
+fn adaptive(options: &Options) -> Options {
+    Options { antialiasing_enabled: true, sample_grid: 0, antialiasing_mode: AntialiasingMode::Adaptive, ..*options }
 }
 
 /// A tracer and the names the report gives it.
@@ -91,11 +99,7 @@ pub struct NamedTracer {
 
 impl NamedTracer {
     pub fn entry(device: &wgpu::Device, entry: Entry, options: &Options, source: &WgslSource) -> Self {
-        Self {
-            name: entry.name().to_string(),
-            line_label: entry.name().to_lowercase(),
-            tracer: entry.tracer(device, options, source),
-        }
+        Self { name: entry.name().to_string(), line_label: entry.flag(), tracer: entry.tracer(device, options, source) }
     }
 
     /// A Shadertoy `mainImage` shader (`bench --glsl FILE`) through the
@@ -112,8 +116,10 @@ impl NamedTracer {
 pub enum TimingSource {
     /// Timestamp queries at the beginning and end of the tracer's passes.
     GpuTimestamps,
-    /// Wall time from submit until the device is idle (no timestamp queries
-    /// on this adapter): includes submission and synchronisation overhead.
+    /// Wall time from submit until the device is idle: where the adapter
+    /// has no timestamp queries, or is a CPU (lavapipe), whose timestamps
+    /// were seen to read compute passes at half their wall time. Includes
+    /// submission and synchronisation overhead, well under a millisecond.
     WallClock,
 }
 
@@ -122,7 +128,9 @@ impl TimingSource {
     pub fn describe(self) -> &'static str {
         match self {
             TimingSource::GpuTimestamps => "GPU timestamps around the pass",
-            TimingSource::WallClock => "wall time from submit to idle (no timestamp queries on this adapter)",
+            TimingSource::WallClock => {
+                "wall time from submit to idle (a CPU adapter, or one without timestamp queries)"
+            }
         }
     }
 }
@@ -207,7 +215,9 @@ pub fn measure_side_by_side(
         view_formats: &[],
     });
     let view = texture.create_view(&wgpu::TextureViewDescriptor::default());
-    let timestamps = device.features().contains(wgpu::Features::TIMESTAMP_QUERY).then(|| Timestamps::new(device));
+    let trusted = gpu.adapter.get_info().device_type != wgpu::DeviceType::Cpu;
+    let timestamps =
+        (trusted && device.features().contains(wgpu::Features::TIMESTAMP_QUERY)).then(|| Timestamps::new(device));
     let mut times = vec![Vec::with_capacity(frames); tracers.len()];
     for index in 0..WARM_UP_FRAMES + frames {
         let inputs = FrameInputs::new(START_TIME + index as f64 * TIME_STEP, size, [0.0; 4]);

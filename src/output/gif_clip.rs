@@ -6,7 +6,7 @@ use std::fs::File;
 use std::io::BufWriter;
 use std::path::{Path, PathBuf};
 
-use super::clip::{partial_path, publish, ClipError, ClipSettings, FrameSink};
+use super::sink::{partial_path, publish, ClipError, ClipSettings, FrameSink};
 use super::provenance::Provenance;
 
 /// NeuQuant's sampling: 1 looks at every pixel, 30 at a thirtieth. At 96×54

@@ -8,9 +8,11 @@ pub mod clip;
 mod gif_clip;
 pub mod provenance;
 mod raw;
+mod sink;
 mod video;
 
-pub use clip::{open_sink, ClipError, ClipSettings, ClipTarget, FrameSink};
+pub use clip::{open_sink, ClipTarget};
+pub use sink::{ClipError, ClipSettings, FrameSink};
 pub use gif_clip::PALETTE_MEAN_ERROR_BOUND;
 pub use provenance::{read_png_text, write_png, PngError, Provenance};
 pub use video::VideoFormat;

@@ -3,7 +3,7 @@
 
 use std::io::Write as _;
 
-use super::clip::{ClipError, FrameSink};
+use super::sink::{ClipError, FrameSink};
 use super::provenance::Provenance;
 
 pub struct RawFrames {

@@ -6,7 +6,7 @@ use std::io::Write as _;
 use std::path::{Path, PathBuf};
 use std::process::{Child, ChildStdin, Command, Stdio};
 
-use super::clip::{partial_path, publish, ClipError, ClipSettings, FrameSink};
+use super::sink::{partial_path, publish, ClipError, ClipSettings, FrameSink};
 use super::provenance::Provenance;
 
 /// The containers ffmpeg writes for `spheres record`.

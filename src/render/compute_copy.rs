@@ -1,5 +1,6 @@
-//! `PASS = "compute"`: the frame traced by the compute entry point into a
-//! storage texture of its own, then copied onto the target by one
+//! `PASS = "compute"`: the frame traced by a compute tracer (the grid's
+//! `cs_main` or adaptive antialiasing's three dispatches) into a storage
+//! texture of its own, then copied onto the target by one
 //! full-screen triangle (`shaders/copy.wgsl`; the window's surface is BGRA
 //! and no storage texture, so a texture copy cannot do it).
 //!
@@ -9,17 +10,17 @@
 
 use std::cell::RefCell;
 
-use super::compute::{ComputeTracer, COMPUTE_FORMAT};
+use super::compute::COMPUTE_FORMAT;
 use super::full_screen::{draw_full_screen, full_screen_pipeline};
-use super::shader::{self, WgslSource};
+use super::shader;
 use super::tracer::{PassTimestamps, Tracer};
 use super::FrameInputs;
-use crate::config::Options;
 
-/// The compute tracer, its storage texture and the copy onto the target.
+/// A compute tracer, its storage texture and the copy onto the target.
 pub struct ComputeCopyTracer {
     device: wgpu::Device,
-    tracer: ComputeTracer,
+    /// Draws into [`COMPUTE_FORMAT`] storage textures.
+    tracer: Box<dyn Tracer>,
     copy_layout: wgpu::BindGroupLayout,
     copy_pipeline: wgpu::RenderPipeline,
     /// Follows the size of the frames asked for.
@@ -34,12 +35,9 @@ struct TracedTexture {
 }
 
 impl ComputeCopyTracer {
-    pub fn new(
-        device: &wgpu::Device,
-        target_format: wgpu::TextureFormat,
-        options: &Options,
-        source: &WgslSource,
-    ) -> Self {
+    /// `tracer` draws into [`COMPUTE_FORMAT`] views of storage textures;
+    /// the result lands on targets of `target_format`.
+    pub fn new(device: &wgpu::Device, target_format: wgpu::TextureFormat, tracer: Box<dyn Tracer>) -> Self {
         let copy_layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
             label: Some("copy of the traced frame"),
             entries: &[wgpu::BindGroupLayoutEntry {
@@ -71,13 +69,7 @@ impl ComputeCopyTracer {
             target_format,
         );
         let traced = create_traced_texture(device, &copy_layout, (1, 1));
-        Self {
-            device: device.clone(),
-            tracer: ComputeTracer::new(device, options, source),
-            copy_layout,
-            copy_pipeline,
-            traced: RefCell::new(traced),
-        }
+        Self { device: device.clone(), tracer, copy_layout, copy_pipeline, traced: RefCell::new(traced) }
     }
 }
 

@@ -7,6 +7,7 @@
 
 mod accumulate;
 mod adaptive;
+mod adaptive_compute;
 mod compute;
 mod compute_copy;
 mod fragment;
@@ -22,6 +23,7 @@ mod uniforms;
 
 pub use accumulate::{accumulate, Accumulator};
 pub use adaptive::AdaptiveTracer;
+pub use adaptive_compute::AdaptiveComputeTracer;
 pub use compute::{ComputeTracer, COMPUTE_FORMAT};
 pub use fragment::FragmentTracer;
 pub use frame::{FrameInputs, FrameUniforms, ANIMATION_PERIOD};

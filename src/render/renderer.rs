@@ -7,6 +7,8 @@
 //! uploads 48 bytes of uniforms and draws.
 
 use super::adaptive::AdaptiveTracer;
+use super::adaptive_compute::AdaptiveComputeTracer;
+use super::compute::ComputeTracer;
 use super::compute_copy::ComputeCopyTracer;
 use super::fragment::FragmentTracer;
 use super::shader::{ShaderError, WgslSource};
@@ -27,7 +29,9 @@ pub struct Renderer {
 impl Renderer {
     /// Builds the tracer `options.pass` names for `target_format`, which
     /// must not be sRGB (the original writes linear values straight into 8
-    /// bits). A float target always gets the fragment pass: it exists to see
+    /// bits). `PASS = "auto"` is resolved by the caller, who knows the
+    /// adapter (`measure::pass_choice`); left unresolved it is the fragment
+    /// pass. A float target always gets the fragment pass: it exists to see
     /// the shader's values before rounding, and the compute pass stores them
     /// in 8 bits first. `source` has passed its check (see [`WgslSource`]);
     /// wgpu's own refusals reach the device's error handler.
@@ -87,16 +91,19 @@ fn build_tracer(
 ) -> Box<dyn Tracer> {
     // RGBA or BGRA in 8 bits: 4 bytes a pixel; the float targets have more.
     let finer_than_8_bits = target_format.block_copy_size(None).is_some_and(|bytes| bytes > 4);
-    if adapts(options) {
-        // Its two passes are fragment passes, whatever PASS says.
-        return Box::new(AdaptiveTracer::new(device, target_format, options, source));
+    if options.pass != TracePass::Compute || finer_than_8_bits {
+        return if adapts(options) {
+            Box::new(AdaptiveTracer::new(device, target_format, options, source))
+        } else {
+            Box::new(FragmentTracer::new(device, target_format, options, source))
+        };
     }
-    match options.pass {
-        TracePass::Compute if !finer_than_8_bits => {
-            Box::new(ComputeCopyTracer::new(device, target_format, options, source))
-        }
-        _ => Box::new(FragmentTracer::new(device, target_format, options, source)),
-    }
+    let tracer: Box<dyn Tracer> = if adapts(options) {
+        Box::new(AdaptiveComputeTracer::new(device, options, source))
+    } else {
+        Box::new(ComputeTracer::new(device, options, source))
+    };
+    Box::new(ComputeCopyTracer::new(device, target_format, tracer))
 }
 
 impl Tracer for Renderer {

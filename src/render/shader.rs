@@ -24,6 +24,12 @@ pub const RESOLVE_ENTRY: &str = "fs_resolve";
 /// `spheres bench --entry compute`).
 pub const COMPUTE_ENTRY: &str = "cs_main";
 
+/// Adaptive antialiasing in compute form: the probe, the cheap half of the
+/// resolve that lists the rest, and the full path over that list.
+pub const COMPUTE_PROBE_ENTRY: &str = "cs_probe";
+pub const COMPUTE_RESOLVE_EASY_ENTRY: &str = "cs_resolve_easy";
+pub const COMPUTE_RESOLVE_FULL_ENTRY: &str = "cs_resolve_full";
+
 /// The pass that copies a frame traced by [`COMPUTE_ENTRY`] onto the target.
 pub const COPY_WGSL: &str = include_str!("../../shaders/copy.wgsl");
 
@@ -108,7 +114,16 @@ impl WgslSource {
         naga::valid::Validator::new(naga::valid::ValidationFlags::all(), naga::valid::Capabilities::all())
             .validate(&module)
             .map_err(|error| invalid(error.emit_to_string_with_path(&self.code, &self.path)))?;
-        for entry in [VERTEX_ENTRY, FRAGMENT_ENTRY, PROBE_ENTRY, RESOLVE_ENTRY, COMPUTE_ENTRY] {
+        for entry in [
+            VERTEX_ENTRY,
+            FRAGMENT_ENTRY,
+            PROBE_ENTRY,
+            RESOLVE_ENTRY,
+            COMPUTE_ENTRY,
+            COMPUTE_PROBE_ENTRY,
+            COMPUTE_RESOLVE_EASY_ENTRY,
+            COMPUTE_RESOLVE_FULL_ENTRY,
+        ] {
             if !module.entry_points.iter().any(|point| point.name == entry) {
                 return Err(ShaderError::MissingEntryPoint { path: self.path.clone(), entry });
             }

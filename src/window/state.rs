@@ -18,7 +18,8 @@ use super::panel::{Panel, PanelRequest, PanelView};
 use super::scale::{traced_size, Scaler};
 use super::surface::GpuParts;
 use super::title::{Activity, TitleBar};
-use crate::config::{AntialiasingMode, Options};
+use crate::config::{AntialiasingMode, Options, TracePass};
+use crate::measure::pass_choice::resolve_pass;
 use crate::output::{write_png, Provenance};
 use crate::render::{FrameInputs, OffscreenRenderer, Tracer as _, WgslSource, OFFSCREEN_FORMAT};
 
@@ -47,6 +48,9 @@ pub struct WindowState {
     watched: Option<std::path::PathBuf>,
     /// When the last frame was presented, for MAX_FPS and the panel's graph.
     last_present: Option<Instant>,
+    /// The options as the user set them, `PASS = "auto"` included; the
+    /// renderer holds them with the pass it chose.
+    asked: Options,
 }
 
 impl WindowState {
@@ -84,7 +88,9 @@ impl WindowState {
             modifiers: winit::keyboard::ModifiersState::empty(),
             watched,
             last_present: None,
+            asked: *options,
         };
+        state.title.show(state.parts.pass_choice.clone(), now);
         if let Some(note) = state.parts.set_present_mode(options.present_mode) {
             state.title.show(note, now);
         }
@@ -93,7 +99,7 @@ impl WindowState {
     }
 
     fn options(&self) -> Options {
-        *self.parts.renderer.options()
+        self.asked
     }
 
     fn shader(&self) -> &WgslSource {
@@ -162,9 +168,22 @@ impl WindowState {
         self.title.refresh_soon(Instant::now());
     }
 
+    /// Rebuilds what the options change; `PASS = "auto"` is chosen again.
     fn set_options(&mut self, options: &Options) {
         let present_mode_changed = options.present_mode != self.options().present_mode;
-        self.parts.renderer.set_options(options);
+        self.asked = *options;
+        let traced = match resolve_pass(&self.parts.gpu, options, self.parts.renderer.source()) {
+            Ok((traced, choice)) => {
+                self.parts.pass_choice = choice.reason;
+                traced
+            }
+            Err(error) => {
+                let note = format!("PASS = \"auto\" could not time the passes ({error}); the fragment pass traces");
+                self.title.show(note, Instant::now());
+                Options { pass: TracePass::Fragment, ..*options }
+            }
+        };
+        self.parts.renderer.set_options(&traced);
         self.mouse.set_mode(options.mouse_mode);
         if present_mode_changed {
             if let Some(note) = self.parts.set_present_mode(options.present_mode) {

@@ -10,6 +10,7 @@ use winit::window::Window;
 
 use crate::config::{Options, PresentMode};
 use crate::gpu::{self, Gpu};
+use crate::measure::pass_choice::resolve_pass;
 use crate::render::{Renderer, WgslSource};
 
 pub struct GpuParts {
@@ -25,6 +26,8 @@ pub struct GpuParts {
     pub surface_accepts_copies: bool,
     /// The present modes the surface offers.
     offered_present_modes: Vec<wgpu::PresentMode>,
+    /// Which pass traces, and why (`PASS = "auto"` chooses by the adapter).
+    pub pass_choice: String,
 }
 
 impl GpuParts {
@@ -66,7 +69,8 @@ impl GpuParts {
                 .get_default_config(&gpu.adapter, physical.width.max(1), physical.height.max(1))
                 .ok_or_else(|| anyhow!("the adapter cannot present to this window"))?
         };
-        let renderer = Renderer::new(&gpu.device, view_format, options, shader);
+        let (options, choice) = resolve_pass(&gpu, options, shader)?;
+        let renderer = Renderer::new(&gpu.device, view_format, &options, shader);
         Ok(Self {
             surface,
             surface_config,
@@ -76,6 +80,7 @@ impl GpuParts {
             device_lost,
             surface_accepts_copies,
             offered_present_modes,
+            pass_choice: choice.reason,
         })
     }
 

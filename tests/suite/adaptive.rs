@@ -3,7 +3,7 @@
 //! thin features and highlights among them, and never a NaN.
 
 use crate::common::{gpu, render};
-use spheres::config::{AntialiasingMode, Options};
+use spheres::config::{AntialiasingMode, Options, TracePass};
 use spheres::measure::compare::{self, Difference};
 use spheres::render::{OffscreenRenderer, LINEAR_FORMAT};
 
@@ -112,4 +112,29 @@ fn the_debug_view_tints_the_pixels_that_took_the_full_path() {
     let share = f64::from(changed) / f64::from(160 * 90);
     eprintln!("{:.1} % of pixels took the full path", share * 100.0);
     assert!(share > 0.01 && share < 0.9, "{share}");
+}
+
+/// The compute form (`PASS = "compute"`: probe, listing, full path over
+/// the list) draws the fragment form's pixels: at sizes that are not whole
+/// tiles, at several instants, deep and tinted, so the listed pixels land
+/// where they belong and none is lost or written twice.
+#[test]
+fn the_compute_form_draws_the_fragment_forms_pixels() {
+    let gpu = gpu();
+    for (size, time, mouse_x, depth, antialiasing_debug) in [
+        ((333, 187), 1.0, 0.0, 3, false),
+        ((97, 55), 3.9, 250.0, 8, false),
+        ((160, 90), 1.0, 0.0, 3, true),
+        ((1, 1), 7.3, 0.0, 3, false),
+        ((9, 300), 0.5, 640.0, 2, false),
+    ] {
+        let options = adaptive(Options { depth, antialiasing_debug, ..Options::default() });
+        let fragment = render(&gpu, &Options { pass: TracePass::Fragment, ..options }, size, time, mouse_x);
+        let compute = render(&gpu, &Options { pass: TracePass::Compute, ..options }, size, time, mouse_x);
+        let errors = gpu.take_errors();
+        assert!(errors.is_empty(), "wgpu reported errors: {errors:?}");
+        let difference = compare::compare(&fragment, &compute, 0);
+        eprintln!("{size:?} time {time} DEPTH {depth} debug {antialiasing_debug}: {difference}");
+        assert!(difference.max_level_difference <= 1, "{size:?} time {time}: {difference}");
+    }
 }

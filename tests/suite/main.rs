@@ -15,6 +15,7 @@ mod config_fuzz;
 mod config_parsing;
 mod docs;
 mod golden_frames;
+mod gpu_frames;
 mod numerics;
 mod reference_match;
 mod shader_validation;

@@ -19,14 +19,19 @@ const MAX_FLIP_MEAN: f32 = 0.006;
 const TOLERANCE: u8 = 2;
 
 fn check(options: Options, time: f64, mouse_x: f32) {
-    let size = (320, 180);
-    let frame = render(&gpu(), &options, size, time, mouse_x);
-    let reference = Frame::new(&options, time, f64::from(mouse_x), size).render_rgba8();
-    let difference = compare::compare(&reference, &frame, TOLERANCE);
-    eprintln!("time {time}, mouse {mouse_x}, {options:?}: {difference}");
+    let frame = render(&gpu(), &options, (320, 180), time, mouse_x);
+    check_against_reference(&frame, &options, time, mouse_x, "GPU frame");
+}
+
+/// Fails unless `frame`, drawn by `label`, agrees with the f64 reference's
+/// frame of the same options, time and mouse within the bounds above.
+pub fn check_against_reference(frame: &image::RgbaImage, options: &Options, time: f64, mouse_x: f32, label: &str) {
+    let reference = Frame::new(options, time, f64::from(mouse_x), frame.dimensions()).render_rgba8();
+    let difference = compare::compare(&reference, frame, TOLERANCE);
+    eprintln!("{label}, time {time}, mouse {mouse_x}, {options:?}: {difference}");
     assert!(
         difference.differing_fraction <= MAX_DIFFERING_FRACTION && difference.flip_mean <= MAX_FLIP_MEAN,
-        "GPU frame and f64 reference differ: {difference}"
+        "{label} and f64 reference differ: {difference}"
     );
 }
 

@@ -1,0 +1,222 @@
+//! `ANTIALIASING_MODE = "adaptive"` with `PASS = "compute"`: the adaptive
+//! frame in three dispatches, for GPUs that run compute far faster than
+//! fragment work.
+//!
+//! `cs_probe` traces every centre sample into an `Rgba32Uint` storage
+//! texture, as `fs_probe` does; `cs_resolve_easy` settles every pixel that
+//! the centre stands for and lists the others in a storage buffer, raising
+//! the indirect dispatch's rows of workgroups as it goes; `cs_resolve_full`,
+//! dispatched over that list alone, traces their other eight samples. The
+//! fragment form (`super::adaptive`) traces the full path inside whatever
+//! warp the pixel falls in, so a warp with one edge pixel waits for it; here
+//! every invocation of a warp has a full pixel to trace. Frames are the
+//! fragment form's, pixel for pixel.
+
+use std::cell::RefCell;
+
+use super::compute::COMPUTE_FORMAT;
+use super::shader::{self, WgslSource};
+use super::tracer::{PassTimestamps, Tracer};
+use super::uniforms::{create_uniform_buffer, uniform_layout_entry};
+use super::{FrameInputs, FrameUniforms};
+use crate::config::Options;
+
+/// What the probe writes and the resolve reads: colour bits and path word.
+const PROBE_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba32Uint;
+
+/// The list's header: the indirect dispatch's (x, y, z) and the count, as
+/// `FullPathList` in the shader; reset to this before every frame. x is the
+/// workgroups of a row (the shader adds rows): 256 of 64 invocations, so a
+/// row costs little when few pixels are listed, and 65535 rows hold far
+/// more pixels than any frame has.
+const LIST_HEADER: [u32; 4] = [256, 0, 1, 0];
+const LIST_HEADER_BYTES: u64 = std::mem::size_of::<[u32; 4]>() as u64;
+
+/// The three pipelines and what lives between them.
+pub struct AdaptiveComputeTracer {
+    device: wgpu::Device,
+    probe_pipeline: wgpu::ComputePipeline,
+    easy_pipeline: wgpu::ComputePipeline,
+    full_pipeline: wgpu::ComputePipeline,
+    probe_layout: wgpu::BindGroupLayout,
+    resolve_layout: wgpu::BindGroupLayout,
+    full_layout: wgpu::BindGroupLayout,
+    uniform_buffer: wgpu::Buffer,
+    /// Follows the target: made again when its view or size changes.
+    bound: RefCell<Option<Bound>>,
+}
+
+/// The resources of one target size and the bind groups over them.
+struct Bound {
+    target: wgpu::TextureView,
+    size: (u32, u32),
+    list: wgpu::Buffer,
+    probe_group: wgpu::BindGroup,
+    resolve_group: wgpu::BindGroup,
+    full_group: wgpu::BindGroup,
+}
+
+fn storage_texture_entry(binding: u32, format: wgpu::TextureFormat) -> wgpu::BindGroupLayoutEntry {
+    wgpu::BindGroupLayoutEntry {
+        binding,
+        visibility: wgpu::ShaderStages::COMPUTE,
+        ty: wgpu::BindingType::StorageTexture {
+            access: wgpu::StorageTextureAccess::WriteOnly,
+            format,
+            view_dimension: wgpu::TextureViewDimension::D2,
+        },
+        count: None,
+    }
+}
+
+fn probes_entry() -> wgpu::BindGroupLayoutEntry {
+    wgpu::BindGroupLayoutEntry {
+        binding: 2,
+        visibility: wgpu::ShaderStages::COMPUTE,
+        ty: wgpu::BindingType::Texture {
+            sample_type: wgpu::TextureSampleType::Uint,
+            view_dimension: wgpu::TextureViewDimension::D2,
+            multisampled: false,
+        },
+        count: None,
+    }
+}
+
+fn list_entry(binding: u32, read_only: bool) -> wgpu::BindGroupLayoutEntry {
+    wgpu::BindGroupLayoutEntry {
+        binding,
+        visibility: wgpu::ShaderStages::COMPUTE,
+        ty: wgpu::BindingType::Buffer {
+            ty: wgpu::BufferBindingType::Storage { read_only },
+            has_dynamic_offset: false,
+            min_binding_size: wgpu::BufferSize::new(LIST_HEADER_BYTES + 4),
+        },
+        count: None,
+    }
+}
+
+impl AdaptiveComputeTracer {
+    /// `options` must ask for adaptive antialiasing (see [`super::adapts`]).
+    pub fn new(device: &wgpu::Device, options: &Options, source: &WgslSource) -> Self {
+        let module = source.create_module(device);
+        let constants = options.pipeline_constants();
+        let uniform_size = std::mem::size_of::<FrameUniforms>();
+        let uniform = uniform_layout_entry(wgpu::ShaderStages::COMPUTE, uniform_size);
+        let layout = |label: &str, entries: &[wgpu::BindGroupLayoutEntry]| {
+            device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor { label: Some(label), entries })
+        };
+        let probe_layout = layout("adaptive compute probe", &[uniform, storage_texture_entry(3, PROBE_FORMAT)]);
+        let resolve_entries = [uniform, storage_texture_entry(1, COMPUTE_FORMAT), probes_entry(), list_entry(4, false)];
+        let resolve_layout = layout("adaptive compute resolve", &resolve_entries);
+        let full_entries = [uniform, storage_texture_entry(1, COMPUTE_FORMAT), probes_entry(), list_entry(5, true)];
+        let full_layout = layout("adaptive compute full path", &full_entries);
+        let pipeline = |label: &str, bind_layout: &wgpu::BindGroupLayout, entry: &str| {
+            let pipeline_layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
+                label: Some(label),
+                bind_group_layouts: &[Some(bind_layout)],
+                immediate_size: 0,
+            });
+            device.create_compute_pipeline(&wgpu::ComputePipelineDescriptor {
+                label: Some(label),
+                layout: Some(&pipeline_layout),
+                module: &module,
+                entry_point: Some(entry),
+                compilation_options: wgpu::PipelineCompilationOptions { constants: &constants, ..Default::default() },
+                cache: None,
+            })
+        };
+        Self {
+            device: device.clone(),
+            probe_pipeline: pipeline("adaptive compute probe", &probe_layout, shader::COMPUTE_PROBE_ENTRY),
+            easy_pipeline: pipeline("adaptive compute resolve", &resolve_layout, shader::COMPUTE_RESOLVE_EASY_ENTRY),
+            full_pipeline: pipeline("adaptive compute full path", &full_layout, shader::COMPUTE_RESOLVE_FULL_ENTRY),
+            probe_layout,
+            resolve_layout,
+            full_layout,
+            uniform_buffer: create_uniform_buffer(device, "adaptive compute uniforms", uniform_size),
+            bound: RefCell::new(None),
+        }
+    }
+
+    fn bind(&self, target: &wgpu::TextureView, size: (u32, u32)) -> Bound {
+        let device = &self.device;
+        let probes = device
+            .create_texture(&wgpu::TextureDescriptor {
+                label: Some("adaptive compute probes"),
+                size: wgpu::Extent3d { width: size.0, height: size.1, depth_or_array_layers: 1 },
+                mip_level_count: 1,
+                sample_count: 1,
+                dimension: wgpu::TextureDimension::D2,
+                format: PROBE_FORMAT,
+                usage: wgpu::TextureUsages::STORAGE_BINDING | wgpu::TextureUsages::TEXTURE_BINDING,
+                view_formats: &[],
+            })
+            .create_view(&wgpu::TextureViewDescriptor::default());
+        // Room for every pixel where the device allows it; the shader
+        // traces any pixel that finds the list full where it stands.
+        let limits = device.limits();
+        let largest = limits.max_storage_buffer_binding_size.min(limits.max_buffer_size);
+        let pixels = u64::from(size.0) * u64::from(size.1);
+        let list_bytes = (LIST_HEADER_BYTES + 4 * pixels).min(largest / 4 * 4);
+        let list = device.create_buffer(&wgpu::BufferDescriptor {
+            label: Some("adaptive compute full-path list"),
+            size: list_bytes,
+            usage: wgpu::BufferUsages::STORAGE | wgpu::BufferUsages::INDIRECT | wgpu::BufferUsages::COPY_DST,
+            mapped_at_creation: false,
+        });
+        let uniform = wgpu::BindGroupEntry { binding: 0, resource: self.uniform_buffer.as_entire_binding() };
+        let target_entry = wgpu::BindGroupEntry { binding: 1, resource: wgpu::BindingResource::TextureView(target) };
+        let probes_entry = wgpu::BindGroupEntry { binding: 2, resource: wgpu::BindingResource::TextureView(&probes) };
+        let group = |label: &str, layout: &wgpu::BindGroupLayout, entries: &[wgpu::BindGroupEntry]| {
+            device.create_bind_group(&wgpu::BindGroupDescriptor { label: Some(label), layout, entries })
+        };
+        let probe_target = wgpu::BindGroupEntry { binding: 3, resource: wgpu::BindingResource::TextureView(&probes) };
+        let probe_group = group("adaptive compute probe", &self.probe_layout, &[uniform.clone(), probe_target]);
+        let listing = wgpu::BindGroupEntry { binding: 4, resource: list.as_entire_binding() };
+        let resolve_group = group(
+            "adaptive compute resolve",
+            &self.resolve_layout,
+            &[uniform.clone(), target_entry.clone(), probes_entry.clone(), listing],
+        );
+        let listed = wgpu::BindGroupEntry { binding: 5, resource: list.as_entire_binding() };
+        let full_group =
+            group("adaptive compute full path", &self.full_layout, &[uniform, target_entry, probes_entry, listed]);
+        Bound { target: target.clone(), size, list, probe_group, resolve_group, full_group }
+    }
+}
+
+impl Tracer for AdaptiveComputeTracer {
+    /// Draws into a [`COMPUTE_FORMAT`] view with `STORAGE_BINDING` usage;
+    /// the timestamps bracket all three dispatches.
+    fn encode(
+        &self,
+        queue: &wgpu::Queue,
+        encoder: &mut wgpu::CommandEncoder,
+        target: &wgpu::TextureView,
+        inputs: &FrameInputs,
+        timestamps: Option<PassTimestamps<'_>>,
+    ) {
+        let mut bound = self.bound.borrow_mut();
+        if !bound.as_ref().is_some_and(|b| b.target == *target && b.size == inputs.size) {
+            *bound = Some(self.bind(target, inputs.size));
+        }
+        let bound = bound.as_ref().expect("bound just above");
+        queue.write_buffer(&self.uniform_buffer, 0, bytemuck::bytes_of(&inputs.uniforms()));
+        queue.write_buffer(&bound.list, 0, bytemuck::cast_slice(&LIST_HEADER));
+        let mut pass = encoder.begin_compute_pass(&wgpu::ComputePassDescriptor {
+            label: Some("adaptive compute"),
+            timestamp_writes: timestamps.map(PassTimestamps::compute_pass),
+        });
+        let side = shader::COMPUTE_WORKGROUP_SIDE;
+        let tiles = (inputs.size.0.div_ceil(side), inputs.size.1.div_ceil(side));
+        pass.set_pipeline(&self.probe_pipeline);
+        pass.set_bind_group(0, &bound.probe_group, &[]);
+        pass.dispatch_workgroups(tiles.0, tiles.1, 1);
+        pass.set_pipeline(&self.easy_pipeline);
+        pass.set_bind_group(0, &bound.resolve_group, &[]);
+        pass.dispatch_workgroups(tiles.0, tiles.1, 1);
+        pass.set_pipeline(&self.full_pipeline);
+        pass.set_bind_group(0, &bound.full_group, &[]);
+        pass.dispatch_workgroups_indirect(&bound.list, 0);
+    }
+}

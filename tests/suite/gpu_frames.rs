@@ -1,0 +1,66 @@
+//! Frames drawn on other adapters, checked here: `scripts/gpu-bench.sh`
+//! renders every golden case through the fragment and the compute pass, and
+//! three in adaptive mode, on the adapter it runs on; the frames live in
+//! `tests/gpu-frames/ADAPTER/NAME__PASS.png`. Each must match its lavapipe
+//! golden with lavapipe's thresholds and the f64 reference with its bounds,
+//! and each adaptive frame its own adapter's grid frame within the adaptive
+//! issue's bounds, as on lavapipe.
+
+use std::path::{Path, PathBuf};
+
+use crate::common::{compare_with_golden, LAVAPIPE};
+use crate::golden_frames;
+use crate::reference_match::check_against_reference;
+use spheres::measure::compare;
+
+/// The adapters whose frames are kept, as folder names.
+const ADAPTERS: [&str; 1] = ["nvidia-h100"];
+const PASSES: [&str; 2] = ["fragment", "compute"];
+/// The golden cases also drawn in adaptive mode.
+const ADAPTIVE: [&str; 3] = ["t0_aa_depth3", "t1_aa_depth3", "t3.9_m0_aa_depth3"];
+
+fn frames_dir(adapter: &str) -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("tests").join("gpu-frames").join(adapter)
+}
+
+fn load(adapter: &str, name: &str, pass: &str) -> image::RgbaImage {
+    let path = frames_dir(adapter).join(format!("{name}__{pass}.png"));
+    image::open(&path)
+        .unwrap_or_else(|error| panic!("{}: {error} (scripts/gpu-bench.sh renders it)", path.display()))
+        .to_rgba8()
+}
+
+#[test]
+fn other_adapters_draw_the_golden_frames() {
+    for adapter in ADAPTERS {
+        for (name, options, time, mouse_x) in golden_frames::cases() {
+            for pass in PASSES {
+                let frame = load(adapter, name, pass);
+                let label = format!("{adapter}_{name}__{pass}");
+                let difference = compare_with_golden(name, &label, &frame, LAVAPIPE);
+                eprintln!("{label} against the lavapipe golden: {difference}");
+                check_against_reference(&frame, &options, time, mouse_x, &label);
+            }
+        }
+    }
+}
+
+#[test]
+fn other_adapters_adaptive_frames_match_their_grid() {
+    for adapter in ADAPTERS {
+        for name in ADAPTIVE {
+            let grid = load(adapter, name, "fragment");
+            for pass in PASSES {
+                let adapted = load(adapter, &format!("adaptive_{name}"), pass);
+                let difference = compare::compare(&grid, &adapted, 2);
+                eprintln!("{adapter} adaptive {name} ({pass}) against its grid frame: {difference}");
+                assert!(
+                    difference.max_level_difference <= 4
+                        && difference.differing_fraction <= 0.0001
+                        && difference.flip_mean <= 0.001,
+                    "{adapter} adaptive {name} ({pass}): {difference}"
+                );
+            }
+        }
+    }
+}
