@@ -13,7 +13,7 @@
 #   scripts/gpu-bench.sh OUT_DIR [SPHERES_BINARY [ORIGINAL.glsl [BEFORE_BINARY]]]
 #
 # Every line goes to OUT_DIR/bench.log, the adapter's clocks to
-# OUT_DIR/smi.txt. The binary defaults to the release build, so the script
+# OUT_DIR/smi.txt (at rest) and OUT_DIR/clocks.csv (while it runs). The binary defaults to the release build, so the script
 # runs where cargo is missing. BEFORE_BINARY, an earlier build, is timed
 # first at each size for the before/after of a change. FRAMES sets the
 # frames per run (10).
@@ -27,6 +27,11 @@ export XDG_RUNTIME_DIR="${XDG_RUNTIME_DIR:-/tmp}"
 log="$out/bench.log"
 : >"$log"
 { nvidia-smi && nvidia-smi -q -d CLOCK; } >"$out/smi.txt" 2>&1
+# The clocks while the benchmarks run, every half second.
+nvidia-smi --query-gpu=timestamp,clocks.sm,clocks.mem,power.draw,utilization.gpu --format=csv -lms 500 \
+  >"$out/clocks.csv" 2>/dev/null &
+sampler=$!
+trap 'kill $sampler 2>/dev/null' EXIT
 frames=${FRAMES:-10}
 glsl=()
 [ -n "$original" ] && glsl=(--glsl "$original")
@@ -44,6 +49,11 @@ for size in 1920x1080 3840x2160; do
     --set ANTIALIASING_ENABLED=false
   run "$spheres" bench --size "$size" --frames "$frames" --entry fragment --entry compute --entry adaptive \
     --entry adaptive-compute "${glsl[@]}" --set DEPTH=8
+  # What the window costs a frame (the chosen pass and its copy onto an
+  # 8-bit target), grid and adaptive; with no --entry, bench says its choice.
+  run "$spheres" bench --size "$size" --frames "$frames" --entry window --entry compute
+  run "$spheres" bench --size "$size" --frames "$frames" --entry window --entry adaptive-compute \
+    --set ANTIALIASING_MODE=adaptive
   run "$spheres" bench --size "$size" --frames "$frames" --set ANTIALIASING_MODE=adaptive
 done
 

@@ -15,7 +15,7 @@ use crate::config::{AntialiasingMode, Options, TracePass};
 use crate::gpu::Gpu;
 use crate::render::{
     AdaptiveComputeTracer, AdaptiveTracer, ComputeTracer, FragmentTracer, FrameInputs, GlslError, OffscreenError,
-    PassTimestamps, ShadertoyHost, Tracer, WgslSource, COMPUTE_FORMAT,
+    PassTimestamps, Renderer, ShadertoyHost, Tracer, WgslSource, COMPUTE_FORMAT,
 };
 
 /// The built-in tracers `spheres bench --entry` names.
@@ -36,6 +36,10 @@ pub enum Entry {
     /// Adaptive antialiasing in compute form (`PASS = "compute"`): the
     /// probe, the listing and the full path over the list; all three timed.
     AdaptiveCompute,
+    /// What the window draws each frame: the tracer that the options and
+    /// `PASS` choose, onto an 8-bit target as onto the window's surface, the
+    /// compute pass's copy onto it included.
+    Window,
     /// Not the port: the original's algorithm restated in GLSL
     /// (`shaders/original.glsl`) through the Shadertoy host.
     Glsl,
@@ -60,6 +64,7 @@ impl Entry {
             Entry::Adaptive => "Adaptive",
             Entry::Compute => "Compute",
             Entry::AdaptiveCompute => "AdaptiveCompute",
+            Entry::Window => "Window",
             Entry::Glsl => "Glsl",
         }
     }
@@ -78,6 +83,7 @@ impl Entry {
             Entry::Adaptive => Box::new(AdaptiveTracer::new(device, COMPUTE_FORMAT, &adaptive(options), source)),
             Entry::Compute => Box::new(ComputeTracer::new(device, options, source)),
             Entry::AdaptiveCompute => Box::new(AdaptiveComputeTracer::new(device, &adaptive(options), source)),
+            Entry::Window => Box::new(Renderer::new(device, COMPUTE_FORMAT, options, source)),
             Entry::Glsl => Box::new(ShadertoyHost::original(device, COMPUTE_FORMAT, options)),
         }
     }
@@ -251,7 +257,7 @@ fn time_frame(
     timestamps: Option<&Timestamps>,
 ) -> Result<f64, MeasureError> {
     let mut encoder = gpu.device.create_command_encoder(&wgpu::CommandEncoderDescriptor { label: Some("bench frame") });
-    let writes = timestamps.map(|t| PassTimestamps { query_set: &t.query_set, beginning: 0, end: 1 });
+    let writes = timestamps.map(|t| PassTimestamps::around(&t.query_set, 0, 1));
     tracer.encode(&gpu.queue, &mut encoder, view, inputs, writes);
     if let Some(timestamps) = timestamps {
         timestamps.resolve(&mut encoder);

@@ -6,8 +6,8 @@ use std::fs::File;
 use std::io::BufWriter;
 use std::path::{Path, PathBuf};
 
-use super::sink::{partial_path, publish, ClipError, ClipSettings, FrameSink};
 use super::provenance::Provenance;
+use super::sink::{partial_path, publish, ClipError, ClipSettings, FrameSink};
 
 /// NeuQuant's sampling: 1 looks at every pixel, 30 at a thirtieth. At 96×54
 /// the first frame's mean error was 2.5 levels at 1, 3.2 at 3 and 4.1 at 10.

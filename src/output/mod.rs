@@ -12,7 +12,7 @@ mod sink;
 mod video;
 
 pub use clip::{open_sink, ClipTarget};
-pub use sink::{ClipError, ClipSettings, FrameSink};
 pub use gif_clip::PALETTE_MEAN_ERROR_BOUND;
 pub use provenance::{read_png_text, write_png, PngError, Provenance};
+pub use sink::{ClipError, ClipSettings, FrameSink};
 pub use video::VideoFormat;

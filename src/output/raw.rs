@@ -3,8 +3,8 @@
 
 use std::io::Write as _;
 
-use super::sink::{ClipError, FrameSink};
 use super::provenance::Provenance;
+use super::sink::{ClipError, FrameSink};
 
 pub struct RawFrames {
     stdout: std::io::Stdout,

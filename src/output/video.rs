@@ -6,8 +6,8 @@ use std::io::Write as _;
 use std::path::{Path, PathBuf};
 use std::process::{Child, ChildStdin, Command, Stdio};
 
-use super::sink::{partial_path, publish, ClipError, ClipSettings, FrameSink};
 use super::provenance::Provenance;
+use super::sink::{partial_path, publish, ClipError, ClipSettings, FrameSink};
 
 /// The containers ffmpeg writes for `spheres record`.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]

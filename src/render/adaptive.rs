@@ -120,14 +120,14 @@ impl Tracer for AdaptiveTracer {
             &probes.view,
             &self.probe_pipeline,
             &self.uniforms.bind_group,
-            timestamps.map(PassTimestamps::beginning_of),
+            timestamps.map(|t| t.first_half().render_pass()),
         );
         draw_full_screen(
             encoder,
             target,
             &self.resolve_pipeline,
             &probes.resolve_bind_group,
-            timestamps.map(PassTimestamps::end_of),
+            timestamps.map(|t| t.second_half().render_pass()),
         );
     }
 }

@@ -74,10 +74,8 @@ impl ComputeCopyTracer {
 }
 
 impl Tracer for ComputeCopyTracer {
-    /// The timestamps bracket the tracing; the copy, one texel per pixel, is
-    /// left out. On lavapipe they read far too little here anyway (0.06 ms
-    /// for a 130 ms frame: the render pass after the compute pass upsets
-    /// them), which is why `spheres bench` times [`ComputeTracer`] alone.
+    /// The timestamps bracket the tracing and the copy, as a frame of the
+    /// window costs them.
     fn encode(
         &self,
         queue: &wgpu::Queue,
@@ -90,8 +88,9 @@ impl Tracer for ComputeCopyTracer {
         if traced.size != inputs.size {
             *traced = create_traced_texture(&self.device, &self.copy_layout, inputs.size);
         }
-        self.tracer.encode(queue, encoder, &traced.view, inputs, timestamps);
-        draw_full_screen(encoder, target, &self.copy_pipeline, &traced.copy_bind_group, None);
+        self.tracer.encode(queue, encoder, &traced.view, inputs, timestamps.map(PassTimestamps::first_half));
+        let copy_timestamps = timestamps.map(|t| t.second_half().render_pass());
+        draw_full_screen(encoder, target, &self.copy_pipeline, &traced.copy_bind_group, copy_timestamps);
     }
 }
 

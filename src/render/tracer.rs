@@ -6,48 +6,46 @@
 use super::FrameInputs;
 
 /// Two timestamp queries around a tracer's GPU work: the first is written
-/// when its first pass begins, the second when its last pass ends.
+/// when its first pass begins, the second when its last pass ends. A tracer
+/// of several passes hands each its half.
 #[derive(Debug, Clone, Copy)]
 pub struct PassTimestamps<'a> {
     pub query_set: &'a wgpu::QuerySet,
-    pub beginning: u32,
-    pub end: u32,
+    pub beginning: Option<u32>,
+    pub end: Option<u32>,
 }
 
 impl<'a> PassTimestamps<'a> {
-    /// Both queries on one render pass.
+    /// Queries `beginning` and `end` of `query_set`, around one pass or several.
+    pub fn around(query_set: &'a wgpu::QuerySet, beginning: u32, end: u32) -> Self {
+        Self { query_set, beginning: Some(beginning), end: Some(end) }
+    }
+
+    /// Only the first query: for the first of several passes.
+    pub fn first_half(self) -> Self {
+        Self { end: None, ..self }
+    }
+
+    /// Only the second query: for the last of several passes.
+    pub fn second_half(self) -> Self {
+        Self { beginning: None, ..self }
+    }
+
+    /// The queries of a render pass.
     pub fn render_pass(self) -> wgpu::RenderPassTimestampWrites<'a> {
         wgpu::RenderPassTimestampWrites {
             query_set: self.query_set,
-            beginning_of_pass_write_index: Some(self.beginning),
-            end_of_pass_write_index: Some(self.end),
+            beginning_of_pass_write_index: self.beginning,
+            end_of_pass_write_index: self.end,
         }
     }
 
-    /// The first query on the first of several render passes.
-    pub fn beginning_of(self) -> wgpu::RenderPassTimestampWrites<'a> {
-        wgpu::RenderPassTimestampWrites {
-            query_set: self.query_set,
-            beginning_of_pass_write_index: Some(self.beginning),
-            end_of_pass_write_index: None,
-        }
-    }
-
-    /// The second query on the last of several render passes.
-    pub fn end_of(self) -> wgpu::RenderPassTimestampWrites<'a> {
-        wgpu::RenderPassTimestampWrites {
-            query_set: self.query_set,
-            beginning_of_pass_write_index: None,
-            end_of_pass_write_index: Some(self.end),
-        }
-    }
-
-    /// Both queries on one compute pass.
+    /// The queries of a compute pass.
     pub fn compute_pass(self) -> wgpu::ComputePassTimestampWrites<'a> {
         wgpu::ComputePassTimestampWrites {
             query_set: self.query_set,
-            beginning_of_pass_write_index: Some(self.beginning),
-            end_of_pass_write_index: Some(self.end),
+            beginning_of_pass_write_index: self.beginning,
+            end_of_pass_write_index: self.end,
         }
     }
 }

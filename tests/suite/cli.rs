@@ -205,8 +205,14 @@ fn serve_without_the_page_says_where_to_run_it() {
 }
 
 #[test]
-fn bench_times_one_configuration_through_either_entry_point() {
-    for entry in ["fragment", "compute"] {
+fn bench_times_one_configuration_through_each_entry_point() {
+    for (entry, name) in [
+        ("fragment", "Fragment"),
+        ("compute", "Compute"),
+        ("adaptive", "Adaptive"),
+        ("adaptive-compute", "AdaptiveCompute"),
+        ("window", "Window"),
+    ] {
         let output = spheres(&["bench", "--size", "32x18", "--frames", "3", "--entry", entry, "--set", "DEPTH=2"]);
         assert!(output.status.success(), "{entry}: {}", stderr(&output));
         let text = String::from_utf8_lossy(&output.stdout).into_owned();
@@ -216,11 +222,8 @@ fn bench_times_one_configuration_through_either_entry_point() {
             .and_then(|number| number.parse().ok())
             .unwrap_or_else(|| panic!("{entry}: last line is not median_ms_per_frame: {text}"));
         assert!(value > 0.0 && value.is_finite(), "{entry}: {text}");
-        assert!(
-            text.contains("DEPTH=2")
-                && text.contains(&format!("entry: {}", if entry == "fragment" { "Fragment" } else { "Compute" })),
-            "{text}"
-        );
+        assert!(text.contains("DEPTH=2") && text.contains(&format!("entry: {name},")), "{text}");
+        assert!(text.contains(&format!("\n{entry}:")), "{entry}: no line of times: {text}");
     }
 }
 
