@@ -7,4 +7,7 @@ cd "$(dirname "$0")/.."
 scripts/install-deps.sh --tests
 # Mesa warns on every start without it.
 export XDG_RUNTIME_DIR="${XDG_RUNTIME_DIR:-/tmp}"
+# CI builds once, from a clean checkout: incremental compilation's
+# bookkeeping would only cost time there.
+[ "${CI:-}" = true ] && export CARGO_INCREMENTAL=0
 cargo test --locked "$@"

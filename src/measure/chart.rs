@@ -1,8 +1,9 @@
 //! A chart of time per frame against error, the Pareto front marked: the
 //! sweep's picture of the trade, drawn from plain points.
 //!
-//! Drawn with plotters into a PNG, its text in DejaVu Sans (see
-//! [`crate::font`]).
+//! Drawn with plotters into a buffer, its text in DejaVu Sans (see
+//! [`crate::font`]), and written as a PNG by the `image` crate the rest of
+//! the product uses (plotters' own encoder would build a second, older one).
 
 use std::path::Path;
 use std::sync::OnceLock;
@@ -32,7 +33,12 @@ pub enum ChartError {
     NothingToDraw,
     #[error("plotters failed: {0}")]
     Drawing(String),
+    #[error("cannot write the chart: {0}")]
+    Write(String),
 }
+
+/// The chart's size in pixels.
+const CHART_SIZE: (u32, u32) = (1100, 700);
 
 impl<E: std::error::Error + Send + Sync> From<DrawingAreaErrorKind<E>> for ChartError {
     fn from(error: DrawingAreaErrorKind<E>) -> Self {
@@ -61,10 +67,18 @@ pub fn draw(path: &Path, points: &[ChartPoint], title: &str) -> Result<(), Chart
     if points.is_empty() {
         return Err(ChartError::NothingToDraw);
     }
+    let (width, height) = CHART_SIZE;
+    let mut pixels = vec![0u8; width as usize * height as usize * 3];
+    draw_into(&mut pixels, &points, title)?;
+    let image = image::RgbImage::from_raw(width, height, pixels).expect("the buffer holds the chart's pixels");
+    image.save(path).map_err(|error| ChartError::Write(error.to_string()))
+}
+
+/// Draws the chart into `pixels`, RGB rows of [`CHART_SIZE`].
+fn draw_into(pixels: &mut [u8], points: &[(&ChartPoint, f64, f64)], title: &str) -> Result<(), ChartError> {
     let (min_time, max_time) = bounds(points.iter().map(|p| p.1));
     let (min_error, max_error) = bounds(points.iter().map(|p| p.2));
-
-    let root = BitMapBackend::new(path, (1100, 700)).into_drawing_area();
+    let root = BitMapBackend::with_buffer(pixels, CHART_SIZE).into_drawing_area();
     root.fill(&WHITE)?;
     let mut chart = ChartBuilder::on(&root)
         .caption(title, ("sans-serif", 20))
@@ -88,7 +102,7 @@ pub fn draw(path: &Path, points: &[ChartPoint], title: &str) -> Result<(), Chart
         .draw_series(LineSeries::new(front, ShapeStyle::from(&RED).stroke_width(2)))?
         .label("Pareto front")
         .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], RED.stroke_width(2)));
-    for (point, time, error) in &points {
+    for (point, time, error) in points {
         let colour = if point.on_front { RED } else { BLUE };
         // A dot with its label beside it, offset in pixels.
         let marker = EmptyElement::at((*time, *error))
