@@ -91,7 +91,7 @@ fn draw_into(pixels: &mut [u8], points: &[(&ChartPoint, f64, f64)], title: &str)
         )?;
     chart
         .configure_mesh()
-        .x_desc("median GPU time per frame (ms)")
+        .x_desc("median time per frame (ms)")
         .y_desc("FLIP mean against the converged reference")
         .label_style(("sans-serif", 14))
         .draw()?;
@@ -102,12 +102,16 @@ fn draw_into(pixels: &mut [u8], points: &[(&ChartPoint, f64, f64)], title: &str)
         .draw_series(LineSeries::new(front, ShapeStyle::from(&RED).stroke_width(2)))?
         .label("Pareto front")
         .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], RED.stroke_width(2)));
-    for (point, time, error) in points {
+    for (index, (point, time, error)) in points.iter().enumerate() {
         let colour = if point.on_front { RED } else { BLUE };
-        // A dot with its label beside it, offset in pixels.
+        // A dot with its label beside it, offset in pixels; labels of points
+        // that nearly coincide (the same error at close times) are stacked
+        // upwards instead of printed over each other.
+        let crowd = points[..index].iter().filter(|(_, t, e)| near(*t, *time, 0.5) && near(*e, *error, 0.03)).count();
+        let label_y = -5 - 14 * crowd as i32;
         let marker = EmptyElement::at((*time, *error))
             + Circle::new((0, 0), 5, colour.filled())
-            + Text::new(point.label.clone(), (8, -5), ("sans-serif", 13).into_font().color(&BLACK));
+            + Text::new(point.label.clone(), (8, label_y), ("sans-serif", 13).into_font().color(&BLACK));
         chart.draw_series(std::iter::once(marker))?;
     }
     chart
@@ -118,6 +122,11 @@ fn draw_into(pixels: &mut [u8], points: &[(&ChartPoint, f64, f64)], title: &str)
         .draw()?;
     root.present()?;
     Ok(())
+}
+
+/// Whether two positive values lie within `ratio` of each other on a log scale.
+fn near(a: f64, b: f64, ratio: f64) -> bool {
+    (a.ln() - b.ln()).abs() < ratio
 }
 
 fn bounds(values: impl Iterator<Item = f64>) -> (f64, f64) {

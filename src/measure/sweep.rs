@@ -241,9 +241,9 @@ pub fn chart_points(rows: &[SweepRow]) -> Vec<ChartPoint> {
 
 fn timing_note(rows: &[SweepRow]) -> &'static str {
     if rows.iter().all(|row| row.timing.source == TimingSource::GpuTimestamps) {
-        "GPU timestamps around the pass"
+        TimingSource::GpuTimestamps.describe()
     } else {
-        "wall time from submit to idle (this adapter has no timestamp queries)"
+        TimingSource::WallClock.describe()
     }
 }
 
