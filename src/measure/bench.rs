@@ -14,8 +14,8 @@ use std::time::Instant;
 use crate::config::{AntialiasingMode, Options, TracePass};
 use crate::gpu::Gpu;
 use crate::render::{
-    AdaptiveComputeTracer, AdaptiveTracer, ComputeTracer, FragmentTracer, FrameInputs, GlslError, OffscreenError,
-    PassTimestamps, Renderer, ShadertoyHost, Tracer, WgslSource, COMPUTE_FORMAT,
+    create_frame_texture, AdaptiveComputeTracer, AdaptiveTracer, ComputeTracer, FragmentTracer, FrameInputs, GlslError,
+    OffscreenError, PassTimestamps, Renderer, ShadertoyHost, Tracer, WgslSource, COMPUTE_FORMAT,
 };
 
 /// The built-in tracers `spheres bench --entry` names.
@@ -210,16 +210,13 @@ pub fn measure_side_by_side(
         return Err(MeasureError::BadSize { width: size.0, height: size.1, max });
     }
     let device = &gpu.device;
-    let texture = device.create_texture(&wgpu::TextureDescriptor {
-        label: Some("bench target"),
-        size: wgpu::Extent3d { width: size.0, height: size.1, depth_or_array_layers: 1 },
-        mip_level_count: 1,
-        sample_count: 1,
-        dimension: wgpu::TextureDimension::D2,
-        format: COMPUTE_FORMAT,
-        usage: wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::STORAGE_BINDING,
-        view_formats: &[],
-    });
+    let texture = create_frame_texture(
+        device,
+        "bench target",
+        size,
+        COMPUTE_FORMAT,
+        wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::STORAGE_BINDING,
+    );
     let view = texture.create_view(&wgpu::TextureViewDescriptor::default());
     let trusted = gpu.adapter.get_info().device_type != wgpu::DeviceType::Cpu;
     let timestamps =

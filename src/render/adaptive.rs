@@ -13,6 +13,7 @@ use std::cell::RefCell;
 
 use super::full_screen::{draw_full_screen, full_screen_pipeline};
 use super::shader::{self, WgslSource};
+use super::texture::create_frame_texture;
 use super::tracer::{PassTimestamps, Tracer};
 use super::uniforms::{uniform_layout_entry, UniformBinding};
 use super::{FrameInputs, FrameUniforms};
@@ -138,16 +139,13 @@ fn create_probe_texture(
     uniform_buffer: &wgpu::Buffer,
     (width, height): (u32, u32),
 ) -> ProbeTexture {
-    let texture = device.create_texture(&wgpu::TextureDescriptor {
-        label: Some("adaptive probes"),
-        size: wgpu::Extent3d { width, height, depth_or_array_layers: 1 },
-        mip_level_count: 1,
-        sample_count: 1,
-        dimension: wgpu::TextureDimension::D2,
-        format: PROBE_FORMAT,
-        usage: wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::TEXTURE_BINDING,
-        view_formats: &[],
-    });
+    let texture = create_frame_texture(
+        device,
+        "adaptive probes",
+        (width, height),
+        PROBE_FORMAT,
+        wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::TEXTURE_BINDING,
+    );
     let view = texture.create_view(&wgpu::TextureViewDescriptor::default());
     let resolve_bind_group = device.create_bind_group(&wgpu::BindGroupDescriptor {
         label: Some("adaptive resolve"),

@@ -16,6 +16,7 @@ use std::cell::RefCell;
 
 use super::compute::COMPUTE_FORMAT;
 use super::shader::{self, WgslSource};
+use super::texture::create_frame_texture;
 use super::tracer::{PassTimestamps, Tracer};
 use super::uniforms::{create_uniform_buffer, uniform_layout_entry};
 use super::{FrameInputs, FrameUniforms};
@@ -140,18 +141,14 @@ impl AdaptiveComputeTracer {
 
     fn bind(&self, target: &wgpu::TextureView, size: (u32, u32)) -> Bound {
         let device = &self.device;
-        let probes = device
-            .create_texture(&wgpu::TextureDescriptor {
-                label: Some("adaptive compute probes"),
-                size: wgpu::Extent3d { width: size.0, height: size.1, depth_or_array_layers: 1 },
-                mip_level_count: 1,
-                sample_count: 1,
-                dimension: wgpu::TextureDimension::D2,
-                format: PROBE_FORMAT,
-                usage: wgpu::TextureUsages::STORAGE_BINDING | wgpu::TextureUsages::TEXTURE_BINDING,
-                view_formats: &[],
-            })
-            .create_view(&wgpu::TextureViewDescriptor::default());
+        let probes = create_frame_texture(
+            device,
+            "adaptive compute probes",
+            size,
+            PROBE_FORMAT,
+            wgpu::TextureUsages::STORAGE_BINDING | wgpu::TextureUsages::TEXTURE_BINDING,
+        )
+        .create_view(&wgpu::TextureViewDescriptor::default());
         // Room for every pixel where the device allows it; the shader
         // traces any pixel that finds the list full where it stands.
         let limits = device.limits();

@@ -13,6 +13,7 @@ use std::cell::RefCell;
 use super::compute::COMPUTE_FORMAT;
 use super::full_screen::{draw_full_screen, full_screen_pipeline};
 use super::shader;
+use super::texture::create_frame_texture;
 use super::tracer::{PassTimestamps, Tracer};
 use super::FrameInputs;
 
@@ -99,16 +100,13 @@ fn create_traced_texture(
     copy_layout: &wgpu::BindGroupLayout,
     (width, height): (u32, u32),
 ) -> TracedTexture {
-    let texture = device.create_texture(&wgpu::TextureDescriptor {
-        label: Some("traced frame"),
-        size: wgpu::Extent3d { width, height, depth_or_array_layers: 1 },
-        mip_level_count: 1,
-        sample_count: 1,
-        dimension: wgpu::TextureDimension::D2,
-        format: COMPUTE_FORMAT,
-        usage: wgpu::TextureUsages::STORAGE_BINDING | wgpu::TextureUsages::TEXTURE_BINDING,
-        view_formats: &[],
-    });
+    let texture = create_frame_texture(
+        device,
+        "traced frame",
+        (width, height),
+        COMPUTE_FORMAT,
+        wgpu::TextureUsages::STORAGE_BINDING | wgpu::TextureUsages::TEXTURE_BINDING,
+    );
     let view = texture.create_view(&wgpu::TextureViewDescriptor::default());
     let copy_bind_group = device.create_bind_group(&wgpu::BindGroupDescriptor {
         label: Some("copy of the traced frame"),

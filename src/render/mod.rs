@@ -18,6 +18,7 @@ mod pixels;
 mod renderer;
 pub mod shader;
 mod shadertoy;
+mod texture;
 mod tracer;
 mod uniforms;
 
@@ -33,4 +34,5 @@ pub use pixels::linear_to_rgba8;
 pub use renderer::{adapts, Renderer};
 pub use shader::{ShaderError, WgslSource};
 pub use shadertoy::{GlslError, ShadertoyHost, ORIGINAL_GLSL};
+pub use texture::create_frame_texture;
 pub use tracer::{PassTimestamps, Tracer};

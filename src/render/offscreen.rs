@@ -4,6 +4,7 @@
 //! sweep's error measurement and the tests alike.
 
 use super::shader::WgslSource;
+use super::texture::create_frame_texture;
 use super::tracer::Tracer;
 use super::{FrameInputs, Renderer};
 use crate::config::Options;
@@ -77,16 +78,13 @@ impl OffscreenRenderer {
             return Err(OffscreenError::BadSize { width, height, max });
         }
         let renderer = Renderer::new(&gpu.device, format, options, source);
-        let texture = gpu.device.create_texture(&wgpu::TextureDescriptor {
-            label: Some("offscreen frame"),
-            size: wgpu::Extent3d { width, height, depth_or_array_layers: 1 },
-            mip_level_count: 1,
-            sample_count: 1,
-            dimension: wgpu::TextureDimension::D2,
+        let texture = create_frame_texture(
+            &gpu.device,
+            "offscreen frame",
+            (width, height),
             format,
-            usage: wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::COPY_SRC,
-            view_formats: &[],
-        });
+            wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::COPY_SRC,
+        );
         let view = texture.create_view(&wgpu::TextureViewDescriptor::default());
         let pixel_bytes = format.block_copy_size(None).expect("a colour format");
         let padded_row_bytes = (width * pixel_bytes).div_ceil(ROW_ALIGNMENT) * ROW_ALIGNMENT;

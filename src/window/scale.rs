@@ -2,7 +2,7 @@
 //! window's pixels into a texture of its own, then filtered onto the window
 //! (`fs_scaled` in `shaders/copy.wgsl`).
 
-use crate::render::{full_screen_pipeline, shader::COPY_WGSL};
+use crate::render::{create_frame_texture, full_screen_pipeline, shader::COPY_WGSL};
 
 /// The traced size for a window of `size` at `scale`: each side rounded,
 /// at least one pixel.
@@ -93,16 +93,13 @@ impl Scaler {
     /// changes).
     pub fn target(&mut self, size: (u32, u32)) -> &wgpu::TextureView {
         if self.traced.as_ref().is_none_or(|traced| traced.size != size) {
-            let texture = self.device.create_texture(&wgpu::TextureDescriptor {
-                label: Some("traced at render scale"),
-                size: wgpu::Extent3d { width: size.0, height: size.1, depth_or_array_layers: 1 },
-                mip_level_count: 1,
-                sample_count: 1,
-                dimension: wgpu::TextureDimension::D2,
-                format: self.format,
-                usage: wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::TEXTURE_BINDING,
-                view_formats: &[],
-            });
+            let texture = create_frame_texture(
+                &self.device,
+                "traced at render scale",
+                size,
+                self.format,
+                wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::TEXTURE_BINDING,
+            );
             let view = texture.create_view(&wgpu::TextureViewDescriptor::default());
             let bind_group = self.device.create_bind_group(&wgpu::BindGroupDescriptor {
                 label: Some("render scale"),
