@@ -21,12 +21,13 @@ override ANTIALIASING_ENABLED: bool = true;
 override SAMPLE_GRID: u32 = 0u;
 /// While ANTIALIASING_ENABLED: 0 "grid", the seed's nine samples everywhere;
 /// 1 "adaptive", the centre sample first (`fs_probe`) and the other eight only
-/// where they can change the pixel (`fs_resolve`).
+/// where they can change the pixel (`fs_resolve_easy`, `fs_resolve_full`).
 override ANTIALIASING_MODE: u32 = 0u;
 const ANTIALIASING_ADAPTIVE: u32 = 1u;
 /// Adaptive: how many 8-bit levels the centre samples of a pixel's 3×3
 /// neighbourhood may differ by, per channel, for it to take the centre
-/// sample with a curvature correction instead of all nine.
+/// sample with a curvature correction instead of all nine (or a third of
+/// it for what that correction leaves out; see `resolve_easy`).
 override ANTIALIASING_THRESHOLD: f32 = 6.0;
 /// Adaptive: tint the pixels that traced all nine samples magenta.
 override ANTIALIASING_DEBUG: bool = false;
@@ -558,7 +559,7 @@ fn trace_ray(scene: Scene, camera_position: vec3<f32>,
             // A sphere of radius r turns the normals across a footprint of
             // length l by up to l / r, and the reflected rays by twice that;
             // reflection keeps the bundle's width across the ray.
-            cone = Cone(across, cone.spread + 2.0 * along_surface / sphere.radius);
+            cone = Cone(across, cone.spread + CURVATURE_MARGIN * 2.0 * along_surface / sphere.radius);
         }
         if bounce == 0u {
             colour = hit_colour;
@@ -604,10 +605,16 @@ struct Cone {
 }
 
 /// The cone's radius at the screen, in pixels: the samples lie 0.3 px from
-/// the centre in x and y, 0.42 px on the diagonal; the margin covers what the
-/// cone's first-order footprints leave out (a curved surface seen at a
-/// grazing angle spreads the samples farther than its tangent plane would).
-const CONE_PIXELS: f32 = 0.75;
+/// the centre in x and y, √(0.3² + 0.3²) = 0.4243 px on the diagonal. Up to
+/// the first curved bounce this holds them exactly: the primary rays and
+/// their mirror images in the flat-enough walls stay within it.
+const CONE_PIXELS: f32 = 0.43;
+/// What a curved surface does to the cone is taken to first order: across a
+/// footprint of length l a sphere of radius r turns the normals by l / r.
+/// That underestimates where the axis meets a sphere near its silhouette
+/// (the rays farther out land where the surface turns faster: up to twice
+/// the turn), so every turn derived from curvature is taken this many times.
+const CURVATURE_MARGIN: f32 = 2.0;
 /// A bounce whose whole contribution is under this (one 8-bit level) cannot
 /// change the pixel visibly, whatever its cone meets.
 const EDGE_LEVEL: f32 = 1.0 / 255.0;
@@ -713,7 +720,7 @@ fn cone_may_differ(scene: Scene, hit: Hit, left_sphere: i32, origin: vec3<f32>, 
     // highlight, the one term the shadow then takes away, flickers there
     // (below, with the highlight)...
     let light_distance = length(LIGHT_POSITION - point);
-    let light_turn = along_surface / sphere.radius + along_surface / light_distance;
+    let light_turn = CURVATURE_MARGIN * along_surface / sphere.radius + along_surface / light_distance;
     let may_shadow_itself = dot(normal, to_light) <= light_turn;
     // ...or some ray to the light passes an occluder that the axis's ray
     // misses, or the other way round. The footprint's rays to the light lie
@@ -742,7 +749,7 @@ fn cone_may_differ(scene: Scene, hit: Hit, left_sphere: i32, origin: vec3<f32>, 
     let to_camera = normalize(camera_position - point);
     let reflected_light = normalize(reflect(-to_light, normal));
     let cosine = clamp(dot(reflected_light, to_camera), -1.0, 1.0);
-    let turn = min(2.0 * along_surface / sphere.radius + along_surface / light_distance
+    let turn = min(CURVATURE_MARGIN * 2.0 * along_surface / sphere.radius + along_surface / light_distance
                    + along_surface / length(camera_position - point), 1.0);
     let sine = sqrt(max(0.0, 1.0 - cosine * cosine));
     let turned = select(cosine * (1.0 - 0.5 * turn * turn) + sine * turn, 1.0, sine <= turn);
@@ -928,22 +935,30 @@ struct EasyPixel {
 
 /// A pixel whose cone met no edge sees one path in all nine samples (the
 /// cone's tests are conservative), so its samples' colours change smoothly,
-/// and where they change by at most ANTIALIASING_THRESHOLD levels across the
-/// neighbours of the same path, the nine samples' mean is the centre plus
-/// 0.03 times the Laplacian (the samples lie 0.3 px apart, so their squared
-/// offsets average 0.06 in x and in y; exact for colours that change
-/// quadratically), each direction's second difference taken only where both
-/// neighbours share the path. Every other pixel needs the full grid.
+/// and the nine samples' mean is the centre plus 0.03 times the Laplacian
+/// (the samples lie 0.3 px apart, so their squared offsets average 0.06 in
+/// x and in y; exact for colours that change quadratically, whatever their
+/// slope), each direction's second difference taken only where both
+/// neighbours share the path. It stands for the grid where the centres of
+/// the neighbours of the same path stay within ANTIALIASING_THRESHOLD
+/// levels, or within twice that where, with all eight on the path, the
+/// colour is nearly quadratic: its second differences and their change
+/// from row to row and column to column, scaled by the correction's 0.03,
+/// stay under a third of the threshold (smooth shading across a near
+/// sphere changes by many levels, but not in that way). Steeper change
+/// than that is left to the grid: in frames of a few dozen pixels the
+/// estimate of a steep slope came out a level off in one pixel of a hundred.
+/// Every other pixel needs the full grid.
 fn resolve_easy(pixel: vec2<i32>) -> EasyPixel {
     let centre = load_probe(pixel);
     let colour = bitcast<vec3<f32>>(centre.xyz);
     let path = centre.w & ~NEAR_EDGE_BIT;
-    var agrees = (centre.w & NEAR_EDGE_BIT) == 0u;
     var lowest = clamp(colour, vec3<f32>(0.0), vec3<f32>(1.0));
     var highest = lowest;
-    // The four edge neighbours' colours, and whether each shares the path.
-    var sides: array<vec3<f32>, 4>;
-    var sides_share: array<bool, 4>;
+    // The 3×3 centres row by row (WGSL's rows, top first), and which of
+    // them share the path (bit 3·row + column).
+    var around: array<vec3<f32>, 9>;
+    var sharing = 0u;
     for (var dy = -1; dy <= 1; dy++) {
         for (var dx = -1; dx <= 1; dx++) {
             let neighbour = load_probe(pixel + vec2<i32>(dx, dy));
@@ -952,18 +967,26 @@ fn resolve_easy(pixel: vec2<i32>) -> EasyPixel {
             let same_path = (neighbour.w & ~NEAR_EDGE_BIT) == path;
             lowest = select(lowest, min(lowest, stored), same_path);
             highest = select(highest, max(highest, stored), same_path);
-            if (dx == 0) != (dy == 0) {
-                // 0 left, 1 right, 2 below, 3 above (in WGSL's rows).
-                let side = select(u32(dy + 1) / 2u + 2u, u32(dx + 1) / 2u, dy == 0);
-                sides[side] = value;
-                sides_share[side] = same_path;
-            }
+            let index = u32(3 * (dy + 1) + dx + 1);
+            around[index] = value;
+            sharing |= u32(same_path) << index;
         }
     }
-    agrees = agrees && all((highest - lowest) * 255.0 <= vec3<f32>(ANTIALIASING_THRESHOLD));
-    let along_x = select(vec3<f32>(0.0), sides[0] + sides[1] - 2.0 * colour, sides_share[0] && sides_share[1]);
-    let along_y = select(vec3<f32>(0.0), sides[2] + sides[3] - 2.0 * colour, sides_share[2] && sides_share[3]);
-    return EasyPixel(agrees, colour + 0.03 * (along_x + along_y));
+    let along_x = around[3] + around[5] - 2.0 * colour;
+    let along_y = around[1] + around[7] - 2.0 * colour;
+    let within_range = all((highest - lowest) * 255.0 <= vec3<f32>(ANTIALIASING_THRESHOLD));
+    let bend = abs(along_x) + abs(along_y)
+             + abs(around[0] + around[2] - 2.0 * around[1] - along_x)
+             + abs(around[6] + around[8] - 2.0 * around[7] - along_x)
+             + abs(around[0] + around[6] - 2.0 * around[3] - along_y)
+             + abs(around[2] + around[8] - 2.0 * around[5] - along_y);
+    let nearly_quadratic = sharing == 0x1ffu && all((highest - lowest) * 255.0 <= vec3<f32>(2.0 * ANTIALIASING_THRESHOLD))
+                         && all(0.03 * 255.0 * bend <= vec3<f32>(ANTIALIASING_THRESHOLD / 3.0));
+    let agrees = (centre.w & NEAR_EDGE_BIT) == 0u && (within_range || nearly_quadratic);
+    let row_shares = (sharing & 0x28u) == 0x28u;
+    let column_shares = (sharing & 0x82u) == 0x82u;
+    let correction = select(vec3<f32>(0.0), along_x, row_shares) + select(vec3<f32>(0.0), along_y, column_shares);
+    return EasyPixel(agrees, colour + 0.03 * correction);
 }
 
 /// Pass 2's full path: the other eight samples of the pixel at
@@ -991,17 +1014,31 @@ fn resolve_full(frag_coord: vec2<f32>, centre: vec3<f32>, constants: FrameConsta
     return result;
 }
 
-/// Pass 2 as a fragment pass: every fragment takes its own path, so a warp
-/// with one full-path pixel waits for it (the compute form below gathers
-/// those pixels first).
+/// Pass 2 as two draws of one render pass, so that lavapipe's 8-wide SIMD
+/// shades the full path only in blocks that need it: code a fragment
+/// shader holds costs there even where no lane takes it, but blocks that
+/// fail the early depth test are skipped whole. The first draw settles
+/// every pixel it can and marks the others with depth 1 (settled ones 0);
+/// the second, tested "less than" at depth 0, runs only on the marked ones.
+struct EasyFragment {
+    @location(0) colour: vec4<f32>,
+    @builtin(frag_depth) depth: f32,
+}
+
+/// Depth a settled pixel leaves for the second draw's test: it passes only
+/// where the depth is above the triangle's 0.
+const SETTLED_DEPTH: f32 = 0.0;
+const UNSETTLED_DEPTH: f32 = 1.0;
+
 @fragment
-fn fs_resolve(vertex: FullScreenVertex) -> @location(0) vec4<f32> {
-    let pixel = vec2<i32>(vertex.position.xy);
-    let easy = resolve_easy(pixel);
-    if easy.agrees {
-        return vec4<f32>(easy.colour, 1.0);
-    }
-    let centre = bitcast<vec3<f32>>(load_probe(pixel).xyz);
+fn fs_resolve_easy(vertex: FullScreenVertex) -> EasyFragment {
+    let easy = resolve_easy(vec2<i32>(vertex.position.xy));
+    return EasyFragment(vec4<f32>(easy.colour, 1.0), select(UNSETTLED_DEPTH, SETTLED_DEPTH, easy.agrees));
+}
+
+@fragment
+fn fs_resolve_full(vertex: FullScreenVertex) -> @location(0) vec4<f32> {
+    let centre = bitcast<vec3<f32>>(load_probe(vec2<i32>(vertex.position.xy)).xyz);
     return vec4<f32>(resolve_full(shadertoy_coord(vertex.position), centre, vertex_constants(vertex)), 1.0);
 }
 

@@ -202,10 +202,11 @@ async function createDevice() {
   return { device, timestamps };
 }
 
-// The raytracer's pipelines for `format`: its one fragment pass, or, with
-// adaptive antialiasing (settings.adaptive), the probe pass into an
-// rgba32uint texture and the resolve pass, as src/render/adaptive.rs builds
-// them.
+// The raytracer's passes for `format`, each a list of pipelines drawn in
+// turn: its one fragment pass, or, with adaptive antialiasing
+// (settings.adaptive), the probe pass into an rgba32uint texture and the
+// resolve pass, whose first draw marks in a depth buffer the pixels that
+// its second draw traces in full, as src/render/adaptive.rs builds them.
 async function createPipelines(device, settings, format) {
   const shaderUrl = new URL('../shaders/raytracer.wgsl', location.href);
   const response = await fetch(shaderUrl, { cache: 'no-store' });
@@ -219,17 +220,24 @@ async function createPipelines(device, settings, format) {
       errors.map((message) => `${message.lineNum}:${message.linePos}: ${message.message}`).join('\n'));
   }
   const { constants } = settings;
-  const pipeline = (entryPoint, targetFormat) => device.createRenderPipeline({
+  const pipeline = (entryPoint, targetFormat, depthStencil) => device.createRenderPipeline({
     label: entryPoint,
     layout: 'auto',
     vertex: { module, entryPoint: 'vs_main', constants },
     fragment: { module, entryPoint, constants, targets: [{ format: targetFormat }] },
     primitive: { topology: 'triangle-list' },
+    depthStencil,
   });
   device.pushErrorScope('validation');
   const passes = settings.adaptive
-    ? [pipeline('fs_probe', PROBE_FORMAT), pipeline('fs_resolve', format)]
-    : [pipeline('fs_main', format)];
+    ? [
+      [pipeline('fs_probe', PROBE_FORMAT)],
+      [
+        pipeline('fs_resolve_easy', format, { format: MARK_FORMAT, depthWriteEnabled: true, depthCompare: 'always' }),
+        pipeline('fs_resolve_full', format, { format: MARK_FORMAT, depthWriteEnabled: false, depthCompare: 'less' }),
+      ],
+    ]
+    : [[pipeline('fs_main', format)]];
   const error = await device.popErrorScope();
   if (error) {
     throw new Error(`WebGPU refused the pipeline: ${error.message}`);
@@ -240,6 +248,9 @@ async function createPipelines(device, settings, format) {
 // What adaptive antialiasing's first pass writes: the centre samples'
 // colour bits and paths.
 const PROBE_FORMAT = 'rgba32uint';
+
+// The resolve pass's marks: depth 1 where the full path must run, else 0.
+const MARK_FORMAT = 'depth16unorm';
 
 // Everything one frame needs besides its target.
 class Raytracer {
@@ -252,7 +263,8 @@ class Raytracer {
       size: UNIFORM_FLOATS * 4,
       usage: GPUBufferUsage.UNIFORM | GPUBufferUsage.COPY_DST,
     });
-    this.bindGroups = [this.bindGroup(passes[0], [])];
+    // One bind group per pipeline (their 'auto' layouts are their own).
+    this.bindGroups = [passes[0].map((pipeline) => this.bindGroup(pipeline, []))];
   }
 
   bindGroup(pipeline, extra) {
@@ -273,7 +285,9 @@ class Raytracer {
       format: PROBE_FORMAT,
       usage: GPUTextureUsage.RENDER_ATTACHMENT | GPUTextureUsage.TEXTURE_BINDING,
     });
-    this.bindGroups[1] = this.bindGroup(this.passes[1], [{ binding: 2, resource: this.probes.createView() }]);
+    this.marks = this.device.createTexture({ size, format: MARK_FORMAT, usage: GPUTextureUsage.RENDER_ATTACHMENT });
+    const probeView = this.probes.createView();
+    this.bindGroups[1] = this.passes[1].map((pipeline) => this.bindGroup(pipeline, [{ binding: 2, resource: probeView }]));
   }
 
   // Records one frame into `view`; returns whether it is being timed.
@@ -285,14 +299,20 @@ class Raytracer {
       this.resizeProbes([width, height]);
     }
     const targets = this.passes.length > 1 ? [this.probes.createView(), view] : [view];
-    this.passes.forEach((pipeline, index) => {
+    this.passes.forEach((pipelines, index) => {
+      const marked = pipelines.length > 1;
       const pass = encoder.beginRenderPass({
         colorAttachments: [{ view: targets[index], loadOp: 'clear', storeOp: 'store', clearValue: [0, 0, 0, 1] }],
+        depthStencilAttachment: marked
+          ? { view: this.marks.createView(), depthLoadOp: 'clear', depthClearValue: 1, depthStoreOp: 'discard' }
+          : undefined,
         timestampWrites: this.timer ? this.timer.passWrites(index, this.passes.length) : undefined,
       });
-      pass.setPipeline(pipeline);
-      pass.setBindGroup(0, this.bindGroups[index]);
-      pass.draw(3);
+      pipelines.forEach((pipeline, draw) => {
+        pass.setPipeline(pipeline);
+        pass.setBindGroup(0, this.bindGroups[index][draw]);
+        pass.draw(3);
+      });
       pass.end();
     });
     return this.timer ? this.timer.record(encoder) : false;

@@ -131,7 +131,7 @@ option_table! {
             field: antialiasing_threshold: f64 = 6.0,
             kind: ValueKind::Number { min: 0.0, max: 255.0 },
             reaches: Shader,
-            help: "Adaptive antialiasing: how many 8-bit levels a pixel's neighbourhood may vary by for its centre sample to stand for all nine; 0 traces all nine everywhere, higher is faster and less exact",
+            help: "Adaptive antialiasing: how many 8-bit levels a pixel's neighbourhood may vary by (or a third of that for how far it bends from a quadratic) for its centre sample to stand for all nine; 0 traces all nine wherever the colour changes, higher is faster and less exact",
         }
         ANTIALIASING_DEBUG {
             field: antialiasing_debug: bool = false,

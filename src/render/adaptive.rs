@@ -5,13 +5,16 @@
 //! cone that holds its nine sample rays, into an `Rgba32Uint` texture: the
 //! colour's bits, a hash of the path (which sphere each bounce hit, and
 //! whether in shadow) and a flag when the cone may meet an edge. Pass 2
-//! (`fs_resolve`) takes the centre with a curvature correction where the
-//! pixel and its eight neighbours agree, and traces the other eight samples
-//! everywhere else. The shader explains the tests.
+//! takes the centre with a curvature correction where the pixel and its
+//! eight neighbours agree (`fs_resolve_easy`), and traces the other eight
+//! samples everywhere else (`fs_resolve_full`), in two draws: the first
+//! marks the pixels it cannot settle in a depth buffer, and the second's
+//! depth test lets only those through. The shader explains the tests, and
+//! why two draws.
 
 use std::cell::RefCell;
 
-use super::full_screen::{draw_full_screen, full_screen_pipeline};
+use super::full_screen::{draw_full_screen, full_screen_pipeline, full_screen_pipeline_with_depth};
 use super::shader::{self, WgslSource};
 use super::texture::create_frame_texture;
 use super::tracer::{PassTimestamps, Tracer};
@@ -22,11 +25,18 @@ use crate::config::Options;
 /// What pass 1 writes and pass 2 reads: colour bits and the path word.
 const PROBE_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba32Uint;
 
+/// Pass 2's marks: 0 for a settled pixel, 1 where the full path must run;
+/// both exact in 16 bits.
+const MARK_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Depth16Unorm;
+
 /// The two pipelines and the texture between them.
 pub struct AdaptiveTracer {
     device: wgpu::Device,
     probe_pipeline: wgpu::RenderPipeline,
-    resolve_pipeline: wgpu::RenderPipeline,
+    /// Pass 2's two draws: the cheap half, which writes the marks, and the
+    /// full path, which runs where they pass its depth test.
+    easy_pipeline: wgpu::RenderPipeline,
+    full_pipeline: wgpu::RenderPipeline,
     resolve_layout: wgpu::BindGroupLayout,
     uniforms: UniformBinding,
     /// Follows the size of the frames asked for.
@@ -36,6 +46,7 @@ pub struct AdaptiveTracer {
 struct ProbeTexture {
     size: (u32, u32),
     view: wgpu::TextureView,
+    marks: wgpu::TextureView,
     resolve_bind_group: wgpu::BindGroup,
 }
 
@@ -81,19 +92,43 @@ impl AdaptiveTracer {
             bind_group_layouts: &[Some(&resolve_layout)],
             immediate_size: 0,
         });
-        let resolve_pipeline = full_screen_pipeline(
-            device,
-            &resolve_pipeline_layout,
-            (&module, shader::VERTEX_ENTRY),
-            (&module, shader::RESOLVE_ENTRY),
-            &constants,
-            target_format,
+        let resolve_pipeline = |entry, depth_stencil| {
+            full_screen_pipeline_with_depth(
+                device,
+                &resolve_pipeline_layout,
+                (&module, shader::VERTEX_ENTRY),
+                (&module, entry),
+                &constants,
+                target_format,
+                Some(depth_stencil),
+            )
+        };
+        let easy_pipeline = resolve_pipeline(
+            shader::RESOLVE_EASY_ENTRY,
+            wgpu::DepthStencilState {
+                format: MARK_FORMAT,
+                depth_write_enabled: Some(true),
+                depth_compare: Some(wgpu::CompareFunction::Always),
+                stencil: wgpu::StencilState::default(),
+                bias: wgpu::DepthBiasState::default(),
+            },
+        );
+        let full_pipeline = resolve_pipeline(
+            shader::RESOLVE_FULL_ENTRY,
+            wgpu::DepthStencilState {
+                format: MARK_FORMAT,
+                depth_write_enabled: Some(false),
+                depth_compare: Some(wgpu::CompareFunction::Less),
+                stencil: wgpu::StencilState::default(),
+                bias: wgpu::DepthBiasState::default(),
+            },
         );
         let probes = create_probe_texture(device, &resolve_layout, &uniforms.buffer, (1, 1));
         Self {
             device: device.clone(),
             probe_pipeline,
-            resolve_pipeline,
+            easy_pipeline,
+            full_pipeline,
             resolve_layout,
             uniforms,
             probes: RefCell::new(probes),
@@ -123,13 +158,29 @@ impl Tracer for AdaptiveTracer {
             &self.uniforms.bind_group,
             timestamps.map(|t| t.first_half().render_pass()),
         );
-        draw_full_screen(
-            encoder,
-            target,
-            &self.resolve_pipeline,
-            &probes.resolve_bind_group,
-            timestamps.map(|t| t.second_half().render_pass()),
-        );
+        let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
+            label: Some("adaptive resolve"),
+            color_attachments: &[Some(wgpu::RenderPassColorAttachment {
+                view: target,
+                depth_slice: None,
+                resolve_target: None,
+                // The first draw writes every pixel.
+                ops: wgpu::Operations { load: wgpu::LoadOp::Clear(wgpu::Color::BLACK), store: wgpu::StoreOp::Store },
+            })],
+            depth_stencil_attachment: Some(wgpu::RenderPassDepthStencilAttachment {
+                view: &probes.marks,
+                depth_ops: Some(wgpu::Operations { load: wgpu::LoadOp::Clear(1.0), store: wgpu::StoreOp::Discard }),
+                stencil_ops: None,
+            }),
+            timestamp_writes: timestamps.map(|t| t.second_half().render_pass()),
+            occlusion_query_set: None,
+            multiview_mask: None,
+        });
+        pass.set_bind_group(0, &probes.resolve_bind_group, &[]);
+        pass.set_pipeline(&self.easy_pipeline);
+        pass.draw(0..3, 0..1);
+        pass.set_pipeline(&self.full_pipeline);
+        pass.draw(0..3, 0..1);
     }
 }
 
@@ -147,6 +198,14 @@ fn create_probe_texture(
         wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::TEXTURE_BINDING,
     );
     let view = texture.create_view(&wgpu::TextureViewDescriptor::default());
+    let marks = create_frame_texture(
+        device,
+        "adaptive marks",
+        (width, height),
+        MARK_FORMAT,
+        wgpu::TextureUsages::RENDER_ATTACHMENT,
+    )
+    .create_view(&wgpu::TextureViewDescriptor::default());
     let resolve_bind_group = device.create_bind_group(&wgpu::BindGroupDescriptor {
         label: Some("adaptive resolve"),
         layout,
@@ -155,5 +214,5 @@ fn create_probe_texture(
             wgpu::BindGroupEntry { binding: 2, resource: wgpu::BindingResource::TextureView(&view) },
         ],
     });
-    ProbeTexture { size: (width, height), view, resolve_bind_group }
+    ProbeTexture { size: (width, height), view, marks, resolve_bind_group }
 }

@@ -7,10 +7,23 @@
 pub fn full_screen_pipeline(
     device: &wgpu::Device,
     layout: &wgpu::PipelineLayout,
+    vertex: (&wgpu::ShaderModule, &str),
+    fragment: (&wgpu::ShaderModule, &str),
+    constants: &[(&str, f64)],
+    target_format: wgpu::TextureFormat,
+) -> wgpu::RenderPipeline {
+    full_screen_pipeline_with_depth(device, layout, vertex, fragment, constants, target_format, None)
+}
+
+/// [`full_screen_pipeline`] with a depth test (its triangle lies at depth 0).
+pub fn full_screen_pipeline_with_depth(
+    device: &wgpu::Device,
+    layout: &wgpu::PipelineLayout,
     (vertex_module, vertex_entry): (&wgpu::ShaderModule, &str),
     (fragment_module, fragment_entry): (&wgpu::ShaderModule, &str),
     constants: &[(&str, f64)],
     target_format: wgpu::TextureFormat,
+    depth_stencil: Option<wgpu::DepthStencilState>,
 ) -> wgpu::RenderPipeline {
     device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
         label: Some(fragment_entry),
@@ -22,7 +35,7 @@ pub fn full_screen_pipeline(
             buffers: &[],
         },
         primitive: wgpu::PrimitiveState::default(),
-        depth_stencil: None,
+        depth_stencil,
         multisample: wgpu::MultisampleState::default(),
         fragment: Some(wgpu::FragmentState {
             module: fragment_module,

@@ -16,9 +16,11 @@ pub const VERTEX_ENTRY: &str = "vs_main";
 pub const FRAGMENT_ENTRY: &str = "fs_main";
 
 /// Adaptive antialiasing's two passes: the centre samples with their
-/// paths, then the pixels resolved from them.
+/// paths, then the pixels resolved from them in two draws, the cheap half
+/// for every pixel and the full path where it marked one.
 pub const PROBE_ENTRY: &str = "fs_probe";
-pub const RESOLVE_ENTRY: &str = "fs_resolve";
+pub const RESOLVE_EASY_ENTRY: &str = "fs_resolve_easy";
+pub const RESOLVE_FULL_ENTRY: &str = "fs_resolve_full";
 
 /// The compute entry point that traces the same pixels (`PASS = "compute"`,
 /// `spheres bench --entry compute`).
@@ -118,7 +120,8 @@ impl WgslSource {
             VERTEX_ENTRY,
             FRAGMENT_ENTRY,
             PROBE_ENTRY,
-            RESOLVE_ENTRY,
+            RESOLVE_EASY_ENTRY,
+            RESOLVE_FULL_ENTRY,
             COMPUTE_ENTRY,
             COMPUTE_PROBE_ENTRY,
             COMPUTE_RESOLVE_EASY_ENTRY,
