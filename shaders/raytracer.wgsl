@@ -1111,8 +1111,7 @@ fn cs_resolve_easy(@builtin(global_invocation_id) id: vec3<u32>) {
         atomicMax(&full_path.groups_y, slot / (FULL_PATH_GROUP * full_path.groups_x) + 1u);
     } else {
         // A list too long for the device's largest buffer: traced here.
-        let centre = bitcast<vec3<f32>>(load_probe(vec2<i32>(id.xy)).xyz);
-        textureStore(compute_target, id.xy, vec4<f32>(resolve_full(compute_coord(id.xy), centre, frame_constants()), 1.0));
+        store_full_pixel(id.xy);
     }
 }
 
@@ -1123,7 +1122,11 @@ fn cs_resolve_full(@builtin(global_invocation_id) id: vec3<u32>) {
         return;
     }
     let packed = listed.pixels[index];
-    let pixel = vec2<u32>(packed & 0xffffu, packed >> 16u);
+    store_full_pixel(vec2<u32>(packed & 0xffffu, packed >> 16u));
+}
+
+/// The full path of the compute pixel `pixel`, into the target.
+fn store_full_pixel(pixel: vec2<u32>) {
     let centre = bitcast<vec3<f32>>(load_probe(vec2<i32>(pixel)).xyz);
     textureStore(compute_target, pixel, vec4<f32>(resolve_full(compute_coord(pixel), centre, frame_constants()), 1.0));
 }

@@ -72,7 +72,8 @@ impl Entry {
     /// The value of `--entry` that names it (`adaptive-compute`).
     pub fn flag(self) -> String {
         use clap::ValueEnum;
-        self.to_possible_value().map_or_else(|| self.name().to_lowercase(), |value| value.get_name().to_string())
+        // clap gives every variant a value (none is skipped).
+        self.to_possible_value().expect("every entry has a flag").get_name().to_string()
     }
 
     /// The tracer, drawing into [`COMPUTE_FORMAT`] targets; fragment and

@@ -168,15 +168,22 @@ impl WindowState {
         self.title.refresh_soon(Instant::now());
     }
 
-    /// Rebuilds what the options change; `PASS = "auto"` is chosen again.
+    /// Rebuilds what the options change. `PASS = "auto"` keeps the pass it
+    /// chose while PASS stays "auto"; a change of PASS chooses again.
     fn set_options(&mut self, options: &Options) {
         let present_mode_changed = options.present_mode != self.options().present_mode;
         self.asked = *options;
-        let traced = match resolve_pass(&self.parts.gpu, options, self.parts.renderer.source()) {
-            Ok((traced, choice)) => {
+        let kept = self.parts.auto_pass.filter(|_| options.pass == TracePass::Auto);
+        let chosen = match kept {
+            Some(pass) => Ok(Options { pass, ..*options }),
+            None => resolve_pass(&self.parts.gpu, options, self.parts.renderer.source()).map(|(traced, choice)| {
                 self.parts.pass_choice = choice.reason;
+                self.parts.auto_pass = (options.pass == TracePass::Auto).then_some(traced.pass);
                 traced
-            }
+            }),
+        };
+        let traced = match chosen {
+            Ok(traced) => traced,
             Err(error) => {
                 let note = format!("PASS = \"auto\" could not time the passes ({error}); the fragment pass traces");
                 self.title.show(note, Instant::now());

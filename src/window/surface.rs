@@ -8,7 +8,7 @@ use std::sync::Arc;
 use anyhow::{anyhow, Context as _};
 use winit::window::Window;
 
-use crate::config::{Options, PresentMode};
+use crate::config::{Options, PresentMode, TracePass};
 use crate::gpu::{self, Gpu};
 use crate::measure::pass_choice::resolve_pass;
 use crate::render::{Renderer, WgslSource};
@@ -28,6 +28,9 @@ pub struct GpuParts {
     offered_present_modes: Vec<wgpu::PresentMode>,
     /// Which pass traces, and why (`PASS = "auto"` chooses by the adapter).
     pub pass_choice: String,
+    /// The pass `PASS = "auto"` chose, kept while PASS stays "auto", so
+    /// that editing another option does not time the passes again.
+    pub auto_pass: Option<TracePass>,
 }
 
 impl GpuParts {
@@ -69,6 +72,7 @@ impl GpuParts {
                 .get_default_config(&gpu.adapter, physical.width.max(1), physical.height.max(1))
                 .ok_or_else(|| anyhow!("the adapter cannot present to this window"))?
         };
+        let auto = options.pass == TracePass::Auto;
         let (options, choice) = resolve_pass(&gpu, options, shader)?;
         let renderer = Renderer::new(&gpu.device, view_format, &options, shader);
         Ok(Self {
@@ -81,6 +85,7 @@ impl GpuParts {
             surface_accepts_copies,
             offered_present_modes,
             pass_choice: choice.reason,
+            auto_pass: auto.then_some(choice.pass),
         })
     }
 

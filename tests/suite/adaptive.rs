@@ -2,7 +2,9 @@
 //! bounds the adaptive issue sets, at many times and mouse positions, with
 //! thin features and highlights among them, and never a NaN.
 
-use crate::common::{gpu, render};
+use crate::common::{
+    gpu, render, within_adaptive_bounds, ADAPTIVE_DIFFERING_FRACTION, ADAPTIVE_FLIP_MEAN, ADAPTIVE_MAX_LEVELS,
+};
 use spheres::config::{AntialiasingMode, Options, TracePass};
 use spheres::measure::compare::{self, Difference};
 use spheres::render::{OffscreenRenderer, LINEAR_FORMAT};
@@ -39,7 +41,7 @@ fn adaptive_frames_match_the_grid_at_many_instants() {
         "{cases} frames: max {worst} levels, at most {:.4} % off by more than 2, FLIP at most {flip:.6}",
         differing * 100.0
     );
-    assert!(worst <= 4 && differing <= 0.0001 && flip <= 0.001);
+    assert!(worst <= ADAPTIVE_MAX_LEVELS && differing <= ADAPTIVE_DIFFERING_FRACTION && flip <= ADAPTIVE_FLIP_MEAN);
 }
 
 /// Sizes at which the spheres, their shadows and their reflections are a
@@ -55,10 +57,15 @@ fn thin_features_between_pixel_centres_are_kept() {
             let difference = both(Options::default(), size, time, mouse_x);
             eprintln!("{size:?} time {time:.1}, mouse {mouse_x}: {difference}");
             worst = worst.max(difference.max_level_difference);
-            assert!(difference.max_level_difference <= 4 && difference.flip_mean <= 0.001, "{size:?}: {difference}");
+            // One pixel is more than 0.01 % of these frames, so the share
+            // of pixels is left out here.
+            assert!(
+                difference.max_level_difference <= ADAPTIVE_MAX_LEVELS && difference.flip_mean <= ADAPTIVE_FLIP_MEAN,
+                "{size:?}: {difference}"
+            );
         }
     }
-    assert!(worst <= 4, "largest difference {worst} levels");
+    assert!(worst <= ADAPTIVE_MAX_LEVELS, "largest difference {worst} levels");
 }
 
 /// Highlights alone (DEPTH 1: no reflections to hide them in) and the
@@ -70,12 +77,7 @@ fn highlights_and_deep_reflections_match_the_grid() {
             let options = Options { depth, ..Options::default() };
             let difference = both(options, (320, 180), time, mouse_x);
             eprintln!("DEPTH {depth}, time {time}, mouse {mouse_x}: {difference}");
-            assert!(
-                difference.max_level_difference <= 4
-                    && difference.differing_fraction <= 0.0001
-                    && difference.flip_mean <= 0.001,
-                "DEPTH {depth}, time {time}: {difference}"
-            );
+            assert!(within_adaptive_bounds(&difference), "DEPTH {depth}, time {time}: {difference}");
         }
     }
 }

@@ -11,6 +11,21 @@ use spheres::gpu::Gpu;
 use spheres::measure::compare::{self, Difference};
 use spheres::render as offscreen;
 
+/// The adaptive antialiasing issue's bounds on a frame against the grid's
+/// frame of the same instant: the largest difference in 8-bit levels, the
+/// share of pixels off by more than 2 levels, and the mean FLIP error.
+pub const ADAPTIVE_MAX_LEVELS: u8 = 4;
+pub const ADAPTIVE_DIFFERING_FRACTION: f64 = 0.0001;
+pub const ADAPTIVE_FLIP_MEAN: f32 = 0.001;
+
+/// Whether an adaptive frame's `difference` from its grid frame (from
+/// `compare(grid, adaptive, 2)`) keeps all three bounds.
+pub fn within_adaptive_bounds(difference: &Difference) -> bool {
+    difference.max_level_difference <= ADAPTIVE_MAX_LEVELS
+        && difference.differing_fraction <= ADAPTIVE_DIFFERING_FRACTION
+        && difference.flip_mean <= ADAPTIVE_FLIP_MEAN
+}
+
 /// The environment variable that re-blesses golden images.
 pub const BLESS_VARIABLE: &str = "SPHERES_BLESS";
 

@@ -8,7 +8,7 @@
 
 use std::path::{Path, PathBuf};
 
-use crate::common::{compare_with_golden, LAVAPIPE};
+use crate::common::{compare_with_golden, within_adaptive_bounds, LAVAPIPE};
 use crate::golden_frames;
 use crate::reference_match::check_against_reference;
 use spheres::measure::compare;
@@ -54,12 +54,7 @@ fn other_adapters_adaptive_frames_match_their_grid() {
                 let adapted = load(adapter, &format!("adaptive_{name}"), pass);
                 let difference = compare::compare(&grid, &adapted, 2);
                 eprintln!("{adapter} adaptive {name} ({pass}) against its grid frame: {difference}");
-                assert!(
-                    difference.max_level_difference <= 4
-                        && difference.differing_fraction <= 0.0001
-                        && difference.flip_mean <= 0.001,
-                    "{adapter} adaptive {name} ({pass}): {difference}"
-                );
+                assert!(within_adaptive_bounds(&difference), "{adapter} adaptive {name} ({pass}): {difference}");
             }
         }
     }
