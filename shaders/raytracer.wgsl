@@ -480,22 +480,36 @@ fn in_shadow(scene: Scene, point: vec3<f32>, to_light: vec3<f32>) -> bool {
     return occluded;
 }
 
-/// Colour of `point` on `sphere` under the Phong model (Formeln 12–19), lit
-/// from `to_light` unless `shadowed`. In shadow only the ambient term remains
-/// (Formel 19): the port follows the document here, not the original's
-/// comma-expression slip that let a shadowed reflection keep the previous
-/// bounce's diffuse term.
-fn shade(sphere: Sphere, point: vec3<f32>, normal: vec3<f32>, camera_position: vec3<f32>,
-         to_light: vec3<f32>, shadowed: bool) -> vec3<f32> {
+/// The Phong model's directions at a hit (Formeln 15–18), computed once for
+/// the shading and the probe's highlight test.
+struct Lighting {
+    to_light: vec3<f32>,
+    to_camera: vec3<f32>,
+    reflected_light: vec3<f32>,
+    /// The specular term before its strength: pow(max(0, R·V), shininess).
+    specular: f32,
+}
+
+fn lighting(sphere: Sphere, point: vec3<f32>, normal: vec3<f32>, camera_position: vec3<f32>) -> Lighting {
+    let to_light = normalize(LIGHT_POSITION - point);
+    // The camera position serves every bounce, also for reflected rays, as
+    // in the original.
+    let to_camera = normalize(camera_position - point);
+    let reflected_light = normalize(reflect(-to_light, normal));
+    let specular = pow(max(0.0, dot(reflected_light, to_camera)), sphere.shininess);
+    return Lighting(to_light, to_camera, reflected_light, specular);
+}
+
+/// Colour of a point on `sphere` with `normal` under the Phong model
+/// (Formeln 12–19), lit unless `shadowed`. In shadow only the ambient term
+/// remains (Formel 19): the port follows the document here, not the
+/// original's comma-expression slip that let a shadowed reflection keep the
+/// previous bounce's diffuse term.
+fn shade(sphere: Sphere, normal: vec3<f32>, light: Lighting, shadowed: bool) -> vec3<f32> {
     var intensity = sphere.ambient_strength;
     if !shadowed {
-        let diffuse = max(0.0, dot(to_light, normal));
-        // Formeln 15–18. The camera position serves every bounce, also for
-        // reflected rays, as in the original.
-        let to_camera = normalize(camera_position - point);
-        let reflected_light = normalize(reflect(-to_light, normal));
-        let specular = pow(max(0.0, dot(reflected_light, to_camera)), sphere.shininess);
-        intensity += diffuse + sphere.specular_strength * specular;
+        let diffuse = max(0.0, dot(light.to_light, normal));
+        intensity += diffuse + sphere.specular_strength * light.specular;
     }
     return sphere.colour * LIGHT_COLOUR * intensity;
 }
@@ -543,9 +557,10 @@ fn trace_ray(scene: Scene, camera_position: vec3<f32>,
         let sphere = scene_sphere(scene, u32(hit.sphere_index));
         let point = origin + direction * hit.distance;
         let normal = surface_normal(sphere, point);
-        let to_light = normalize(LIGHT_POSITION - point);
+        let light = lighting(sphere, point, normal, camera_position);
+        let to_light = light.to_light;
         let shadowed = in_shadow(scene, point, to_light);
-        let hit_colour = shade(sphere, point, normal, camera_position, to_light, shadowed);
+        let hit_colour = shade(sphere, normal, light, shadowed);
         if probing {
             path = extend_path(path, u32(hit.sphere_index + 1) | (u32(shadowed) << 4u));
             // The cone's radius across the ray where it arrives, and the
@@ -553,7 +568,7 @@ fn trace_ray(scene: Scene, camera_position: vec3<f32>,
             let across = cone.width + cone.spread * hit.distance;
             let along_surface = across / max(abs(dot(direction, normal)), GRAZING_COSINE);
             if !near_edge && weight * BRIGHTEST_HIT >= EDGE_LEVEL {
-                near_edge = cone_may_differ(scene, hit, left_sphere, origin, direction, point, normal, to_light,
+                near_edge = cone_may_differ(scene, hit, left_sphere, origin, direction, point, normal, light,
                                             cone, across, along_surface, camera_position, weight);
             }
             // A sphere of radius r turns the normals across a footprint of
@@ -666,16 +681,6 @@ fn cone_surely_hits(quadratic: Quadratic, radius: f32, width: f32, t_max: f32) -
     return radius > width && shrunk.c > 0.0 && enters_before(shrunk, t_max);
 }
 
-/// How far `point` lies outside `sphere`'s surface (negative inside),
-/// without cancellation for huge spheres: |q + r·n| − r with q = point −
-/// anchor, written as (q·q + 2r q·n) / (|q + r·n| + r).
-fn distance_to_surface(sphere: Sphere, point: vec3<f32>) -> f32 {
-    let from_anchor = point - sphere.anchor;
-    let to_centre_length = length(from_anchor + sphere.radius * sphere.facing);
-    return (dot(from_anchor, from_anchor) + 2.0 * sphere.radius * dot(from_anchor, sphere.facing))
-           / (to_centre_length + sphere.radius);
-}
-
 /// Whether some ray of the cone that arrives around `point` on the hit
 /// sphere may see something else than the axis: another first hit, another
 /// shadow, or a brighter highlight. `across` is the cone's radius across the
@@ -683,8 +688,9 @@ fn distance_to_surface(sphere: Sphere, point: vec3<f32>) -> f32 {
 /// the bounce's share of the pixel. The cone leaves `left_sphere` (−1: the
 /// camera), which, being convex, none of its rays can hit again.
 fn cone_may_differ(scene: Scene, hit: Hit, left_sphere: i32, origin: vec3<f32>, direction: vec3<f32>,
-                   point: vec3<f32>, normal: vec3<f32>, to_light: vec3<f32>, cone: Cone, across: f32,
+                   point: vec3<f32>, normal: vec3<f32>, light: Lighting, cone: Cone, across: f32,
                    along_surface: f32, camera_position: vec3<f32>, weight: f32) -> bool {
+    let to_light = light.to_light;
     let hit_index = u32(hit.sphere_index);
     let sphere = scene_sphere(scene, hit_index);
     // Another first hit: the cone slips off the hit sphere's silhouette...
@@ -702,14 +708,17 @@ fn cone_may_differ(scene: Scene, hit: Hit, left_sphere: i32, origin: vec3<f32>, 
     // ...or lands so close to a wall that part of it lands there (a corner;
     // from inside the room a wall can come before the hit only there). The
     // footprint is an ellipse on the surface: `along_surface` in the
-    // direction the ray runs along it, `across` crosswise.
+    // direction the ray runs along it, `across` crosswise. The distance to
+    // a wall is taken to its anchor's tangent plane: the wall sphere lies
+    // wholly behind that plane, so no point of the room is nearer to the
+    // wall than to the plane, and the test can only flag more.
     let lengthwise = normalize(direction - dot(direction, normal) * normal + 1e-6 * normal.yzx);
     let crosswise = cross(normal, lengthwise);
     for (var index = BOUNCING_SPHERE_COUNT; index < SPHERE_COUNT; index++) {
         let wall = scene_sphere(scene, index);
         let towards_wall = -wall.facing;
         let reach_towards = along_surface * abs(dot(lengthwise, towards_wall)) + across * abs(dot(crosswise, towards_wall));
-        let wall_near = distance_to_surface(wall, point) < reach_towards;
+        let wall_near = dot(point - wall.anchor, wall.facing) < reach_towards;
         differs = differs | (index != hit_index && i32(index) != left_sphere && wall_near);
     }
     // Another shadow: where the hit sphere turns away from the light (or
@@ -746,15 +755,13 @@ fn cone_may_differ(scene: Scene, hit: Hit, left_sphere: i32, origin: vec3<f32>, 
     // directions to light and camera turn a little; the highlight's peak may
     // lie that much closer than at the axis: cos(a − turn) = cos a cos turn
     // + sin a sin turn, with cos and sin of the small turn to second order.
-    let to_camera = normalize(camera_position - point);
-    let reflected_light = normalize(reflect(-to_light, normal));
-    let cosine = clamp(dot(reflected_light, to_camera), -1.0, 1.0);
+    let cosine = clamp(dot(light.reflected_light, light.to_camera), -1.0, 1.0);
     let turn = min(CURVATURE_MARGIN * 2.0 * along_surface / sphere.radius + along_surface / light_distance
                    + along_surface / length(camera_position - point), 1.0);
     let sine = sqrt(max(0.0, 1.0 - cosine * cosine));
     let turned = select(cosine * (1.0 - 0.5 * turn * turn) + sine * turn, 1.0, sine <= turn);
     let brightest = pow(max(0.0, turned), sphere.shininess);
-    let at_axis = pow(max(0.0, cosine), sphere.shininess);
+    let at_axis = light.specular;
     let colour = sphere.colour * LIGHT_COLOUR;
     let strongest = max(colour.r, max(colour.g, colour.b)) * sphere.specular_strength * weight;
     // A highlight much wider than the turn (its lobe pow(cos a, n) is about
