@@ -1002,17 +1002,17 @@ fn resolve_easy(pixel: vec2<i32>) -> EasyPixel {
 fn resolve_full(frag_coord: vec2<f32>, centre: vec3<f32>, constants: FrameConstants) -> vec3<f32> {
     let scene = build_scene(constants.bounce_heights);
     let camera = constants.camera;
+    // The grid's nine samples in its order (i outer, j inner), the centre,
+    // fifth, from the probe. A loop over the eight others rather than over
+    // nine with the centre behind a branch: on lavapipe's SIMD a branch does
+    // not skip its other side, and the ninth trace cost 1/8 more.
     var sum = vec3<f32>(0.0);
-    for (var i = -1; i <= 1; i++) {
-        for (var j = -1; j <= 1; j++) {
-            if i == 0 && j == 0 {
-                sum += centre;
-            } else {
-                let offset = vec2<f32>(f32(i) * 0.3, f32(j) * 0.3);
-                let direction = primary_ray_direction(frag_coord + offset, frame.resolution, camera);
-                sum += trace(scene, camera.position, direction);
-            }
-        }
+    for (var other = 0u; other < 8u; other++) {
+        sum += select(vec3<f32>(0.0), centre, other == 4u);
+        let index = other + u32(other >= 4u);
+        let offset = vec2<f32>(f32(i32(index / 3u) - 1) * 0.3, f32(i32(index % 3u) - 1) * 0.3);
+        let direction = primary_ray_direction(frag_coord + offset, frame.resolution, camera);
+        sum += trace(scene, camera.position, direction);
     }
     var result = sum / 9.0;
     if ANTIALIASING_DEBUG {
