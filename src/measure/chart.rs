@@ -102,15 +102,20 @@ fn draw_into(pixels: &mut [u8], points: &[(&ChartPoint, f64, f64)], title: &str)
         .draw_series(LineSeries::new(front, ShapeStyle::from(&RED).stroke_width(2)))?
         .label("Pareto front")
         .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], RED.stroke_width(2)));
-    for (index, (point, time, error)) in points.iter().enumerate() {
+    let anchors: Vec<(i32, i32, i32)> = points
+        .iter()
+        .map(|(point, time, error)| {
+            let (x, y) = chart.backend_coord(&(*time, *error));
+            (x, y, LABEL_CHAR_WIDTH * point.label.chars().count() as i32)
+        })
+        .collect();
+    for ((point, time, error), label_y) in points.iter().zip(place_labels(&anchors)) {
         let colour = if point.on_front { RED } else { BLUE };
-        // A dot with its label beside it, offset in pixels; labels of points
-        // that nearly coincide (the same error at close times) are stacked
-        // upwards instead of printed over each other.
-        let crowd = points[..index].iter().filter(|(_, t, e)| near(*t, *time, 0.5) && near(*e, *error, 0.03)).count();
-        let label_y = -5 - 14 * crowd as i32;
+        // A label moved up is tied to its dot by a thin line.
+        let leader = if label_y < LABEL_BESIDE { vec![(0, 0), (6, label_y + LABEL_LINE / 2)] } else { vec![] };
         let marker = EmptyElement::at((*time, *error))
             + Circle::new((0, 0), 5, colour.filled())
+            + PathElement::new(leader, colour.mix(0.5).stroke_width(1))
             + Text::new(point.label.clone(), (8, label_y), ("sans-serif", 13).into_font().color(&BLACK));
         chart.draw_series(std::iter::once(marker))?;
     }
@@ -124,11 +129,64 @@ fn draw_into(pixels: &mut [u8], points: &[(&ChartPoint, f64, f64)], title: &str)
     Ok(())
 }
 
-/// Whether two positive values lie within `ratio` of each other on a log scale.
-fn near(a: f64, b: f64, ratio: f64) -> bool {
-    (a.ln() - b.ln()).abs() < ratio
+/// A label's line height and (an upper bound of) its characters' width in
+/// pixels, in the 13-pixel sans-serif the labels use.
+const LABEL_LINE: i32 = 14;
+const LABEL_CHAR_WIDTH: i32 = 7;
+/// A label's top beside its dot, in pixels from the dot's centre.
+const LABEL_BESIDE: i32 = -5;
+
+/// Where each label goes, as its top's offset in pixels from its dot, for
+/// dots at pixel `(x, y)` with labels `width` pixels wide: beside the dot,
+/// or, where that would cover a label placed before, as many lines up as
+/// it takes to be free.
+fn place_labels(anchors: &[(i32, i32, i32)]) -> Vec<i32> {
+    let mut placed: Vec<(i32, i32, i32, i32)> = Vec::new();
+    anchors
+        .iter()
+        .map(|&(x, y, width)| {
+            let left = x + 8;
+            let covers = |top: i32| {
+                placed.iter().any(|&(l, t, r, b)| left < r && left + width > l && top < b && top + LABEL_LINE > t)
+            };
+            let mut offset = LABEL_BESIDE;
+            while covers(y + offset) && offset > -20 * LABEL_LINE {
+                offset -= LABEL_LINE;
+            }
+            placed.push((left, y + offset, left + width, y + offset + LABEL_LINE));
+            offset
+        })
+        .collect()
 }
 
 fn bounds(values: impl Iterator<Item = f64>) -> (f64, f64) {
     values.fold((f64::INFINITY, f64::NEG_INFINITY), |(low, high), value| (low.min(value), high.max(value)))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Dots that crowd each other (the sweep's adaptive points sit at the
+    /// grid's error a few pixels apart) get labels that cover none of the
+    /// others; a lone dot keeps its label beside it.
+    #[test]
+    fn crowded_labels_do_not_cover_each_other() {
+        let anchors = [(400, 300, 210), (404, 301, 190), (430, 299, 250), (700, 302, 120), (100, 100, 80)];
+        let offsets = place_labels(&anchors);
+        let boxes: Vec<(i32, i32, i32, i32)> = anchors
+            .iter()
+            .zip(&offsets)
+            .map(|(&(x, y, width), offset)| (x + 8, y + offset, x + 8 + width, y + offset + LABEL_LINE))
+            .collect();
+        for (i, a) in boxes.iter().enumerate() {
+            for b in &boxes[i + 1..] {
+                let overlap = a.0 < b.2 && a.2 > b.0 && a.1 < b.3 && a.3 > b.1;
+                assert!(!overlap, "{a:?} and {b:?} overlap (offsets {offsets:?})");
+            }
+        }
+        assert_eq!(offsets[0], LABEL_BESIDE);
+        assert_eq!(offsets[4], LABEL_BESIDE);
+        assert!(offsets[1] < LABEL_BESIDE && offsets[2] < LABEL_BESIDE, "{offsets:?}");
+    }
 }
