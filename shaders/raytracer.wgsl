@@ -822,6 +822,13 @@ fn vs_main(@builtin(vertex_index) vertex_index: u32) -> FullScreenVertex {
     );
 }
 
+/// Offset in pixels of the seed's antialiasing sample `index` (0 to 8) from
+/// the pixel's centre: a 3 × 3 grid 0.3 px apart, x in the outer order
+/// (−1, 0, 1) and y in the inner, as the original loops; 4 is the centre.
+fn grid_sample_offset(index: u32) -> vec2<f32> {
+    return vec2<f32>(f32(i32(index / 3u) - 1) * 0.3, f32(i32(index % 3u) - 1) * 0.3);
+}
+
 /// Colour of the pixel whose centre is at `frag_coord` (Shadertoy's
 /// convention: origin bottom-left), shared by both entry points.
 fn pixel_colour(pixel_centre: vec2<f32>, constants: FrameConstants) -> vec3<f32> {
@@ -843,12 +850,9 @@ fn pixel_colour(pixel_centre: vec2<f32>, constants: FrameConstants) -> vec3<f32>
         colour /= cells * cells;
     } else if ANTIALIASING_ENABLED {
         // Chapter 9: nine samples 0.3 px apart, averaged with equal weight.
-        for (var i = -1; i <= 1; i++) {
-            for (var j = -1; j <= 1; j++) {
-                let offset = vec2<f32>(f32(i) * 0.3, f32(j) * 0.3);
-                let direction = primary_ray_direction(frag_coord + offset, resolution, camera);
-                colour += trace(scene, camera.position, direction);
-            }
+        for (var index = 0u; index < 9u; index++) {
+            let direction = primary_ray_direction(frag_coord + grid_sample_offset(index), resolution, camera);
+            colour += trace(scene, camera.position, direction);
         }
         colour /= 9.0;
     } else {
@@ -981,13 +985,14 @@ fn resolve_easy(pixel: vec2<i32>) -> EasyPixel {
     }
     let along_x = around[3] + around[5] - 2.0 * colour;
     let along_y = around[1] + around[7] - 2.0 * colour;
-    let within_range = all((highest - lowest) * 255.0 <= vec3<f32>(ANTIALIASING_THRESHOLD));
+    let range = (highest - lowest) * 255.0;
+    let within_range = all(range <= vec3<f32>(ANTIALIASING_THRESHOLD));
     let bend = abs(along_x) + abs(along_y)
              + abs(around[0] + around[2] - 2.0 * around[1] - along_x)
              + abs(around[6] + around[8] - 2.0 * around[7] - along_x)
              + abs(around[0] + around[6] - 2.0 * around[3] - along_y)
              + abs(around[2] + around[8] - 2.0 * around[5] - along_y);
-    let nearly_quadratic = sharing == 0x1ffu && all((highest - lowest) * 255.0 <= vec3<f32>(2.0 * ANTIALIASING_THRESHOLD))
+    let nearly_quadratic = sharing == 0x1ffu && all(range <= vec3<f32>(2.0 * ANTIALIASING_THRESHOLD))
                          && all(0.03 * 255.0 * bend <= vec3<f32>(ANTIALIASING_THRESHOLD / 3.0));
     let agrees = (centre.w & NEAR_EDGE_BIT) == 0u && (within_range || nearly_quadratic);
     let row_shares = (sharing & 0x28u) == 0x28u;
@@ -1010,8 +1015,7 @@ fn resolve_full(frag_coord: vec2<f32>, centre: vec3<f32>, constants: FrameConsta
     for (var other = 0u; other < 8u; other++) {
         sum += select(vec3<f32>(0.0), centre, other == 4u);
         let index = other + u32(other >= 4u);
-        let offset = vec2<f32>(f32(i32(index / 3u) - 1) * 0.3, f32(i32(index % 3u) - 1) * 0.3);
-        let direction = primary_ray_direction(frag_coord + offset, frame.resolution, camera);
+        let direction = primary_ray_direction(frag_coord + grid_sample_offset(index), frame.resolution, camera);
         sum += trace(scene, camera.position, direction);
     }
     var result = sum / 9.0;

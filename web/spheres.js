@@ -285,7 +285,9 @@ class Raytracer {
       format: PROBE_FORMAT,
       usage: GPUTextureUsage.RENDER_ATTACHMENT | GPUTextureUsage.TEXTURE_BINDING,
     });
-    this.marks = this.device.createTexture({ size, format: MARK_FORMAT, usage: GPUTextureUsage.RENDER_ATTACHMENT });
+    this.marks = this.device
+      .createTexture({ size, format: MARK_FORMAT, usage: GPUTextureUsage.RENDER_ATTACHMENT })
+      .createView();
     const probeView = this.probes.createView();
     this.bindGroups[1] = this.passes[1].map((pipeline) => this.bindGroup(pipeline, [{ binding: 2, resource: probeView }]));
   }
@@ -304,7 +306,7 @@ class Raytracer {
       const pass = encoder.beginRenderPass({
         colorAttachments: [{ view: targets[index], loadOp: 'clear', storeOp: 'store', clearValue: [0, 0, 0, 1] }],
         depthStencilAttachment: marked
-          ? { view: this.marks.createView(), depthLoadOp: 'clear', depthClearValue: 1, depthStoreOp: 'discard' }
+          ? { view: this.marks, depthLoadOp: 'clear', depthClearValue: 1, depthStoreOp: 'discard' }
           : undefined,
         timestampWrites: this.timer ? this.timer.passWrites(index, this.passes.length) : undefined,
       });

@@ -14,7 +14,9 @@
 
 use std::cell::RefCell;
 
-use super::full_screen::{draw_full_screen, full_screen_pipeline, full_screen_pipeline_with_depth};
+use super::full_screen::{
+    draw_full_screen, draw_full_screen_in_turn, full_screen_pipeline, full_screen_pipeline_with_depth,
+};
 use super::shader::{self, WgslSource};
 use super::texture::create_frame_texture;
 use super::tracer::{PassTimestamps, Tracer};
@@ -92,7 +94,16 @@ impl AdaptiveTracer {
             bind_group_layouts: &[Some(&resolve_layout)],
             immediate_size: 0,
         });
-        let resolve_pipeline = |entry, depth_stencil| {
+        // The cheap half writes every pixel's mark; the full path passes
+        // where its triangle's depth 0 is less than the mark.
+        let resolve_pipeline = |entry, writes_marks, depth_compare| {
+            let depth_stencil = wgpu::DepthStencilState {
+                format: MARK_FORMAT,
+                depth_write_enabled: Some(writes_marks),
+                depth_compare: Some(depth_compare),
+                stencil: wgpu::StencilState::default(),
+                bias: wgpu::DepthBiasState::default(),
+            };
             full_screen_pipeline_with_depth(
                 device,
                 &resolve_pipeline_layout,
@@ -103,26 +114,8 @@ impl AdaptiveTracer {
                 Some(depth_stencil),
             )
         };
-        let easy_pipeline = resolve_pipeline(
-            shader::RESOLVE_EASY_ENTRY,
-            wgpu::DepthStencilState {
-                format: MARK_FORMAT,
-                depth_write_enabled: Some(true),
-                depth_compare: Some(wgpu::CompareFunction::Always),
-                stencil: wgpu::StencilState::default(),
-                bias: wgpu::DepthBiasState::default(),
-            },
-        );
-        let full_pipeline = resolve_pipeline(
-            shader::RESOLVE_FULL_ENTRY,
-            wgpu::DepthStencilState {
-                format: MARK_FORMAT,
-                depth_write_enabled: Some(false),
-                depth_compare: Some(wgpu::CompareFunction::Less),
-                stencil: wgpu::StencilState::default(),
-                bias: wgpu::DepthBiasState::default(),
-            },
-        );
+        let easy_pipeline = resolve_pipeline(shader::RESOLVE_EASY_ENTRY, true, wgpu::CompareFunction::Always);
+        let full_pipeline = resolve_pipeline(shader::RESOLVE_FULL_ENTRY, false, wgpu::CompareFunction::Less);
         let probes = create_probe_texture(device, &resolve_layout, &uniforms.buffer, (1, 1));
         Self {
             device: device.clone(),
@@ -158,29 +151,14 @@ impl Tracer for AdaptiveTracer {
             &self.uniforms.bind_group,
             timestamps.map(|t| t.first_half().render_pass()),
         );
-        let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
-            label: Some("adaptive resolve"),
-            color_attachments: &[Some(wgpu::RenderPassColorAttachment {
-                view: target,
-                depth_slice: None,
-                resolve_target: None,
-                // The first draw writes every pixel.
-                ops: wgpu::Operations { load: wgpu::LoadOp::Clear(wgpu::Color::BLACK), store: wgpu::StoreOp::Store },
-            })],
-            depth_stencil_attachment: Some(wgpu::RenderPassDepthStencilAttachment {
-                view: &probes.marks,
-                depth_ops: Some(wgpu::Operations { load: wgpu::LoadOp::Clear(1.0), store: wgpu::StoreOp::Discard }),
-                stencil_ops: None,
-            }),
-            timestamp_writes: timestamps.map(|t| t.second_half().render_pass()),
-            occlusion_query_set: None,
-            multiview_mask: None,
-        });
-        pass.set_bind_group(0, &probes.resolve_bind_group, &[]);
-        pass.set_pipeline(&self.easy_pipeline);
-        pass.draw(0..3, 0..1);
-        pass.set_pipeline(&self.full_pipeline);
-        pass.draw(0..3, 0..1);
+        draw_full_screen_in_turn(
+            encoder,
+            target,
+            Some(&probes.marks),
+            &[&self.easy_pipeline, &self.full_pipeline],
+            &probes.resolve_bind_group,
+            timestamps.map(|t| t.second_half().render_pass()),
+        );
     }
 }
 

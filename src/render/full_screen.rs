@@ -61,21 +61,43 @@ pub fn draw_full_screen(
     bind_group: &wgpu::BindGroup,
     timestamp_writes: Option<wgpu::RenderPassTimestampWrites<'_>>,
 ) {
+    draw_full_screen_in_turn(encoder, target, None, &[pipeline], bind_group, timestamp_writes);
+}
+
+/// One render pass that draws the full-screen triangle of each of
+/// `pipelines` in turn over all of `target`, with `depth`, when given, as
+/// the depth buffer their tests share: cleared to 1 and not kept after the
+/// pass.
+pub fn draw_full_screen_in_turn(
+    encoder: &mut wgpu::CommandEncoder,
+    target: &wgpu::TextureView,
+    depth: Option<&wgpu::TextureView>,
+    pipelines: &[&wgpu::RenderPipeline],
+    bind_group: &wgpu::BindGroup,
+    timestamp_writes: Option<wgpu::RenderPassTimestampWrites<'_>>,
+) {
     let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
         label: Some("full-screen pass"),
         color_attachments: &[Some(wgpu::RenderPassColorAttachment {
             view: target,
             depth_slice: None,
             resolve_target: None,
-            // Every pixel is written, so the old contents need not be loaded.
+            // The first draw writes every pixel, so the old contents need
+            // not be loaded.
             ops: wgpu::Operations { load: wgpu::LoadOp::Clear(wgpu::Color::BLACK), store: wgpu::StoreOp::Store },
         })],
-        depth_stencil_attachment: None,
+        depth_stencil_attachment: depth.map(|view| wgpu::RenderPassDepthStencilAttachment {
+            view,
+            depth_ops: Some(wgpu::Operations { load: wgpu::LoadOp::Clear(1.0), store: wgpu::StoreOp::Discard }),
+            stencil_ops: None,
+        }),
         timestamp_writes,
         occlusion_query_set: None,
         multiview_mask: None,
     });
-    pass.set_pipeline(pipeline);
     pass.set_bind_group(0, bind_group, &[]);
-    pass.draw(0..3, 0..1);
+    for pipeline in pipelines {
+        pass.set_pipeline(pipeline);
+        pass.draw(0..3, 0..1);
+    }
 }
