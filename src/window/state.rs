@@ -16,7 +16,7 @@ use super::keys::{self, Action, FRAME_STEP};
 use super::mouse::ShadertoyMouse;
 use super::panel::{Panel, PanelRequest, PanelView};
 use super::scale::{traced_size, Scaler};
-use super::surface::GpuParts;
+use super::surface::{remembered_pass, GpuParts};
 use super::title::{Activity, TitleBar};
 use crate::config::{AntialiasingMode, Options, TracePass};
 use crate::measure::pass_choice::resolve_pass;
@@ -178,7 +178,7 @@ impl WindowState {
             Some(pass) => Ok(Options { pass, ..*options }),
             None => resolve_pass(&self.parts.gpu, options, self.parts.renderer.source()).map(|(traced, choice)| {
                 self.parts.pass_choice = choice.reason;
-                self.parts.auto_pass = (options.pass == TracePass::Auto).then_some(traced.pass);
+                self.parts.auto_pass = remembered_pass(options.pass, traced.pass);
                 traced
             }),
         };

@@ -72,7 +72,7 @@ impl GpuParts {
                 .get_default_config(&gpu.adapter, physical.width.max(1), physical.height.max(1))
                 .ok_or_else(|| anyhow!("the adapter cannot present to this window"))?
         };
-        let auto = options.pass == TracePass::Auto;
+        let asked_pass = options.pass;
         let (options, choice) = resolve_pass(&gpu, options, shader)?;
         let renderer = Renderer::new(&gpu.device, view_format, &options, shader);
         Ok(Self {
@@ -85,7 +85,7 @@ impl GpuParts {
             surface_accepts_copies,
             offered_present_modes,
             pass_choice: choice.reason,
-            auto_pass: auto.then_some(choice.pass),
+            auto_pass: remembered_pass(asked_pass, choice.pass),
         })
     }
 
@@ -162,6 +162,14 @@ fn choose_formats(formats: &[wgpu::TextureFormat]) -> Option<(wgpu::TextureForma
         .map(|format| (format, format.remove_srgb_suffix()))
 }
 
+/// What the window remembers of a pass `chosen` for PASS = `asked`: the
+/// pass "auto" chose, kept while PASS stays "auto" so that the passes are
+/// not timed again at every change of the options; nothing for a pass asked
+/// for by name.
+pub fn remembered_pass(asked: TracePass, chosen: TracePass) -> Option<TracePass> {
+    (asked == TracePass::Auto).then_some(chosen)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -190,3 +198,4 @@ mod tests {
         assert_eq!(choose_formats(&[Rgba16Float]), None);
     }
 }
+
