@@ -411,6 +411,11 @@ struct Hit {
     /// Index into the scene, or −1 for a ray that hits nothing.
     sphere_index: i32,
     distance: f32,
+    /// The sphere hit (any sphere for a miss). Carried along rather than
+    /// built again from its index: a switch whose index varies across
+    /// lavapipe's SIMD lanes runs every case, and that cost a tenth of the
+    /// frame, more than keeping the nearest candidate's properties does.
+    sphere: Sphere,
 }
 
 /// The nearest sphere along the ray (chapter 5): every sphere that can be
@@ -423,22 +428,24 @@ struct Hit {
 /// grazing angle, far beyond the room). So three walls are tried instead of
 /// six, chosen per ray without a branch; the nearest hit is the same.
 fn closest_hit(scene: Scene, origin: vec3<f32>, direction: vec3<f32>) -> Hit {
-    var hit = Hit(-1, NO_HIT);
+    var hit = Hit(-1, NO_HIT, scene_sphere(scene, 0u));
     for (var index = 0u; index < BOUNCING_SPHERE_COUNT; index++) {
-        hit = nearer_hit(hit, i32(index), sphere_intersect(scene_sphere(scene, index), origin, direction));
+        let sphere = scene_sphere(scene, index);
+        hit = nearer_hit(hit, i32(index), sphere, sphere_intersect(sphere, origin, direction));
     }
     let heading = vec3<bool>(direction.y > 0.0, direction.x > 0.0, direction.z > 0.0);
     for (var pair = 0u; pair < 3u; pair++) {
         let wall = room_wall(pair, heading[pair]);
-        hit = nearer_hit(hit, i32(wall.index), sphere_intersect(wall.sphere, origin, direction));
+        hit = nearer_hit(hit, i32(wall.index), wall.sphere, sphere_intersect(wall.sphere, origin, direction));
     }
     return hit;
 }
 
-/// `hit`, or sphere `index` at `distance` when that is a hit and nearer.
-fn nearer_hit(hit: Hit, index: i32, distance: f32) -> Hit {
+/// `hit`, or `sphere` (scene index `index`) at `distance` when that is a
+/// hit and nearer.
+fn nearer_hit(hit: Hit, index: i32, sphere: Sphere, distance: f32) -> Hit {
     if distance != NO_HIT && (distance < hit.distance || hit.distance == NO_HIT) {
-        return Hit(index, distance);
+        return Hit(index, distance, sphere);
     }
     return hit;
 }
@@ -486,7 +493,7 @@ struct Lighting {
     to_light: vec3<f32>,
     to_camera: vec3<f32>,
     reflected_light: vec3<f32>,
-    /// The specular term before its strength: pow(max(0, R·V), shininess).
+    /// The specular term before its strength: max(0, R·V) to the power shininess.
     specular: f32,
 }
 
@@ -570,7 +577,7 @@ fn trace_ray(scene: Scene, camera_position: vec3<f32>,
             path = extend_path(path, 0u);
             break;
         }
-        let sphere = scene_sphere(scene, u32(hit.sphere_index));
+        let sphere = hit.sphere;
         let point = origin + direction * hit.distance;
         let normal = surface_normal(sphere, point);
         let light = lighting(sphere, point, normal, camera_position);
@@ -708,7 +715,7 @@ fn cone_may_differ(scene: Scene, hit: Hit, left_sphere: i32, origin: vec3<f32>, 
                    along_surface: f32, camera_position: vec3<f32>, weight: f32) -> bool {
     let to_light = light.to_light;
     let hit_index = u32(hit.sphere_index);
-    let sphere = scene_sphere(scene, hit_index);
+    let sphere = hit.sphere;
     // Another first hit: the cone slips off the hit sphere's silhouette...
     let own = robust_quadratic(sphere, origin, direction);
     var differs = !cone_surely_hits(own, sphere.radius, across, FAR);
@@ -776,7 +783,7 @@ fn cone_may_differ(scene: Scene, hit: Hit, left_sphere: i32, origin: vec3<f32>, 
                    + along_surface / length(camera_position - point), 1.0);
     let sine = sqrt(max(0.0, 1.0 - cosine * cosine));
     let turned = select(cosine * (1.0 - 0.5 * turn * turn) + sine * turn, 1.0, sine <= turn);
-    let brightest = pow(max(0.0, turned), sphere.shininess);
+    let brightest = power_of_two_power(max(0.0, turned), sphere.shininess);
     let at_axis = light.specular;
     let colour = sphere.colour * LIGHT_COLOUR;
     let strongest = max(colour.r, max(colour.g, colour.b)) * sphere.specular_strength * weight;

@@ -198,4 +198,3 @@ mod tests {
         assert_eq!(choose_formats(&[Rgba16Float]), None);
     }
 }
-
