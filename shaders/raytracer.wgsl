@@ -52,6 +52,14 @@ override WALL_RADIUS: f32 = 9000.0;
 /// 1 "textbook", the original's quadratic (`sphere_intersect_textbook`).
 override INTERSECTION: u32 = 0u;
 const INTERSECTION_ROBUST: u32 = 0u;
+/// Set by the host for a CPU adapter (lavapipe, SwiftShader), whose SIMD
+/// runs every case of a switch whose index varies across its lanes and
+/// evaluates `pow` with polynomials: there the hit sphere is carried
+/// through `closest_hit` and the specular power taken by squaring, each
+/// about a tenth faster. A GPU looks the sphere up and calls `pow`, which
+/// its hardware does faster (an H100's grid: 5.99 ms at 3840×2160 against
+/// 8.04 with both; docs/speed.md).
+override CPU_ADAPTER: bool = false;
 /// Whether shadow rays also test the six room spheres. They cannot occlude
 /// the light (see `in_shadow`) once the walls are flat enough, so the host
 /// leaves this off; the tests turn it on to prove the frame unchanged.
@@ -411,10 +419,11 @@ struct Hit {
     /// Index into the scene, or −1 for a ray that hits nothing.
     sphere_index: i32,
     distance: f32,
-    /// The sphere hit (any sphere for a miss). Carried along rather than
-    /// built again from its index: a switch whose index varies across
-    /// lavapipe's SIMD lanes runs every case, and that cost a tenth of the
-    /// frame, more than keeping the nearest candidate's properties does.
+    /// On a CPU adapter, the sphere hit (any sphere for a miss), carried
+    /// along rather than built again from its index: a switch whose index
+    /// varies across lavapipe's SIMD lanes runs every case, which cost more
+    /// than keeping the nearest candidate's properties does. On a GPU the
+    /// properties would hold registers through the loop: see `hit_sphere`.
     sphere: Sphere,
 }
 
@@ -445,9 +454,26 @@ fn closest_hit(scene: Scene, origin: vec3<f32>, direction: vec3<f32>) -> Hit {
 /// hit and nearer.
 fn nearer_hit(hit: Hit, index: i32, sphere: Sphere, distance: f32) -> Hit {
     if distance != NO_HIT && (distance < hit.distance || hit.distance == NO_HIT) {
-        return Hit(index, distance, sphere);
+        return Hit(index, distance, select_carried(hit.sphere, sphere));
     }
     return hit;
+}
+
+/// `candidate` where the hit carries its sphere (CPU_ADAPTER), else the
+/// first sphere unchanged, so that nothing is carried.
+fn select_carried(carried: Sphere, candidate: Sphere) -> Sphere {
+    if CPU_ADAPTER {
+        return candidate;
+    }
+    return carried;
+}
+
+/// The sphere `hit` hit: carried on a CPU adapter, else looked up.
+fn hit_sphere(scene: Scene, hit: Hit) -> Sphere {
+    if CPU_ADAPTER {
+        return hit.sphere;
+    }
+    return scene_sphere(scene, u32(hit.sphere_index));
 }
 
 /// Unit normal at `point` on `sphere` (Formel 12). The robust form adds the
@@ -503,8 +529,17 @@ fn lighting(sphere: Sphere, point: vec3<f32>, normal: vec3<f32>, camera_position
     // in the original.
     let to_camera = normalize(camera_position - point);
     let reflected_light = normalize(reflect(-to_light, normal));
-    let specular = power_of_two_power(max(0.0, dot(reflected_light, to_camera)), sphere.shininess);
+    let specular = specular_power(max(0.0, dot(reflected_light, to_camera)), sphere.shininess);
     return Lighting(to_light, to_camera, reflected_light, specular);
+}
+
+/// `base` to the power `exponent`, as the adapter does it fastest (see
+/// CPU_ADAPTER).
+fn specular_power(base: f32, exponent: f32) -> f32 {
+    if CPU_ADAPTER {
+        return power_of_two_power(base, exponent);
+    }
+    return pow(base, exponent);
 }
 
 /// How many squarings `power_of_two_power` takes at most: to the power 128.
@@ -513,8 +548,8 @@ const SQUARINGS_MAX: u32 = 7u;
 /// `base` to the power `exponent`, for an exponent that is a power of two
 /// up to 2^SQUARINGS_MAX, as every shininess of the scene is (32 and 128):
 /// by squaring, seven multiplications, in place of pow's exp2(exponent ·
-/// log2(base)), which cost lavapipe a tenth of the grid's frame. Exact to
-/// a few ulps, as pow is (two of 691 200 pixels came out a level apart).
+/// log2(base)), which lavapipe evaluates with polynomials. Exact to a few
+/// ulps, as pow is (two of 691 200 pixels came out a level apart).
 fn power_of_two_power(base: f32, exponent: f32) -> f32 {
     var power = base;
     for (var squaring = 1u; squaring <= SQUARINGS_MAX; squaring++) {
@@ -577,7 +612,7 @@ fn trace_ray(scene: Scene, camera_position: vec3<f32>,
             path = extend_path(path, 0u);
             break;
         }
-        let sphere = hit.sphere;
+        let sphere = hit_sphere(scene, hit);
         let point = origin + direction * hit.distance;
         let normal = surface_normal(sphere, point);
         let light = lighting(sphere, point, normal, camera_position);
@@ -715,7 +750,7 @@ fn cone_may_differ(scene: Scene, hit: Hit, left_sphere: i32, origin: vec3<f32>, 
                    along_surface: f32, camera_position: vec3<f32>, weight: f32) -> bool {
     let to_light = light.to_light;
     let hit_index = u32(hit.sphere_index);
-    let sphere = hit.sphere;
+    let sphere = hit_sphere(scene, hit);
     // Another first hit: the cone slips off the hit sphere's silhouette...
     let own = robust_quadratic(sphere, origin, direction);
     var differs = !cone_surely_hits(own, sphere.radius, across, FAR);
@@ -783,7 +818,7 @@ fn cone_may_differ(scene: Scene, hit: Hit, left_sphere: i32, origin: vec3<f32>, 
                    + along_surface / length(camera_position - point), 1.0);
     let sine = sqrt(max(0.0, 1.0 - cosine * cosine));
     let turned = select(cosine * (1.0 - 0.5 * turn * turn) + sine * turn, 1.0, sine <= turn);
-    let brightest = power_of_two_power(max(0.0, turned), sphere.shininess);
+    let brightest = specular_power(max(0.0, turned), sphere.shininess);
     let at_axis = light.specular;
     let colour = sphere.colour * LIGHT_COLOUR;
     let strongest = max(colour.r, max(colour.g, colour.b)) * sphere.specular_strength * weight;

@@ -60,7 +60,7 @@ impl AdaptiveTracer {
         source: &WgslSource,
     ) -> Self {
         let module = source.create_module(device);
-        let constants = options.pipeline_constants();
+        let constants = shader::pipeline_constants(options, device);
         let uniform_size = std::mem::size_of::<FrameUniforms>();
         let stages = wgpu::ShaderStages::VERTEX_FRAGMENT;
         let uniforms = UniformBinding::new(device, "adaptive frame uniforms", stages, uniform_size);

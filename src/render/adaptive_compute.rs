@@ -100,7 +100,7 @@ impl AdaptiveComputeTracer {
     /// `options` must ask for adaptive antialiasing (see [`super::adapts`]).
     pub fn new(device: &wgpu::Device, options: &Options, source: &WgslSource) -> Self {
         let module = source.create_module(device);
-        let constants = options.pipeline_constants();
+        let constants = shader::pipeline_constants(options, device);
         let uniform_size = std::mem::size_of::<FrameUniforms>();
         let uniform = uniform_layout_entry(wgpu::ShaderStages::COMPUTE, uniform_size);
         let layout = |label: &str, entries: &[wgpu::BindGroupLayoutEntry]| {

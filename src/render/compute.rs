@@ -53,7 +53,7 @@ impl ComputeTracer {
             bind_group_layouts: &[Some(&layout)],
             immediate_size: 0,
         });
-        let constants = options.pipeline_constants();
+        let constants = shader::pipeline_constants(options, device);
         let pipeline = device.create_compute_pipeline(&wgpu::ComputePipelineDescriptor {
             label: Some("compute tracer"),
             layout: Some(&pipeline_layout),

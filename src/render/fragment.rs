@@ -38,7 +38,7 @@ impl FragmentTracer {
             &layout,
             (&module, shader::VERTEX_ENTRY),
             (&module, shader::FRAGMENT_ENTRY),
-            &options.pipeline_constants(),
+            &shader::pipeline_constants(options, device),
             target_format,
         );
         Self { pipeline, uniforms }

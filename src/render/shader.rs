@@ -38,6 +38,20 @@ pub const COPY_WGSL: &str = include_str!("../../shaders/copy.wgsl");
 /// Side of the compute entry point's square workgroup, as in `@workgroup_size`.
 pub const COMPUTE_WORKGROUP_SIDE: u32 = 8;
 
+/// The pipeline constant the host sets by the adapter rather than by the
+/// options: 1 on a CPU adapter such as lavapipe, whose SIMD favours other
+/// code than a GPU does (see `CPU_ADAPTER` in the shader).
+pub const CPU_ADAPTER: &str = "CPU_ADAPTER";
+
+/// The pipeline constants of `options` on `device`: the options' own and
+/// [`CPU_ADAPTER`].
+pub fn pipeline_constants(options: &crate::config::Options, device: &wgpu::Device) -> Vec<(&'static str, f64)> {
+    let mut constants = options.pipeline_constants();
+    let cpu = device.adapter_info().device_type == wgpu::DeviceType::Cpu;
+    constants.push((CPU_ADAPTER, f64::from(u8::from(cpu))));
+    constants
+}
+
 /// Why a shader cannot be used.
 #[derive(Debug, thiserror::Error)]
 pub enum ShaderError {
@@ -136,6 +150,7 @@ impl WgslSource {
             .pipeline_constants()
             .into_iter()
             .map(|(name, _)| name)
+            .chain([CPU_ADAPTER])
             .filter(|name| !overrides.contains(name))
             .collect();
         if !names.is_empty() {

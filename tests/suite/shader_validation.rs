@@ -1,6 +1,6 @@
 //! Every WGSL file parses and validates with naga, and the Rust side agrees
 //! with naga's view of the shader: the uniform block's size and offsets, and
-//! the names of the pipeline constants.
+//! the names of the pipeline constants, and which of them the adapter sets.
 
 use std::path::Path;
 
@@ -70,9 +70,25 @@ fn uniform_block_layout_matches_the_rust_struct() {
 fn every_option_is_a_pipeline_constant_of_the_shader() {
     let (module, _) = parse_and_validate(shader::RAYTRACER_WGSL, shader::RAYTRACER_PATH);
     let mut overrides: Vec<String> = module.overrides.iter().filter_map(|(_, o)| o.name.clone()).collect();
-    let mut constants: Vec<String> =
-        Options::default().pipeline_constants().iter().map(|(name, _)| name.to_string()).collect();
+    let gpu = crate::common::gpu();
+    let mut constants: Vec<String> = shader::pipeline_constants(&Options::default(), &gpu.device)
+        .iter()
+        .map(|(name, _)| name.to_string())
+        .collect();
     overrides.sort();
     constants.sort();
-    assert_eq!(overrides, constants, "the shader's overrides and the options the host sets");
+    assert_eq!(overrides, constants, "the shader's overrides and the constants the host sets");
+}
+
+#[test]
+fn lavapipe_is_told_it_is_a_cpu_adapter() {
+    // The shader takes the code that is faster on CPU SIMD only when told.
+    let gpu = crate::common::gpu();
+    let constants = shader::pipeline_constants(&Options::default(), &gpu.device);
+    let cpu = constants.iter().find(|(name, _)| *name == shader::CPU_ADAPTER).map(|(_, value)| *value);
+    let expected = if gpu.adapter.get_info().device_type == wgpu::DeviceType::Cpu { 1.0 } else { 0.0 };
+    assert_eq!(cpu, Some(expected), "{}", gpu.adapter_description());
+    if gpu.adapter.get_info().name.contains("llvmpipe") {
+        assert_eq!(cpu, Some(1.0), "lavapipe is a CPU adapter");
+    }
 }
