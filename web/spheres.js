@@ -199,7 +199,12 @@ async function createDevice() {
       fail(`The GPU device was lost (${info.message || info.reason}); reload the page.`);
     }
   });
-  return { device, timestamps };
+  // A software adapter (SwiftShader) is a CPU's SIMD, for which the shader
+  // has faster code (CPU_ADAPTER in shaders/raytracer.wgsl), as the native
+  // host picks for lavapipe.
+  const info = adapter.info || {};
+  const cpu = Boolean(info.isFallbackAdapter ?? adapter.isFallbackAdapter);
+  return { device, timestamps, cpu };
 }
 
 // The raytracer's passes for `format`, each a list of pipelines drawn in
@@ -207,7 +212,7 @@ async function createDevice() {
 // (settings.adaptive), the probe pass into an rgba32uint texture and the
 // resolve pass, whose first draw marks in a depth buffer the pixels that
 // its second draw traces in full, as src/render/adaptive.rs builds them.
-async function createPipelines(device, settings, format) {
+async function createPipelines(device, settings, format, cpu) {
   const shaderUrl = new URL('../shaders/raytracer.wgsl', location.href);
   const response = await fetch(shaderUrl, { cache: 'no-store' });
   if (!response.ok) {
@@ -219,7 +224,7 @@ async function createPipelines(device, settings, format) {
     throw new Error('shaders/raytracer.wgsl does not compile:\n' +
       errors.map((message) => `${message.lineNum}:${message.linePos}: ${message.message}`).join('\n'));
   }
-  const { constants } = settings;
+  const constants = { ...settings.constants, CPU_ADAPTER: cpu ? 1 : 0 };
   const pipeline = (entryPoint, targetFormat, depthStencil) => device.createRenderPipeline({
     label: entryPoint,
     layout: 'auto',
@@ -457,10 +462,10 @@ function animate(device, raytracer, format, settings) {
 
 async function main() {
   const settings = await fetchSettings();
-  const { device, timestamps } = await createDevice();
+  const { device, timestamps, cpu } = await createDevice();
   const still = settings.time !== null;
   const format = still || settings.present === 'copy' ? 'rgba8unorm' : navigator.gpu.getPreferredCanvasFormat();
-  const passes = await createPipelines(device, settings, format);
+  const passes = await createPipelines(device, settings, format, cpu);
   const raytracer = new Raytracer(device, passes, timestamps ? new PassTimer(device) : null);
   if (still) {
     await drawStill(device, raytracer, settings.time, settings.mouse || [0, 0, 0, 0]);
