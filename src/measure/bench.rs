@@ -14,7 +14,7 @@ use std::time::Instant;
 use crate::config::{AntialiasingMode, Options, TracePass};
 use crate::gpu::Gpu;
 use crate::render::{
-    create_frame_texture, AdaptiveComputeTracer, AdaptiveTracer, ComputeTracer, FragmentTracer, FrameInputs, GlslError,
+    create_frame_view, AdaptiveComputeTracer, AdaptiveTracer, ComputeTracer, FragmentTracer, FrameInputs, GlslError,
     OffscreenError, PassTimestamps, Renderer, ShadertoyHost, Tracer, WgslSource, COMPUTE_FORMAT,
 };
 
@@ -211,14 +211,13 @@ pub fn measure_side_by_side(
         return Err(MeasureError::BadSize { width: size.0, height: size.1, max });
     }
     let device = &gpu.device;
-    let texture = create_frame_texture(
+    let view = create_frame_view(
         device,
         "bench target",
         size,
         COMPUTE_FORMAT,
         wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::STORAGE_BINDING,
     );
-    let view = texture.create_view(&wgpu::TextureViewDescriptor::default());
     let trusted = gpu.adapter.get_info().device_type != wgpu::DeviceType::Cpu;
     let timestamps =
         (trusted && device.features().contains(wgpu::Features::TIMESTAMP_QUERY)).then(|| Timestamps::new(device));

@@ -18,7 +18,7 @@ use super::full_screen::{
     draw_full_screen, draw_full_screen_in_turn, full_screen_pipeline, full_screen_pipeline_with_depth,
 };
 use super::shader::{self, WgslSource};
-use super::texture::create_frame_texture;
+use super::texture::create_frame_view;
 use super::tracer::{PassTimestamps, Tracer};
 use super::uniforms::{uniform_layout_entry, UniformBinding};
 use super::{FrameInputs, FrameUniforms};
@@ -168,22 +168,20 @@ fn create_probe_texture(
     uniform_buffer: &wgpu::Buffer,
     (width, height): (u32, u32),
 ) -> ProbeTexture {
-    let texture = create_frame_texture(
+    let view = create_frame_view(
         device,
         "adaptive probes",
         (width, height),
         PROBE_FORMAT,
         wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::TEXTURE_BINDING,
     );
-    let view = texture.create_view(&wgpu::TextureViewDescriptor::default());
-    let marks = create_frame_texture(
+    let marks = create_frame_view(
         device,
         "adaptive marks",
         (width, height),
         MARK_FORMAT,
         wgpu::TextureUsages::RENDER_ATTACHMENT,
-    )
-    .create_view(&wgpu::TextureViewDescriptor::default());
+    );
     let resolve_bind_group = device.create_bind_group(&wgpu::BindGroupDescriptor {
         label: Some("adaptive resolve"),
         layout,

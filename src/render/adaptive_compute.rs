@@ -16,7 +16,7 @@ use std::cell::RefCell;
 
 use super::compute::COMPUTE_FORMAT;
 use super::shader::{self, WgslSource};
-use super::texture::create_frame_texture;
+use super::texture::create_frame_view;
 use super::tracer::{PassTimestamps, Tracer};
 use super::uniforms::{create_uniform_buffer, uniform_layout_entry};
 use super::{FrameInputs, FrameUniforms};
@@ -141,14 +141,13 @@ impl AdaptiveComputeTracer {
 
     fn bind(&self, target: &wgpu::TextureView, size: (u32, u32)) -> Bound {
         let device = &self.device;
-        let probes = create_frame_texture(
+        let probes = create_frame_view(
             device,
             "adaptive compute probes",
             size,
             PROBE_FORMAT,
             wgpu::TextureUsages::STORAGE_BINDING | wgpu::TextureUsages::TEXTURE_BINDING,
-        )
-        .create_view(&wgpu::TextureViewDescriptor::default());
+        );
         // Room for every pixel where the device allows it; the shader
         // traces any pixel that finds the list full where it stands.
         let limits = device.limits();

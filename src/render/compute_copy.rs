@@ -13,7 +13,7 @@ use std::cell::RefCell;
 use super::compute::COMPUTE_FORMAT;
 use super::full_screen::{draw_full_screen, full_screen_pipeline};
 use super::shader;
-use super::texture::create_frame_texture;
+use super::texture::create_frame_view;
 use super::tracer::{PassTimestamps, Tracer};
 use super::FrameInputs;
 
@@ -100,14 +100,13 @@ fn create_traced_texture(
     copy_layout: &wgpu::BindGroupLayout,
     (width, height): (u32, u32),
 ) -> TracedTexture {
-    let texture = create_frame_texture(
+    let view = create_frame_view(
         device,
         "traced frame",
         (width, height),
         COMPUTE_FORMAT,
         wgpu::TextureUsages::STORAGE_BINDING | wgpu::TextureUsages::TEXTURE_BINDING,
     );
-    let view = texture.create_view(&wgpu::TextureViewDescriptor::default());
     let copy_bind_group = device.create_bind_group(&wgpu::BindGroupDescriptor {
         label: Some("copy of the traced frame"),
         layout: copy_layout,

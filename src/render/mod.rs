@@ -34,5 +34,5 @@ pub use pixels::linear_to_rgba8;
 pub use renderer::{adapts, Renderer};
 pub use shader::{ShaderError, WgslSource};
 pub use shadertoy::{GlslError, ShadertoyHost, ORIGINAL_GLSL};
-pub use texture::create_frame_texture;
+pub use texture::create_frame_view;
 pub use tracer::{PassTimestamps, Tracer};

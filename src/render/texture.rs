@@ -20,3 +20,15 @@ pub fn create_frame_texture(
         view_formats: &[],
     })
 }
+
+/// A view of all of a new [`create_frame_texture`], for the many callers
+/// that need only the view (it keeps its texture alive).
+pub fn create_frame_view(
+    device: &wgpu::Device,
+    label: &str,
+    size: (u32, u32),
+    format: wgpu::TextureFormat,
+    usage: wgpu::TextureUsages,
+) -> wgpu::TextureView {
+    create_frame_texture(device, label, size, format, usage).create_view(&wgpu::TextureViewDescriptor::default())
+}

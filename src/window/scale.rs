@@ -2,7 +2,7 @@
 //! window's pixels into a texture of its own, then filtered onto the window
 //! (`fs_scaled` in `shaders/copy.wgsl`).
 
-use crate::render::{create_frame_texture, full_screen_pipeline, shader::COPY_WGSL};
+use crate::render::{create_frame_view, full_screen_pipeline, shader::COPY_WGSL};
 
 /// The traced size for a window of `size` at `scale`: each side rounded,
 /// at least one pixel.
@@ -93,14 +93,13 @@ impl Scaler {
     /// changes).
     pub fn target(&mut self, size: (u32, u32)) -> &wgpu::TextureView {
         if self.traced.as_ref().is_none_or(|traced| traced.size != size) {
-            let texture = create_frame_texture(
+            let view = create_frame_view(
                 &self.device,
                 "traced at render scale",
                 size,
                 self.format,
                 wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::TEXTURE_BINDING,
             );
-            let view = texture.create_view(&wgpu::TextureViewDescriptor::default());
             let bind_group = self.device.create_bind_group(&wgpu::BindGroupDescriptor {
                 label: Some("render scale"),
                 layout: &self.layout,

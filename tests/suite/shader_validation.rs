@@ -71,10 +71,8 @@ fn every_option_is_a_pipeline_constant_of_the_shader() {
     let (module, _) = parse_and_validate(shader::RAYTRACER_WGSL, shader::RAYTRACER_PATH);
     let mut overrides: Vec<String> = module.overrides.iter().filter_map(|(_, o)| o.name.clone()).collect();
     let gpu = crate::common::gpu();
-    let mut constants: Vec<String> = shader::pipeline_constants(&Options::default(), &gpu.device)
-        .iter()
-        .map(|(name, _)| name.to_string())
-        .collect();
+    let mut constants: Vec<String> =
+        shader::pipeline_constants(&Options::default(), &gpu.device).iter().map(|(name, _)| name.to_string()).collect();
     overrides.sort();
     constants.sort();
     assert_eq!(overrides, constants, "the shader's overrides and the constants the host sets");
