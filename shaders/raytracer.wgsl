@@ -494,23 +494,27 @@ fn surface_normal(sphere: Sphere, point: vec3<f32>) -> vec3<f32> {
 /// hits a sphere nearer than the light itself. Which sphere is nearest does
 /// not matter here, only whether any hit lies before the light, so the loop
 /// keeps one flag and no index (and no early exit, which costs more than it
-/// saves on 8-wide CPU SIMD).
-///
-/// The room spheres are skipped: the light (3, 3, 3) lies inside the room,
-/// each wall sphere lies entirely behind its anchor plane, and a shaded point
-/// lies on the room side of every plane or, on a curved wall, less than the
-/// wall's sagitta (at most 20² / (8 · WALL_RADIUS), 0.05 at radius 1000) behind
-/// one, from where its ray to the light leaves the wall. Below radius 1000
-/// the walls are tested after all.
+/// saves on 8-wide CPU SIMD). The spheres tried are the first
+/// `occluder_count()` of the scene.
 fn in_shadow(scene: Scene, point: vec3<f32>, to_light: vec3<f32>) -> bool {
     let light_distance = length(LIGHT_POSITION - point);
-    let occluders = select(BOUNCING_SPHERE_COUNT, SPHERE_COUNT, SHADOW_RAYS_TEST_WALLS || WALL_RADIUS < 1000.0);
     var occluded = false;
-    for (var index = 0u; index < occluders; index++) {
+    for (var index = 0u; index < occluder_count(); index++) {
         let distance = sphere_intersect(scene_sphere(scene, index), point, to_light);
         occluded = occluded | (distance != NO_HIT && distance < light_distance);
     }
     return occluded;
+}
+
+/// How many of the scene's spheres can cast a shadow: the bouncing ones,
+/// which come first. The room spheres are skipped: the light (3, 3, 3) lies
+/// inside the room, each wall sphere lies entirely behind its anchor plane,
+/// and a shaded point lies on the room side of every plane or, on a curved
+/// wall, less than the wall's sagitta (at most 20² / (8 · WALL_RADIUS), 0.05
+/// at radius 1000) behind one, from where its ray to the light leaves the
+/// wall. Below radius 1000 the walls are tested after all.
+fn occluder_count() -> u32 {
+    return select(BOUNCING_SPHERE_COUNT, SPHERE_COUNT, SHADOW_RAYS_TEST_WALLS || WALL_RADIUS < 1000.0);
 }
 
 /// The Phong model's directions at a hit (Formeln 15–18), computed once for
@@ -796,8 +800,7 @@ fn cone_may_differ(scene: Scene, hit: Hit, left_sphere: i32, origin: vec3<f32>, 
     // radius, to be safe) they lie within that width times 1 − t* / distance.
     let across_light = along_surface * length(cross(lengthwise, to_light))
                      + across * length(cross(crosswise, to_light));
-    let occluders = select(BOUNCING_SPHERE_COUNT, SPHERE_COUNT, SHADOW_RAYS_TEST_WALLS || WALL_RADIUS < 1000.0);
-    for (var index = 0u; index < occluders; index++) {
+    for (var index = 0u; index < occluder_count(); index++) {
         if index != hit_index {
             let occluder = scene_sphere(scene, index);
             let quadratic = robust_quadratic(occluder, point, to_light);
