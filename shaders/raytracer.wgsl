@@ -55,8 +55,8 @@ const INTERSECTION_ROBUST: u32 = 0u;
 /// Set by the host for a CPU adapter (lavapipe, SwiftShader), whose SIMD
 /// runs every case of a switch whose index varies across its lanes and
 /// evaluates `pow` with polynomials: there the hit sphere is carried
-/// through `closest_hit` and the specular power taken by squaring, each
-/// about a tenth faster. A GPU looks the sphere up and calls `pow`, which
+/// through `closest_hit` and the specular power taken by squaring (13 % and
+/// 2 to 5 % faster on lavapipe). A GPU looks the sphere up and calls `pow`, which
 /// its hardware does faster (an H100's grid: 5.99 ms at 3840×2160 against
 /// 8.04 with both; docs/speed.md).
 override CPU_ADAPTER: bool = false;
@@ -496,12 +496,11 @@ fn surface_normal(sphere: Sphere, point: vec3<f32>) -> vec3<f32> {
 /// keeps one flag and no index (and no early exit, which costs more than it
 /// saves on 8-wide CPU SIMD). The spheres tried are the first
 /// `occluder_count()` of the scene.
-fn in_shadow(scene: Scene, point: vec3<f32>, to_light: vec3<f32>) -> bool {
-    let light_distance = length(LIGHT_POSITION - point);
+fn in_shadow(scene: Scene, point: vec3<f32>, light: Lighting) -> bool {
     var occluded = false;
     for (var index = 0u; index < occluder_count(); index++) {
-        let distance = sphere_intersect(scene_sphere(scene, index), point, to_light);
-        occluded = occluded | (distance != NO_HIT && distance < light_distance);
+        let distance = sphere_intersect(scene_sphere(scene, index), point, light.to_light);
+        occluded = occluded | (distance != NO_HIT && distance < light.light_distance);
     }
     return occluded;
 }
@@ -517,10 +516,12 @@ fn occluder_count() -> u32 {
     return select(BOUNCING_SPHERE_COUNT, SPHERE_COUNT, SHADOW_RAYS_TEST_WALLS || WALL_RADIUS < 1000.0);
 }
 
-/// The Phong model's directions at a hit (Formeln 15–18), computed once for
-/// the shading and the probe's highlight test.
+/// The Phong model's directions at a hit (Formeln 15–18), and how far the
+/// light is, computed once for the shading, the shadow ray and the probe's
+/// cone test.
 struct Lighting {
     to_light: vec3<f32>,
+    light_distance: f32,
     to_camera: vec3<f32>,
     reflected_light: vec3<f32>,
     /// The specular term before its strength: max(0, R·V) to the power shininess.
@@ -534,7 +535,7 @@ fn lighting(sphere: Sphere, point: vec3<f32>, normal: vec3<f32>, camera_position
     let to_camera = normalize(camera_position - point);
     let reflected_light = normalize(reflect(-to_light, normal));
     let specular = specular_power(max(0.0, dot(reflected_light, to_camera)), sphere.shininess);
-    return Lighting(to_light, to_camera, reflected_light, specular);
+    return Lighting(to_light, length(LIGHT_POSITION - point), to_camera, reflected_light, specular);
 }
 
 /// `base` to the power `exponent`, as the adapter does it fastest (see
@@ -620,8 +621,7 @@ fn trace_ray(scene: Scene, camera_position: vec3<f32>,
         let point = origin + direction * hit.distance;
         let normal = surface_normal(sphere, point);
         let light = lighting(sphere, point, normal, camera_position);
-        let to_light = light.to_light;
-        let shadowed = in_shadow(scene, point, to_light);
+        let shadowed = in_shadow(scene, point, light);
         let hit_colour = shade(sphere, normal, light, shadowed);
         if probing {
             path = extend_path(path, u32(hit.sphere_index + 1) | (u32(shadowed) << 4u));
@@ -630,8 +630,8 @@ fn trace_ray(scene: Scene, camera_position: vec3<f32>,
             let across = cone.width + cone.spread * hit.distance;
             let along_surface = across / max(abs(dot(direction, normal)), GRAZING_COSINE);
             if !near_edge && weight * BRIGHTEST_HIT >= EDGE_LEVEL {
-                near_edge = cone_may_differ(scene, hit, left_sphere, origin, direction, point, normal, light,
-                                            cone, across, along_surface, camera_position, weight);
+                near_edge = cone_may_differ(scene, hit, sphere, left_sphere, origin, direction, point, normal,
+                                            light, cone, across, along_surface, camera_position, weight);
             }
             // A sphere of radius r turns the normals across a footprint of
             // length l by up to l / r, and the reflected rays by twice that;
@@ -743,18 +743,18 @@ fn cone_surely_hits(quadratic: Quadratic, radius: f32, width: f32, t_max: f32) -
     return radius > width && shrunk.c > 0.0 && enters_before(shrunk, t_max);
 }
 
-/// Whether some ray of the cone that arrives around `point` on the hit
-/// sphere may see something else than the axis: another first hit, another
+/// Whether some ray of the cone that arrives around `point` on `sphere`,
+/// the one `hit` hit, may see something else than the axis: another first hit, another
 /// shadow, or a brighter highlight. `across` is the cone's radius across the
 /// ray there, `along_surface` the length it covers on the surface, `weight`
 /// the bounce's share of the pixel. The cone leaves `left_sphere` (−1: the
 /// camera), which, being convex, none of its rays can hit again.
-fn cone_may_differ(scene: Scene, hit: Hit, left_sphere: i32, origin: vec3<f32>, direction: vec3<f32>,
-                   point: vec3<f32>, normal: vec3<f32>, light: Lighting, cone: Cone, across: f32,
-                   along_surface: f32, camera_position: vec3<f32>, weight: f32) -> bool {
+fn cone_may_differ(scene: Scene, hit: Hit, sphere: Sphere, left_sphere: i32, origin: vec3<f32>,
+                   direction: vec3<f32>, point: vec3<f32>, normal: vec3<f32>, light: Lighting, cone: Cone,
+                   across: f32, along_surface: f32, camera_position: vec3<f32>, weight: f32) -> bool {
     let to_light = light.to_light;
+    let light_distance = light.light_distance;
     let hit_index = u32(hit.sphere_index);
-    let sphere = hit_sphere(scene, hit);
     // Another first hit: the cone slips off the hit sphere's silhouette...
     let own = robust_quadratic(sphere, origin, direction);
     var differs = !cone_surely_hits(own, sphere.radius, across, FAR);
@@ -790,7 +790,6 @@ fn cone_may_differ(scene: Scene, hit: Hit, left_sphere: i32, origin: vec3<f32>, 
     // own shadow is decided by the last bits of the intersection: the
     // highlight, the one term the shadow then takes away, flickers there
     // (below, with the highlight)...
-    let light_distance = length(LIGHT_POSITION - point);
     let light_turn = CURVATURE_MARGIN * along_surface / sphere.radius + along_surface / light_distance;
     let may_shadow_itself = dot(normal, to_light) <= light_turn;
     // ...or some ray to the light passes an occluder that the axis's ray
