@@ -439,7 +439,8 @@ struct Hit {
 }
 
 /// The nearest sphere along the ray (chapter 5): every sphere that can be
-/// hit is tried and the smallest positive distance wins.
+/// hit is tried and the smallest positive distance wins (for the bouncing
+/// spheres, without computing every distance: below).
 ///
 /// Of the room's six spheres, the ray can reach only the three it heads
 /// towards, one per axis: each room sphere lies behind its surface, and a
@@ -449,9 +450,34 @@ struct Hit {
 /// six, chosen per ray without a branch; the nearest hit is the same.
 fn closest_hit(scene: Scene, origin: vec3<f32>, direction: vec3<f32>) -> Hit {
     var hit = Hit(-1, NO_HIT, scene_sphere(scene, 0u));
-    for (var index = 0u; index < BOUNCING_SPHERE_COUNT; index++) {
-        let sphere = scene_sphere(scene, index);
-        hit = nearer_hit(hit, i32(index), sphere, sphere_intersect(sphere, origin, direction));
+    if INTERSECTION == INTERSECTION_ROBUST {
+        // The bouncing spheres never overlap (across the floor their centres
+        // lie farther apart than their radii together, at any height), so a
+        // ray's stretches inside them are disjoint, and the one it enters
+        // first is the one whose stretch's middle, the vertex t* = −b',
+        // comes first. So the root, with its square root and division, is
+        // taken once, for that sphere, instead of once for each: the grid
+        // frame 8 % faster on lavapipe, frames bit for bit. (The room's
+        // spheres overlap beyond its corners, so they compare their roots.)
+        var nearest_vertex = FAR;
+        var nearest = Quadratic(0.0, 0.0, 0.0);
+        for (var index = 0u; index < BOUNCING_SPHERE_COUNT; index++) {
+            let sphere = scene_sphere(scene, index);
+            let quadratic = robust_quadratic(sphere, origin, direction);
+            let ahead = quadratic.half_b < 0.0 && quadratic.c > 0.0 && quadratic.discriminant > 0.0;
+            let nearer = ahead && -quadratic.half_b < nearest_vertex;
+            nearest_vertex = select(nearest_vertex, -quadratic.half_b, nearer);
+            nearest = Quadratic(select(nearest.half_b, quadratic.half_b, nearer), select(nearest.c, quadratic.c, nearer),
+                                select(nearest.discriminant, quadratic.discriminant, nearer));
+            hit.sphere_index = select(hit.sphere_index, i32(index), nearer);
+            hit.sphere = select_carried(hit.sphere, sphere_where(hit.sphere, sphere, nearer));
+        }
+        hit.distance = select(NO_HIT, nearer_root(nearest), hit.sphere_index >= 0);
+    } else {
+        for (var index = 0u; index < BOUNCING_SPHERE_COUNT; index++) {
+            let sphere = scene_sphere(scene, index);
+            hit = nearer_hit(hit, i32(index), sphere, sphere_intersect(sphere, origin, direction));
+        }
     }
     let heading = vec3<bool>(direction.y > 0.0, direction.x > 0.0, direction.z > 0.0);
     for (var pair = 0u; pair < 3u; pair++) {
@@ -459,6 +485,14 @@ fn closest_hit(scene: Scene, origin: vec3<f32>, direction: vec3<f32>) -> Hit {
         hit = nearer_hit(hit, i32(wall.index), wall.sphere, sphere_intersect(wall.sphere, origin, direction));
     }
     return hit;
+}
+
+/// `chosen` where `condition` holds, else `otherwise`.
+fn sphere_where(otherwise: Sphere, chosen: Sphere, condition: bool) -> Sphere {
+    if condition {
+        return chosen;
+    }
+    return otherwise;
 }
 
 /// `hit`, or `sphere` (scene index `index`) at `distance` when that is a

@@ -315,12 +315,12 @@ fn render_takes_a_shader_file_and_reports_its_errors_with_file_line_and_column()
     let shipped = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/shaders/raytracer.wgsl")).unwrap();
     let background = "const BACKGROUND_COLOUR: vec3<f32> = vec3<f32>(0.2, 0.2, 0.2);";
     assert!(shipped.contains(background));
-    // A variant whose room spheres all miss is the background colour alone.
+    // A variant whose rays all miss is the background colour alone.
     let variant = dir.join("variant.wgsl");
     let no_walls =
         shipped.replace(background, "const BACKGROUND_COLOUR: vec3<f32> = vec3<f32>(1.0, 0.0, 1.0);").replace(
-            "fn sphere_intersect(sphere: Sphere, origin: vec3<f32>, direction: vec3<f32>) -> f32 {",
-            "fn sphere_intersect(sphere: Sphere, origin: vec3<f32>, direction: vec3<f32>) -> f32 {\n    return NO_HIT;",
+            "fn closest_hit(scene: Scene, origin: vec3<f32>, direction: vec3<f32>) -> Hit {",
+            "fn closest_hit(scene: Scene, origin: vec3<f32>, direction: vec3<f32>) -> Hit {\n    return Hit(-1, NO_HIT, scene_sphere(scene, 0u));",
         );
     std::fs::write(&variant, no_walls).unwrap();
     let out = dir.join("variant.png");

@@ -425,8 +425,8 @@ fn a_shader_file_reloads_on_save_and_a_broken_one_keeps_the_last_good() {
             "const BACKGROUND_COLOUR: vec3<f32> = vec3<f32>(1.0, 0.0, 1.0);",
         )
         .replace(
-            "fn sphere_intersect(sphere: Sphere, origin: vec3<f32>, direction: vec3<f32>) -> f32 {",
-            "fn sphere_intersect(sphere: Sphere, origin: vec3<f32>, direction: vec3<f32>) -> f32 {\n    return NO_HIT;",
+            "fn closest_hit(scene: Scene, origin: vec3<f32>, direction: vec3<f32>) -> Hit {",
+            "fn closest_hit(scene: Scene, origin: vec3<f32>, direction: vec3<f32>) -> Hit {\n    return Hit(-1, NO_HIT, scene_sphere(scene, 0u));",
         );
     std::fs::write(&shader, magenta).unwrap();
     wait_for_title(&xvfb, &window, "reloaded");
