@@ -42,7 +42,8 @@ run() {
 }
 
 for size in 1920x1080 3840x2160; do
-  [ -n "$before" ] && run "$before" bench --size "$size" --frames "$frames" --entry fragment --entry compute
+  [ -n "$before" ] && run "$before" bench --size "$size" --frames "$frames" --entry fragment --entry compute \
+    --entry adaptive --entry adaptive-compute
   run "$spheres" bench --size "$size" --frames "$frames" --entry fragment --entry compute --entry adaptive \
     --entry adaptive-compute --entry glsl "${glsl[@]}"
   run "$spheres" bench --size "$size" --frames "$frames" --entry fragment --entry compute "${glsl[@]}" \
