@@ -399,9 +399,16 @@ fn nearest_approach(quadratic: Quadratic, t_max: f32) -> f32 {
     return t * (t + 2.0 * quadratic.half_b) + quadratic.c;
 }
 
+/// Whether the nearer root lies ahead: the ray starts outside the sphere
+/// (c > 0), heads towards its centre (b' < 0) and its line meets the sphere
+/// (b'² − c > 0).
+fn meets_ahead(quadratic: Quadratic) -> bool {
+    return quadratic.half_b < 0.0 && quadratic.c > 0.0 && quadratic.discriminant > 0.0;
+}
+
 /// t₁ = c / (√(b'² − c) − b'), or NO_HIT.
 fn nearer_root(quadratic: Quadratic) -> f32 {
-    if quadratic.half_b >= 0.0 || quadratic.c <= 0.0 || quadratic.discriminant <= 0.0 {
+    if !meets_ahead(quadratic) {
         return NO_HIT;
     }
     return quadratic.c / (sqrt(quadratic.discriminant) - quadratic.half_b);
@@ -459,14 +466,12 @@ fn closest_hit(scene: Scene, origin: vec3<f32>, direction: vec3<f32>) -> Hit {
         // taken once, for that sphere, instead of once for each: the grid
         // frame 8 % faster on lavapipe, frames bit for bit. (The room's
         // spheres overlap beyond its corners, so they compare their roots.)
-        var nearest_vertex = FAR;
-        var nearest = Quadratic(0.0, 0.0, 0.0);
+        // The nearest so far, its vertex −b' starting beyond the room.
+        var nearest = Quadratic(-FAR, 0.0, 0.0);
         for (var index = 0u; index < BOUNCING_SPHERE_COUNT; index++) {
             let sphere = scene_sphere(scene, index);
             let quadratic = robust_quadratic(sphere, origin, direction);
-            let ahead = quadratic.half_b < 0.0 && quadratic.c > 0.0 && quadratic.discriminant > 0.0;
-            let nearer = ahead && -quadratic.half_b < nearest_vertex;
-            nearest_vertex = select(nearest_vertex, -quadratic.half_b, nearer);
+            let nearer = meets_ahead(quadratic) && quadratic.half_b > nearest.half_b;
             nearest = Quadratic(select(nearest.half_b, quadratic.half_b, nearer), select(nearest.c, quadratic.c, nearer),
                                 select(nearest.discriminant, quadratic.discriminant, nearer));
             hit.sphere_index = select(hit.sphere_index, i32(index), nearer);
@@ -543,9 +548,8 @@ fn surface_normal(sphere: Sphere, point: vec3<f32>) -> vec3<f32> {
 /// `occluder_count()` of the scene.
 ///
 /// The robust form needs no root for that: the nearer root t₁ lies in
-/// (0, distance) exactly when the ray starts outside the sphere (c > 0),
-/// heads towards its centre (b' < 0) and enters it on that stretch
-/// (`nearest_approach` below 0). The same decision as comparing t₁, without
+/// (0, distance) exactly when it lies ahead (`meets_ahead`) and the ray
+/// enters the sphere on that stretch (`nearest_approach` below 0). The same decision as comparing t₁, without
 /// its square root and division, four times a bounce: the grid frame took
 /// 11 to 13 % less time on lavapipe.
 fn in_shadow(scene: Scene, point: vec3<f32>, light: Lighting) -> bool {
@@ -554,8 +558,7 @@ fn in_shadow(scene: Scene, point: vec3<f32>, light: Lighting) -> bool {
         let sphere = scene_sphere(scene, index);
         if INTERSECTION == INTERSECTION_ROBUST {
             let quadratic = robust_quadratic(sphere, point, light.to_light);
-            let enters = quadratic.c > 0.0 && quadratic.half_b < 0.0
-                       && nearest_approach(quadratic, light.light_distance) < 0.0;
+            let enters = meets_ahead(quadratic) && nearest_approach(quadratic, light.light_distance) < 0.0;
             occluded = occluded | enters;
         } else {
             let distance = sphere_intersect(sphere, point, light.to_light);
