@@ -679,7 +679,11 @@ fn trace_ray(scene: Scene, camera_position: vec3<f32>,
     var cone = primary_cone;
     // The sphere the ray leaves (none for the primary ray).
     var left_sphere = -1;
-    for (var bounce = 0u; bounce < DEPTH; bounce++) {
+    // DEPTH is at least 1; the loop tests for its end last (see
+    // `pixel_colour`: the grid frame another 4 % faster on lavapipe, bit
+    // for bit).
+    var bounce = 0u;
+    loop {
         let hit = closest_hit(scene, origin, direction);
         if hit.sphere_index < 0 {
             path = extend_path(path, 0u);
@@ -721,6 +725,10 @@ fn trace_ray(scene: Scene, camera_position: vec3<f32>,
         origin = point;
         direction = reflect(direction, normal);
         left_sphere = hit.sphere_index;
+        bounce++;
+        if bounce >= DEPTH {
+            break;
+        }
     }
     return Traced(colour, path, near_edge);
 }
@@ -951,20 +959,37 @@ fn pixel_colour(pixel_centre: vec2<f32>, constants: FrameConstants) -> vec3<f32>
     var colour = vec3<f32>(0.0);
     if SAMPLE_GRID > 0u {
         // n × n samples at the centres of an n × n split of the pixel.
-        let cells = f32(SAMPLE_GRID);
-        for (var i = 0u; i < SAMPLE_GRID; i++) {
-            for (var j = 0u; j < SAMPLE_GRID; j++) {
-                let offset = (vec2<f32>(f32(i), f32(j)) + 0.5) / cells - 0.5;
-                let direction = primary_ray_direction(frag_coord + offset, resolution, camera);
-                colour += trace(scene, camera.position, direction);
+        // One loop over the n² samples, testing for its end last (below).
+        // (n is at least 1 here; the max keeps the division valid where the
+        // pipeline constant makes it 0 and this code dead.)
+        let n = max(SAMPLE_GRID, 1u);
+        let cells = f32(n);
+        var sample = 0u;
+        loop {
+            let cell = vec2<u32>(sample / n, sample % n);
+            let offset = (vec2<f32>(cell) + 0.5) / cells - 0.5;
+            let direction = primary_ray_direction(frag_coord + offset, resolution, camera);
+            colour += trace(scene, camera.position, direction);
+            sample++;
+            if sample >= n * n {
+                break;
             }
         }
         colour /= cells * cells;
     } else if ANTIALIASING_ENABLED {
         // Chapter 9: nine samples 0.3 px apart, averaged with equal weight.
-        for (var index = 0u; index < 9u; index++) {
+        // The loop tests for its end last: lavapipe runs a loop's body until
+        // its end before it looks whether any lane is left, so a loop that
+        // tests first runs its body once more with none, here a trace's
+        // first bounce (the grid frame 4 % faster, bit for bit).
+        var index = 0u;
+        loop {
             let direction = primary_ray_direction(frag_coord + grid_sample_offset(index), resolution, camera);
             colour += trace(scene, camera.position, direction);
+            index++;
+            if index >= 9u {
+                break;
+            }
         }
         colour /= 9.0;
     } else {
@@ -1049,6 +1074,147 @@ fn load_probe(pixel: vec2<i32>) -> vec4<u32> {
     return textureLoad(probes, clamp(pixel, vec2<i32>(0), last), 0);
 }
 
+/// The probes of the 3 × 3 pixels around `pixel` (WGSL's rows, origin
+/// top-left), row by row, by nine loads (the compute form).
+fn probes_around(pixel: vec2<i32>) -> array<vec4<u32>, 9> {
+    var probed: array<vec4<u32>, 9>;
+    for (var row = 0; row < 3; row++) {
+        for (var column = 0; column < 3; column++) {
+            probed[3 * row + column] = load_probe(pixel + vec2<i32>(column - 1, row - 1));
+        }
+    }
+    return probed;
+}
+
+/// `probes_around` in a fragment shader, by four loads instead of nine. The
+/// four pixels of a 2 × 2 quad need the 4 × 4 probes around it; each loads
+/// the 2 × 2 of them on its own side of the quad (all in its own 3 × 3) and
+/// takes the five more it needs from the other three, through the fine
+/// derivatives, which subtract one pixel's value from its neighbour's in
+/// the quad. The derivatives carry the probes' bits exactly
+/// (`quad_partner_x`). On lavapipe a load costs a little more than passing
+/// one probe on: the cheap half took 1 % less of the adaptive frame.
+fn probes_around_in_quad(pixel: vec2<i32>) -> array<vec4<u32>, 9> {
+    let right = (pixel.x & 1) == 1;
+    let lower = (pixel.y & 1) == 1;
+    // The loaded 2 × 2 starts one pixel up and left of the quad, or one
+    // pixel into it, and its row and column towards the quad's middle
+    // (`inner`) are what the partners across the middle need.
+    let corner = pixel - vec2<i32>(select(1, 0, right), select(1, 0, lower));
+    let top_left = load_probe(corner);
+    let top_right = load_probe(corner + vec2<i32>(1, 0));
+    let bottom_left = load_probe(corner + vec2<i32>(0, 1));
+    let bottom_right = load_probe(corner + vec2<i32>(1, 1));
+    let inner_of_top = select(top_right, top_left, right);
+    let inner_of_bottom = select(bottom_right, bottom_left, right);
+    let inner_of_left = select(bottom_left, top_left, lower);
+    let inner_of_right = select(bottom_right, top_right, lower);
+    // From the partner across the quad's middle column: its inner column;
+    // across the middle row: its inner row; and from the diagonal one its
+    // inner corner, which the row partner got from it in the first step.
+    let across_top = quad_partner_x(inner_of_top, right);
+    let across_bottom = quad_partner_x(inner_of_bottom, right);
+    let across_left = quad_partner_y(inner_of_left, lower);
+    let across_right = quad_partner_y(inner_of_right, lower);
+    let across_corner = quad_partner_y(select(across_bottom, across_top, lower), lower);
+    // The 3 × 3: the loaded 2 × 2 and the partners' row and column, placed
+    // on the side of the pixel that they lie on.
+    let own_top = in_row_order(top_left, top_right, across_top, right);
+    let own_bottom = in_row_order(bottom_left, bottom_right, across_bottom, right);
+    let partners = in_row_order(across_left, across_right, across_corner, right);
+    var probed: array<vec4<u32>, 9>;
+    for (var column = 0u; column < 3u; column++) {
+        probed[column] = select(own_top[column], partners[column], lower);
+        probed[3u + column] = select(own_bottom[column], own_top[column], lower);
+        probed[6u + column] = select(partners[column], own_bottom[column], lower);
+    }
+    return probed;
+}
+
+/// The three probes of a row of `probes_around_in_quad` from left to
+/// right: the pixel's own two (`left`, `right`) and the partner's (`across`),
+/// which lies to the right of them, or, where the pixel is the quad's
+/// right one, to the left.
+fn in_row_order(left: vec4<u32>, right: vec4<u32>, across: vec4<u32>, pixel_is_right: bool) -> array<vec4<u32>, 3> {
+    return array<vec4<u32>, 3>(select(left, across, pixel_is_right), select(right, left, pixel_is_right),
+                               select(across, right, pixel_is_right));
+}
+
+// Exchanges within a 2 × 2 quad of fragments. The fine derivative of a
+// value is the difference b − a between the two pixels of the row (or of
+// the column), the same in both, so each gets the other's value back as
+// a + (b − a) or b − (b − a). That is exact for small whole numbers, and
+// for two floats in [1, 2), whose difference is exact: so 32-bit words
+// travel as two such floats with 16 of their bits in the mantissa.
+
+/// A vector of 32-bit words as two vectors of floats in [1, 2).
+struct CarriedWords {
+    high: vec4<f32>,
+    low: vec4<f32>,
+}
+
+/// `words` split into their carried halves.
+fn carried_words(words: vec4<u32>) -> CarriedWords {
+    let one = vec4<u32>(0x3f800000u);
+    return CarriedWords(bitcast<vec4<f32>>(one | ((words >> vec4<u32>(16u)) << vec4<u32>(7u))),
+                        bitcast<vec4<f32>>(one | ((words & vec4<u32>(0xffffu)) << vec4<u32>(7u))));
+}
+
+/// The words whose carried halves are `high` and `low`.
+fn words_carried(high: vec4<f32>, low: vec4<f32>) -> vec4<u32> {
+    let mask = vec4<u32>(0xffffu);
+    return (((bitcast<vec4<u32>>(high) >> vec4<u32>(7u)) & mask) << vec4<u32>(16u))
+         | ((bitcast<vec4<u32>>(low) >> vec4<u32>(7u)) & mask);
+}
+
+/// The partner's value from this pixel's `own` and the derivative
+/// `difference` (second pixel's value less the first's); `is_second`: this
+/// pixel is the right one of its row, or the lower one of its column.
+fn partner_value(own: f32, difference: f32, is_second: bool) -> f32 {
+    return select(own + difference, own - difference, is_second);
+}
+
+/// `partner_value` for four values at once.
+fn partner_values(own: vec4<f32>, difference: vec4<f32>, is_second: bool) -> vec4<f32> {
+    return select(own + difference, own - difference, is_second);
+}
+
+/// The words `own` of the other pixel in this pixel's row of its quad.
+fn quad_partner_x(own: vec4<u32>, is_right: bool) -> vec4<u32> {
+    let carried = carried_words(own);
+    return words_carried(partner_values(carried.high, dpdxFine(carried.high), is_right),
+                         partner_values(carried.low, dpdxFine(carried.low), is_right));
+}
+
+/// The words `own` of the other pixel in this pixel's column of its quad.
+fn quad_partner_y(own: vec4<u32>, is_lower: bool) -> vec4<u32> {
+    let carried = carried_words(own);
+    return words_carried(partner_values(carried.high, dpdyFine(carried.high), is_lower),
+                         partner_values(carried.low, dpdyFine(carried.low), is_lower));
+}
+
+/// The row partner's small whole number `own`.
+fn quad_partner_number_x(own: f32, is_right: bool) -> f32 {
+    return partner_value(own, dpdxFine(own), is_right);
+}
+
+/// `quad_partner_number_x` down the column.
+fn quad_partner_number_y(own: f32, is_lower: bool) -> f32 {
+    return partner_value(own, dpdyFine(own), is_lower);
+}
+
+/// The row partner's two colours `first` and `second`, to the bit.
+fn quad_partner_colours_x(first: vec3<f32>, second: vec3<f32>, is_right: bool) -> array<vec3<f32>, 2> {
+    let words = quad_partner_x(vec4<u32>(bitcast<vec3<u32>>(first), bitcast<u32>(second.x)), is_right);
+    let rest = quad_partner_x(vec4<u32>(bitcast<vec2<u32>>(second.yz), 0u, 0u), is_right);
+    return array<vec3<f32>, 2>(bitcast<vec3<f32>>(words.xyz), bitcast<vec3<f32>>(vec3<u32>(words.w, rest.xy)));
+}
+
+/// The column partner's colour `own`, to the bit.
+fn quad_partner_colour_y(own: vec3<f32>, is_lower: bool) -> vec3<f32> {
+    return bitcast<vec3<f32>>(quad_partner_y(vec4<u32>(bitcast<vec3<u32>>(own), 0u), is_lower).xyz);
+}
+
 /// Pass 2's cheap half at `pixel` (WGSL's rows, origin top-left): whether
 /// the centre sample stands for all nine, and then the pixel's colour.
 struct EasyPixel {
@@ -1072,8 +1238,8 @@ struct EasyPixel {
 /// than that is left to the grid: in frames of a few dozen pixels the
 /// estimate of a steep slope came out a level off in one pixel of a hundred.
 /// Every other pixel needs the full grid.
-fn resolve_easy(pixel: vec2<i32>) -> EasyPixel {
-    let centre = load_probe(pixel);
+fn resolve_easy(probed: array<vec4<u32>, 9>) -> EasyPixel {
+    let centre = probed[4];
     let colour = bitcast<vec3<f32>>(centre.xyz);
     let path = centre.w & ~NEAR_EDGE_BIT;
     var lowest = clamp(colour, vec3<f32>(0.0), vec3<f32>(1.0));
@@ -1084,13 +1250,13 @@ fn resolve_easy(pixel: vec2<i32>) -> EasyPixel {
     var sharing = 0u;
     for (var dy = -1; dy <= 1; dy++) {
         for (var dx = -1; dx <= 1; dx++) {
-            let neighbour = load_probe(pixel + vec2<i32>(dx, dy));
+            let index = u32(3 * (dy + 1) + dx + 1);
+            let neighbour = probed[index];
             let value = bitcast<vec3<f32>>(neighbour.xyz);
             let stored = clamp(value, vec3<f32>(0.0), vec3<f32>(1.0));
             let same_path = (neighbour.w & ~NEAR_EDGE_BIT) == path;
             lowest = select(lowest, min(lowest, stored), same_path);
             highest = select(highest, max(highest, stored), same_path);
-            let index = u32(3 * (dy + 1) + dx + 1);
             around[index] = value;
             sharing |= u32(same_path) << index;
         }
@@ -1113,56 +1279,155 @@ fn resolve_easy(pixel: vec2<i32>) -> EasyPixel {
     return EasyPixel(agrees, colour + 0.03 * correction);
 }
 
-/// Pass 2's full path: the other eight samples of the pixel at
-/// `frag_coord` traced, averaged with the probed centre as the grid does
-/// (tinted for ANTIALIASING_DEBUG).
-fn resolve_full(frag_coord: vec2<f32>, centre: vec3<f32>, constants: FrameConstants) -> vec3<f32> {
-    let scene = build_scene(constants.bounce_heights);
-    let camera = constants.camera;
-    // The grid's nine samples in its order (i outer, j inner), the centre,
-    // fifth, from the probe. A loop over the eight others rather than over
-    // nine with the centre behind a branch: on lavapipe's SIMD a branch does
-    // not skip its other side, and the ninth trace cost 1/8 more.
-    var sum = vec3<f32>(0.0);
-    for (var other = 0u; other < 8u; other++) {
-        sum += select(vec3<f32>(0.0), centre, other == 4u);
-        let index = other + u32(other >= 4u);
-        let direction = primary_ray_direction(frag_coord + grid_sample_offset(index), frame.resolution, camera);
-        sum += trace(scene, camera.position, direction);
-    }
-    var result = sum / 9.0;
-    if ANTIALIASING_DEBUG {
-        result = mix(clamp(result, vec3<f32>(0.0), vec3<f32>(1.0)), vec3<f32>(1.0, 0.0, 1.0), 0.5);
-    }
-    return result;
+/// Which pixel of its 2 × 2 quad `pixel` (WGSL's rows) is: bit 0 set for
+/// the right column, bit 1 for the lower row. The quad's pixels share the
+/// full path's samples (`fs_resolve_full`): the one at position p traces
+/// the samples p and p + 4 of the eight others (`traced_pair`) of every
+/// pixel of the quad that needs them.
+fn quad_position(pixel: vec2<i32>) -> u32 {
+    return u32(pixel.x & 1) | (u32(pixel.y & 1) << 1u);
 }
 
-/// Pass 2 as two draws of one render pass, so that lavapipe's 8-wide SIMD
+/// The two of the eight other samples of the pixel at `frag_coord` that
+/// quad position `position` traces: the grid's samples `position` and
+/// `position` + 5 (the centre, 4, is the probe's), summed.
+fn traced_pair(frag_coord: vec2<f32>, position: u32, scene: Scene, camera: Camera) -> vec3<f32> {
+    let first = primary_ray_direction(frag_coord + grid_sample_offset(position), frame.resolution, camera);
+    let second = primary_ray_direction(frag_coord + grid_sample_offset(position + 5u), frame.resolution, camera);
+    return trace(scene, camera.position, first) + trace(scene, camera.position, second);
+}
+
+/// The sum of the eight other samples of the pixel at quad position `own`
+/// from their four pairs, `pairs[p]` traced by quad position p. Both forms
+/// add in this one order, so their pixels agree to the bit: the pixel's own
+/// pair and its row partner's, then its column partner's and the diagonal
+/// one's.
+fn others_total(pairs: array<vec3<f32>, 4>, own: u32) -> vec3<f32> {
+    return (pairs[own] + pairs[own ^ 1u]) + (pairs[own ^ 2u] + pairs[own ^ 3u]);
+}
+
+/// The full path's pixel: the mean of the nine samples, the centre from the
+/// probe (tinted for ANTIALIASING_DEBUG).
+fn full_path_colour(others: vec3<f32>, centre: vec3<f32>) -> vec3<f32> {
+    return tinted_for_debug((others + centre) / 9.0);
+}
+
+/// `colour`, or with ANTIALIASING_DEBUG tinted magenta: it took the full path.
+fn tinted_for_debug(colour: vec3<f32>) -> vec3<f32> {
+    if ANTIALIASING_DEBUG {
+        return mix(clamp(colour, vec3<f32>(0.0), vec3<f32>(1.0)), vec3<f32>(1.0, 0.0, 1.0), 0.5);
+    }
+    return colour;
+}
+
+/// Pass 2's full path in the compute form, for the pixel at `frag_coord`
+/// (Shadertoy's convention) at quad position `own`: all four pairs traced
+/// here, so that the sum is the fragment form's.
+fn resolve_full(frag_coord: vec2<f32>, own: u32, centre: vec3<f32>, constants: FrameConstants) -> vec3<f32> {
+    let scene = build_scene(constants.bounce_heights);
+    var pairs: array<vec3<f32>, 4>;
+    for (var position = 0u; position < 4u; position++) {
+        pairs[position] = traced_pair(frag_coord, position, scene, constants.camera);
+    }
+    return full_path_colour(others_total(pairs, own), centre);
+}
+
+/// Pass 2 as two passes of one draw each, so that lavapipe's 8-wide SIMD
 /// shades the full path only in blocks that need it: code a fragment
 /// shader holds costs there even where no lane takes it, but blocks that
-/// fail the early depth test are skipped whole. The first draw settles
-/// every pixel it can and marks the others with depth 1 (settled ones 0);
-/// the second, tested "less than" at depth 0, runs only on the marked ones.
+/// fail the early depth test are skipped whole. The first settles every
+/// pixel it can and marks each 2 × 2 quad with depth 0 where all four are
+/// settled, else with which of them are not (`MARK_STEPS`); the second,
+/// tested "less than" at depth 0, runs only on the marked quads, whole.
 struct EasyFragment {
     @location(0) colour: vec4<f32>,
     @builtin(frag_depth) depth: f32,
 }
 
-/// Depth a settled pixel leaves for the second draw's test: it passes only
-/// where the depth is above the triangle's 0.
-const SETTLED_DEPTH: f32 = 0.0;
-const UNSETTLED_DEPTH: f32 = 1.0;
+/// A quad's mark: the bits of its pixels that need the full path (1 <<
+/// `quad_position`) as a depth of that many fifteenths, exact in 16 bits
+/// (65535 = 15 · 4369); 0 where none does.
+const MARK_STEPS: f32 = 15.0;
 
-@fragment
-fn fs_resolve_easy(vertex: FullScreenVertex) -> EasyFragment {
-    let easy = resolve_easy(vec2<i32>(vertex.position.xy));
-    return EasyFragment(vec4<f32>(easy.colour, 1.0), select(UNSETTLED_DEPTH, SETTLED_DEPTH, easy.agrees));
+/// The bits of the pixels of `pixel`'s quad that need the full path, from
+/// each pixel's own (`needs_full`), through the derivatives: small whole
+/// numbers, which they carry exactly.
+fn quad_needs_full(pixel: vec2<i32>, needs_full: bool) -> u32 {
+    let own = select(0.0, f32(1u << quad_position(pixel)), needs_full);
+    let row = own + quad_partner_number_x(own, (pixel.x & 1) == 1);
+    return u32(row + quad_partner_number_y(row, (pixel.y & 1) == 1));
 }
 
 @fragment
+fn fs_resolve_easy(vertex: FullScreenVertex) -> EasyFragment {
+    let pixel = vec2<i32>(vertex.position.xy);
+    let easy = resolve_easy(probes_around_in_quad(pixel));
+    let marks = quad_needs_full(pixel, !easy.agrees);
+    return EasyFragment(vec4<f32>(easy.colour, 1.0), f32(marks) / MARK_STEPS);
+}
+
+/// `values[index]` by selects.
+fn picked(values: array<vec3<f32>, 4>, index: u32) -> vec3<f32> {
+    return select(select(values[0], values[1], index == 1u), select(values[2], values[3], index == 3u), index >= 2u);
+}
+
+/// Pass 2's marks, read by its full path where they pass its depth test.
+@group(0) @binding(6) var marks: texture_depth_2d;
+
+/// The full path in a fragment shader, for a quad of which at least one
+/// pixel needs it. The quad's four pixels share the work: each traces two
+/// of the eight other samples (`traced_pair`) of every pixel of the quad
+/// that needs them, and the pairs travel to their pixel through the
+/// derivatives. A quad whose pixels all need the full path traces eight
+/// samples in each as before; one with a single such pixel two. On
+/// lavapipe, whose 8-wide vectors hold two quads and run as long as their
+/// longest lane, 0.77 of the full path's samples are left at 640×360. The
+/// pixels of the quad that the cheap half settled keep its colour.
+@fragment
 fn fs_resolve_full(vertex: FullScreenVertex) -> @location(0) vec4<f32> {
-    let centre = bitcast<vec3<f32>>(load_probe(vec2<i32>(vertex.position.xy)).xyz);
-    return vec4<f32>(resolve_full(shadertoy_coord(vertex.position), centre, vertex_constants(vertex)), 1.0);
+    let pixel = vec2<i32>(vertex.position.xy);
+    let own = quad_position(pixel);
+    let right = (own & 1u) == 1u;
+    let lower = (own & 2u) == 2u;
+    // A quad's pixels share its mark; one beyond the frame's last column or
+    // row (a helper, where the size is odd) reads its partner's.
+    let inside = min(pixel, vec2<i32>(textureDimensions(marks)) - 1);
+    let needing = u32(round(textureLoad(marks, inside, 0) * MARK_STEPS));
+    let constants = vertex_constants(vertex);
+    let scene = build_scene(constants.bounce_heights);
+    // This pixel's pair of samples for each pixel of the quad (zero for
+    // those that do not need them), one loop turn for each that does.
+    let quad_corner = vertex.position - vec4<f32>(f32(own & 1u), f32(own >> 1u), 0.0, 0.0);
+    // (A marked quad has at least one such pixel; the test comes last, see
+    // `pixel_colour`.)
+    var mine = array<vec3<f32>, 4>(vec3<f32>(0.0), vec3<f32>(0.0), vec3<f32>(0.0), vec3<f32>(0.0));
+    var left_to_trace = needing;
+    loop {
+        let position = firstTrailingBit(left_to_trace);
+        left_to_trace &= left_to_trace - 1u;
+        let at = quad_corner + vec4<f32>(f32(position & 1u), f32(position >> 1u), 0.0, 0.0);
+        let pair = traced_pair(shadertoy_coord(at), own, scene, constants.camera);
+        for (var slot = 0u; slot < 4u; slot++) {
+            mine[slot] = select(mine[slot], pair, slot == position);
+        }
+        if left_to_trace == 0u {
+            break;
+        }
+    }
+    // The partners' pairs for this pixel: the row partner's directly; the
+    // column partner's added to the diagonal one's, which the column
+    // partner got from its own row partner in the same step. (Picked by
+    // selects: an array indexed by a value that varies across lavapipe's
+    // lanes goes through memory.)
+    let row_partners = quad_partner_colours_x(picked(mine, own ^ 1u), picked(mine, own ^ 3u), right);
+    let column_partners = quad_partner_colour_y(picked(mine, own ^ 2u) + row_partners[1], lower);
+    // As `others_total` adds them, so that both forms agree to the bit.
+    let others = (picked(mine, own) + row_partners[0]) + column_partners;
+    let colour = full_path_colour(others, bitcast<vec3<f32>>(load_probe(pixel).xyz));
+    if ((needing >> own) & 1u) == 0u {
+        discard;
+    }
+    return vec4<f32>(colour, 1.0);
 }
 
 // The compute form (PASS = "compute"): the probe into a storage texture, the
@@ -1223,7 +1488,7 @@ fn cs_resolve_easy(@builtin(global_invocation_id) id: vec3<u32>) {
     if id.x >= size.x || id.y >= size.y {
         return;
     }
-    let easy = resolve_easy(vec2<i32>(id.xy));
+    let easy = resolve_easy(probes_around(vec2<i32>(id.xy)));
     if easy.agrees {
         textureStore(compute_target, id.xy, vec4<f32>(easy.colour, 1.0));
         return;
@@ -1251,5 +1516,6 @@ fn cs_resolve_full(@builtin(global_invocation_id) id: vec3<u32>) {
 /// The full path of the compute pixel `pixel`, into the target.
 fn store_full_pixel(pixel: vec2<u32>) {
     let centre = bitcast<vec3<f32>>(load_probe(vec2<i32>(pixel)).xyz);
-    textureStore(compute_target, pixel, vec4<f32>(resolve_full(compute_coord(pixel), centre, frame_constants()), 1.0));
+    let own = quad_position(vec2<i32>(pixel));
+    textureStore(compute_target, pixel, vec4<f32>(resolve_full(compute_coord(pixel), own, centre, frame_constants()), 1.0));
 }

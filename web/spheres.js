@@ -125,8 +125,11 @@ class PassTimer {
   }
 
   // The queries for pass `index` of `count`: the first begins the frame,
-  // the last ends it.
+  // the last ends it, and the ones between write none (undefined).
   passWrites(index = 0, count = 1) {
+    if (index !== 0 && index !== count - 1) {
+      return undefined;
+    }
     const writes = { querySet: this.querySet };
     if (index === 0) {
       writes.beginningOfPassWriteIndex = 0;
@@ -207,11 +210,13 @@ async function createDevice() {
   return { device, timestamps, cpu };
 }
 
-// The raytracer's passes for `format`, each a list of pipelines drawn in
-// turn: its one fragment pass, or, with adaptive antialiasing
-// (settings.adaptive), the probe pass into an rgba32uint texture and the
-// resolve pass, whose first draw marks in a depth buffer the pixels that
-// its second draw traces in full, as src/render/adaptive.rs builds them.
+// The raytracer's passes for `format`, one pipeline each: its one fragment
+// pass, or, with adaptive antialiasing (settings.adaptive), the probe pass
+// into an rgba32uint texture, the cheap half, which marks in a depth buffer
+// the quads of pixels that need the full path, and the full path, whose
+// depth test reads those marks and whose shader reads them as a texture,
+// as src/render/adaptive.rs builds them. `depth` says what a pass does with
+// the marks: 'written' or 'kept' (tested, read-only).
 async function createPipelines(device, settings, format, cpu) {
   const shaderUrl = new URL('../shaders/raytracer.wgsl', location.href);
   const response = await fetch(shaderUrl, { cache: 'no-store' });
@@ -236,13 +241,21 @@ async function createPipelines(device, settings, format, cpu) {
   device.pushErrorScope('validation');
   const passes = settings.adaptive
     ? [
-      [pipeline('fs_probe', PROBE_FORMAT)],
-      [
-        pipeline('fs_resolve_easy', format, { format: MARK_FORMAT, depthWriteEnabled: true, depthCompare: 'always' }),
-        pipeline('fs_resolve_full', format, { format: MARK_FORMAT, depthWriteEnabled: false, depthCompare: 'less' }),
-      ],
+      { pipeline: pipeline('fs_probe', PROBE_FORMAT), target: 'probes' },
+      {
+        pipeline: pipeline('fs_resolve_easy', format,
+          { format: MARK_FORMAT, depthWriteEnabled: true, depthCompare: 'always' }),
+        target: 'frame',
+        depth: 'written',
+      },
+      {
+        pipeline: pipeline('fs_resolve_full', format,
+          { format: MARK_FORMAT, depthWriteEnabled: false, depthCompare: 'less' }),
+        target: 'frame',
+        depth: 'kept',
+      },
     ]
-    : [[pipeline('fs_main', format)]];
+    : [{ pipeline: pipeline('fs_main', format), target: 'frame' }];
   const error = await device.popErrorScope();
   if (error) {
     throw new Error(`WebGPU refused the pipeline: ${error.message}`);
@@ -254,7 +267,8 @@ async function createPipelines(device, settings, format, cpu) {
 // colour bits and paths.
 const PROBE_FORMAT = 'rgba32uint';
 
-// The resolve pass's marks: depth 1 where the full path must run, else 0.
+// The cheap half's marks: per quad of pixels, which need the full path
+// (see MARK_STEPS in the shader), 0 where none does.
 const MARK_FORMAT = 'depth16unorm';
 
 // Everything one frame needs besides its target.
@@ -268,8 +282,9 @@ class Raytracer {
       size: UNIFORM_FLOATS * 4,
       usage: GPUBufferUsage.UNIFORM | GPUBufferUsage.COPY_DST,
     });
-    // One bind group per pipeline (their 'auto' layouts are their own).
-    this.bindGroups = [passes[0].map((pipeline) => this.bindGroup(pipeline, []))];
+    // One bind group per pipeline (their 'auto' layouts are their own);
+    // the adaptive passes' follow the frame's size.
+    this.bindGroups = passes.length > 1 ? [] : [this.bindGroup(passes[0].pipeline, [])];
   }
 
   bindGroup(pipeline, extra) {
@@ -279,7 +294,8 @@ class Raytracer {
     });
   }
 
-  // The probe texture and the resolve pass's bind group, for `size`.
+  // The probe texture, the marks and the adaptive passes' bind groups, for
+  // `size`.
   resizeProbes(size) {
     if (size[0] === this.probeSize[0] && size[1] === this.probeSize[1]) {
       return;
@@ -291,10 +307,15 @@ class Raytracer {
       usage: GPUTextureUsage.RENDER_ATTACHMENT | GPUTextureUsage.TEXTURE_BINDING,
     });
     this.marks = this.device
-      .createTexture({ size, format: MARK_FORMAT, usage: GPUTextureUsage.RENDER_ATTACHMENT })
+      .createTexture({ size, format: MARK_FORMAT, usage: GPUTextureUsage.RENDER_ATTACHMENT | GPUTextureUsage.TEXTURE_BINDING })
       .createView();
-    const probeView = this.probes.createView();
-    this.bindGroups[1] = this.passes[1].map((pipeline) => this.bindGroup(pipeline, [{ binding: 2, resource: probeView }]));
+    const probes = { binding: 2, resource: this.probes.createView() };
+    const marks = { binding: 6, resource: this.marks };
+    this.bindGroups = [
+      this.bindGroup(this.passes[0].pipeline, []),
+      this.bindGroup(this.passes[1].pipeline, [probes]),
+      this.bindGroup(this.passes[2].pipeline, [probes, marks]),
+    ];
   }
 
   // Records one frame into `view`; returns whether it is being timed.
@@ -305,21 +326,25 @@ class Raytracer {
     if (this.passes.length > 1) {
       this.resizeProbes([width, height]);
     }
-    const targets = this.passes.length > 1 ? [this.probes.createView(), view] : [view];
-    this.passes.forEach((pipelines, index) => {
-      const marked = pipelines.length > 1;
+    const depthAttachments = {
+      written: { view: this.marks, depthLoadOp: 'clear', depthClearValue: 1, depthStoreOp: 'store' },
+      kept: { view: this.marks, depthReadOnly: true },
+    };
+    this.passes.forEach(({ pipeline, target, depth }, index) => {
       const pass = encoder.beginRenderPass({
-        colorAttachments: [{ view: targets[index], loadOp: 'clear', storeOp: 'store', clearValue: [0, 0, 0, 1] }],
-        depthStencilAttachment: marked
-          ? { view: this.marks, depthLoadOp: 'clear', depthClearValue: 1, depthStoreOp: 'discard' }
-          : undefined,
+        colorAttachments: [{
+          view: target === 'probes' ? this.probes.createView() : view,
+          // The full path draws only where the cheap half left it work.
+          loadOp: depth === 'kept' ? 'load' : 'clear',
+          storeOp: 'store',
+          clearValue: [0, 0, 0, 1],
+        }],
+        depthStencilAttachment: depth ? depthAttachments[depth] : undefined,
         timestampWrites: this.timer ? this.timer.passWrites(index, this.passes.length) : undefined,
       });
-      pipelines.forEach((pipeline, draw) => {
-        pass.setPipeline(pipeline);
-        pass.setBindGroup(0, this.bindGroups[index][draw]);
-        pass.draw(3);
-      });
+      pass.setPipeline(pipeline);
+      pass.setBindGroup(0, this.bindGroups[index]);
+      pass.draw(3);
       pass.end();
     });
     return this.timer ? this.timer.record(encoder) : false;

@@ -1,5 +1,5 @@
 //! `ANTIALIASING_MODE = "adaptive"`: the seed's nine samples only where they
-//! can change the pixel, in two full-screen passes.
+//! can change the pixel, in three full-screen passes.
 //!
 //! Pass 1 (`fs_probe`) traces every pixel's centre sample as the axis of a
 //! cone that holds its nine sample rays, into an `Rgba32Uint` texture: the
@@ -7,15 +7,17 @@
 //! whether in shadow) and a flag when the cone may meet an edge. Pass 2
 //! takes the centre with a curvature correction where the pixel and its
 //! eight neighbours agree (`fs_resolve_easy`), and traces the other eight
-//! samples everywhere else (`fs_resolve_full`), in two draws: the first
-//! marks the pixels it cannot settle in a depth buffer, and the second's
-//! depth test lets only those through. The shader explains the tests, and
-//! why two draws.
+//! samples everywhere else (`fs_resolve_full`), in a pass of its own: the
+//! first marks the 2 × 2 quads of pixels it cannot settle in a depth buffer,
+//! and the second's depth test lets only those through, reading the marks
+//! as a texture to share each quad's samples among its four pixels. The
+//! shader explains the tests, why two draws, and how a quad's pixels share
+//! their work.
 
 use std::cell::RefCell;
 
 use super::full_screen::{
-    draw_full_screen, draw_full_screen_in_turn, full_screen_pipeline, full_screen_pipeline_with_depth,
+    draw_full_screen, draw_full_screen_with_depth, full_screen_pipeline, full_screen_pipeline_with_depth, Depth,
 };
 use super::shader::{self, WgslSource};
 use super::texture::create_frame_view;
@@ -27,19 +29,21 @@ use crate::config::Options;
 /// What pass 1 writes and pass 2 reads: colour bits and the path word.
 const PROBE_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba32Uint;
 
-/// Pass 2's marks: 0 for a settled pixel, 1 where the full path must run;
-/// both exact in 16 bits.
+/// Pass 2's marks: 0 for a settled quad of pixels, else which of its pixels
+/// need the full path, in fifteenths (`MARK_STEPS` in the shader), exact in
+/// 16 bits.
 const MARK_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Depth16Unorm;
 
 /// The two pipelines and the texture between them.
 pub struct AdaptiveTracer {
     device: wgpu::Device,
     probe_pipeline: wgpu::RenderPipeline,
-    /// Pass 2's two draws: the cheap half, which writes the marks, and the
-    /// full path, which runs where they pass its depth test.
+    /// The cheap half, which writes the marks, and the full path, which
+    /// runs where they pass its depth test, each in a pass of its own.
     easy_pipeline: wgpu::RenderPipeline,
     full_pipeline: wgpu::RenderPipeline,
-    resolve_layout: wgpu::BindGroupLayout,
+    easy_layout: wgpu::BindGroupLayout,
+    full_layout: wgpu::BindGroupLayout,
     uniforms: UniformBinding,
     /// Follows the size of the frames asked for.
     probes: RefCell<ProbeTexture>,
@@ -49,7 +53,8 @@ struct ProbeTexture {
     size: (u32, u32),
     view: wgpu::TextureView,
     marks: wgpu::TextureView,
-    resolve_bind_group: wgpu::BindGroup,
+    easy_bind_group: wgpu::BindGroup,
+    full_bind_group: wgpu::BindGroup,
 }
 
 impl AdaptiveTracer {
@@ -73,30 +78,38 @@ impl AdaptiveTracer {
             &constants,
             PROBE_FORMAT,
         );
-        let resolve_layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
-            label: Some("adaptive resolve"),
+        let texture_entry = |binding, sample_type| wgpu::BindGroupLayoutEntry {
+            binding,
+            visibility: wgpu::ShaderStages::FRAGMENT,
+            ty: wgpu::BindingType::Texture {
+                sample_type,
+                view_dimension: wgpu::TextureViewDimension::D2,
+                multisampled: false,
+            },
+            count: None,
+        };
+        let probes_entry = texture_entry(2, wgpu::TextureSampleType::Uint);
+        let easy_layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
+            label: Some("adaptive cheap half"),
+            entries: &[uniform_layout_entry(stages, uniform_size), probes_entry],
+        });
+        // The full path reads the marks that its depth test tests.
+        let full_layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
+            label: Some("adaptive full path"),
             entries: &[
                 uniform_layout_entry(stages, uniform_size),
-                wgpu::BindGroupLayoutEntry {
-                    binding: 2,
-                    visibility: wgpu::ShaderStages::FRAGMENT,
-                    ty: wgpu::BindingType::Texture {
-                        sample_type: wgpu::TextureSampleType::Uint,
-                        view_dimension: wgpu::TextureViewDimension::D2,
-                        multisampled: false,
-                    },
-                    count: None,
-                },
+                probes_entry,
+                texture_entry(6, wgpu::TextureSampleType::Depth),
             ],
-        });
-        let resolve_pipeline_layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
-            label: Some("adaptive resolve pipeline layout"),
-            bind_group_layouts: &[Some(&resolve_layout)],
-            immediate_size: 0,
         });
         // The cheap half writes every pixel's mark; the full path passes
         // where its triangle's depth 0 is less than the mark.
-        let resolve_pipeline = |entry, writes_marks, depth_compare| {
+        let resolve_pipeline = |entry, layout: &wgpu::BindGroupLayout, writes_marks, depth_compare| {
+            let pipeline_layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
+                label: Some(entry),
+                bind_group_layouts: &[Some(layout)],
+                immediate_size: 0,
+            });
             let depth_stencil = wgpu::DepthStencilState {
                 format: MARK_FORMAT,
                 depth_write_enabled: Some(writes_marks),
@@ -106,7 +119,7 @@ impl AdaptiveTracer {
             };
             full_screen_pipeline_with_depth(
                 device,
-                &resolve_pipeline_layout,
+                &pipeline_layout,
                 (&module, shader::VERTEX_ENTRY),
                 (&module, entry),
                 &constants,
@@ -114,15 +127,18 @@ impl AdaptiveTracer {
                 Some(depth_stencil),
             )
         };
-        let easy_pipeline = resolve_pipeline(shader::RESOLVE_EASY_ENTRY, true, wgpu::CompareFunction::Always);
-        let full_pipeline = resolve_pipeline(shader::RESOLVE_FULL_ENTRY, false, wgpu::CompareFunction::Less);
-        let probes = create_probe_texture(device, &resolve_layout, &uniforms.buffer, (1, 1));
+        let easy_pipeline =
+            resolve_pipeline(shader::RESOLVE_EASY_ENTRY, &easy_layout, true, wgpu::CompareFunction::Always);
+        let full_pipeline =
+            resolve_pipeline(shader::RESOLVE_FULL_ENTRY, &full_layout, false, wgpu::CompareFunction::Less);
+        let probes = create_probe_texture(device, (&easy_layout, &full_layout), &uniforms.buffer, (1, 1));
         Self {
             device: device.clone(),
             probe_pipeline,
             easy_pipeline,
             full_pipeline,
-            resolve_layout,
+            easy_layout,
+            full_layout,
             uniforms,
             probes: RefCell::new(probes),
         }
@@ -130,7 +146,7 @@ impl AdaptiveTracer {
 }
 
 impl Tracer for AdaptiveTracer {
-    /// The timestamps bracket both passes.
+    /// The timestamps bracket all three passes.
     fn encode(
         &self,
         queue: &wgpu::Queue,
@@ -142,7 +158,8 @@ impl Tracer for AdaptiveTracer {
         queue.write_buffer(&self.uniforms.buffer, 0, bytemuck::bytes_of(&inputs.uniforms()));
         let mut probes = self.probes.borrow_mut();
         if probes.size != inputs.size {
-            *probes = create_probe_texture(&self.device, &self.resolve_layout, &self.uniforms.buffer, inputs.size);
+            let layouts = (&self.easy_layout, &self.full_layout);
+            *probes = create_probe_texture(&self.device, layouts, &self.uniforms.buffer, inputs.size);
         }
         draw_full_screen(
             encoder,
@@ -151,12 +168,20 @@ impl Tracer for AdaptiveTracer {
             &self.uniforms.bind_group,
             timestamps.map(|t| t.first_half().render_pass()),
         );
-        draw_full_screen_in_turn(
+        draw_full_screen_with_depth(
             encoder,
             target,
-            Some(&probes.marks),
-            &[&self.easy_pipeline, &self.full_pipeline],
-            &probes.resolve_bind_group,
+            Some(Depth::Written(&probes.marks)),
+            &self.easy_pipeline,
+            &probes.easy_bind_group,
+            None,
+        );
+        draw_full_screen_with_depth(
+            encoder,
+            target,
+            Some(Depth::Kept(&probes.marks)),
+            &self.full_pipeline,
+            &probes.full_bind_group,
             timestamps.map(|t| t.second_half().render_pass()),
         );
     }
@@ -164,7 +189,7 @@ impl Tracer for AdaptiveTracer {
 
 fn create_probe_texture(
     device: &wgpu::Device,
-    layout: &wgpu::BindGroupLayout,
+    (easy_layout, full_layout): (&wgpu::BindGroupLayout, &wgpu::BindGroupLayout),
     uniform_buffer: &wgpu::Buffer,
     (width, height): (u32, u32),
 ) -> ProbeTexture {
@@ -180,15 +205,23 @@ fn create_probe_texture(
         "adaptive marks",
         (width, height),
         MARK_FORMAT,
-        wgpu::TextureUsages::RENDER_ATTACHMENT,
+        wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::TEXTURE_BINDING,
     );
-    let resolve_bind_group = device.create_bind_group(&wgpu::BindGroupDescriptor {
-        label: Some("adaptive resolve"),
-        layout,
+    let uniforms = wgpu::BindGroupEntry { binding: 0, resource: uniform_buffer.as_entire_binding() };
+    let probes = wgpu::BindGroupEntry { binding: 2, resource: wgpu::BindingResource::TextureView(&view) };
+    let easy_bind_group = device.create_bind_group(&wgpu::BindGroupDescriptor {
+        label: Some("adaptive cheap half"),
+        layout: easy_layout,
+        entries: &[uniforms.clone(), probes.clone()],
+    });
+    let full_bind_group = device.create_bind_group(&wgpu::BindGroupDescriptor {
+        label: Some("adaptive full path"),
+        layout: full_layout,
         entries: &[
-            wgpu::BindGroupEntry { binding: 0, resource: uniform_buffer.as_entire_binding() },
-            wgpu::BindGroupEntry { binding: 2, resource: wgpu::BindingResource::TextureView(&view) },
+            uniforms,
+            probes,
+            wgpu::BindGroupEntry { binding: 6, resource: wgpu::BindingResource::TextureView(&marks) },
         ],
     });
-    ProbeTexture { size: (width, height), view, marks, resolve_bind_group }
+    ProbeTexture { size: (width, height), view, marks, easy_bind_group, full_bind_group }
 }

@@ -61,43 +61,62 @@ pub fn draw_full_screen(
     bind_group: &wgpu::BindGroup,
     timestamp_writes: Option<wgpu::RenderPassTimestampWrites<'_>>,
 ) {
-    draw_full_screen_in_turn(encoder, target, None, &[pipeline], bind_group, timestamp_writes);
+    draw_full_screen_with_depth(encoder, target, None, pipeline, bind_group, timestamp_writes);
 }
 
-/// One render pass that draws the full-screen triangle of each of
-/// `pipelines` in turn over all of `target`, with `depth`, when given, as
-/// the depth buffer their tests share: cleared to 1 and not kept after the
-/// pass.
-pub fn draw_full_screen_in_turn(
+/// What a full-screen pass does with a depth buffer.
+#[derive(Clone, Copy)]
+pub enum Depth<'a> {
+    /// Cleared to 1 for the draws to write and test, and kept for a later
+    /// pass.
+    Written(&'a wgpu::TextureView),
+    /// As an earlier pass left it, tested and never written: read-only, so
+    /// the same pass may also read it as a texture.
+    Kept(&'a wgpu::TextureView),
+}
+
+/// [`draw_full_screen`] with `depth`, when given, as the depth buffer of the
+/// pipeline's test. A `Depth::Kept` pass draws over what the target holds;
+/// any other clears it first.
+pub fn draw_full_screen_with_depth(
     encoder: &mut wgpu::CommandEncoder,
     target: &wgpu::TextureView,
-    depth: Option<&wgpu::TextureView>,
-    pipelines: &[&wgpu::RenderPipeline],
+    depth: Option<Depth<'_>>,
+    pipeline: &wgpu::RenderPipeline,
     bind_group: &wgpu::BindGroup,
     timestamp_writes: Option<wgpu::RenderPassTimestampWrites<'_>>,
 ) {
+    let (load, depth_stencil_attachment) = match depth {
+        // The draw writes every pixel, so the old contents need not be
+        // loaded.
+        None => (wgpu::LoadOp::Clear(wgpu::Color::BLACK), None),
+        Some(Depth::Written(view)) => (
+            wgpu::LoadOp::Clear(wgpu::Color::BLACK),
+            Some(wgpu::RenderPassDepthStencilAttachment {
+                view,
+                depth_ops: Some(wgpu::Operations { load: wgpu::LoadOp::Clear(1.0), store: wgpu::StoreOp::Store }),
+                stencil_ops: None,
+            }),
+        ),
+        Some(Depth::Kept(view)) => (
+            wgpu::LoadOp::Load,
+            Some(wgpu::RenderPassDepthStencilAttachment { view, depth_ops: None, stencil_ops: None }),
+        ),
+    };
     let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
         label: Some("full-screen pass"),
         color_attachments: &[Some(wgpu::RenderPassColorAttachment {
             view: target,
             depth_slice: None,
             resolve_target: None,
-            // The first draw writes every pixel, so the old contents need
-            // not be loaded.
-            ops: wgpu::Operations { load: wgpu::LoadOp::Clear(wgpu::Color::BLACK), store: wgpu::StoreOp::Store },
+            ops: wgpu::Operations { load, store: wgpu::StoreOp::Store },
         })],
-        depth_stencil_attachment: depth.map(|view| wgpu::RenderPassDepthStencilAttachment {
-            view,
-            depth_ops: Some(wgpu::Operations { load: wgpu::LoadOp::Clear(1.0), store: wgpu::StoreOp::Discard }),
-            stencil_ops: None,
-        }),
+        depth_stencil_attachment,
         timestamp_writes,
         occlusion_query_set: None,
         multiview_mask: None,
     });
+    pass.set_pipeline(pipeline);
     pass.set_bind_group(0, bind_group, &[]);
-    for pipeline in pipelines {
-        pass.set_pipeline(pipeline);
-        pass.draw(0..3, 0..1);
-    }
+    pass.draw(0..3, 0..1);
 }

@@ -15,9 +15,10 @@ pub const RAYTRACER_WGSL: &str = include_str!("../../shaders/raytracer.wgsl");
 pub const VERTEX_ENTRY: &str = "vs_main";
 pub const FRAGMENT_ENTRY: &str = "fs_main";
 
-/// Adaptive antialiasing's two passes: the centre samples with their
-/// paths, then the pixels resolved from them in two draws, the cheap half
-/// for every pixel and the full path where it marked one.
+/// Adaptive antialiasing's passes: the centre samples with their paths,
+/// then the pixels resolved from them in two passes, the cheap half for
+/// every pixel and the full path in the quads of pixels where it marked
+/// one.
 pub const PROBE_ENTRY: &str = "fs_probe";
 pub const RESOLVE_EASY_ENTRY: &str = "fs_resolve_easy";
 pub const RESOLVE_FULL_ENTRY: &str = "fs_resolve_full";

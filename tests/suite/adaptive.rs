@@ -119,7 +119,12 @@ fn the_debug_view_tints_the_pixels_that_took_the_full_path() {
 /// The compute form (`PASS = "compute"`: probe, listing, full path over
 /// the list) draws the fragment form's pixels: at sizes that are not whole
 /// tiles, at several instants, deep and tinted, so the listed pixels land
-/// where they belong and none is lost or written twice.
+/// where they belong and none is lost or written twice. To the bit, which
+/// also holds the fragment form's exchanges within 2 × 2 quads to account:
+/// its cheap half takes five of a pixel's nine probes from its quad's other
+/// pixels, and its full path sums pairs of samples traced by them, where
+/// the compute form loads and traces everything itself; odd sizes put
+/// quads across the frame's last row and column.
 #[test]
 fn the_compute_form_draws_the_fragment_forms_pixels() {
     let gpu = gpu();
