@@ -1095,8 +1095,9 @@ fn probes_around(pixel: vec2<i32>) -> array<vec4<u32>, 9> {
 /// (`quad_partner_x`). On lavapipe a load costs a little more than passing
 /// one probe on: the cheap half took 1 % less of the adaptive frame.
 fn probes_around_in_quad(pixel: vec2<i32>) -> array<vec4<u32>, 9> {
-    let right = (pixel.x & 1) == 1;
-    let lower = (pixel.y & 1) == 1;
+    let place = quad_place(pixel);
+    let right = place.right;
+    let lower = place.lower;
     // The loaded 2 × 2 starts one pixel up and left of the quad, or one
     // pixel into it, and its row and column towards the quad's middle
     // (`inner`) are what the partners across the middle need.
@@ -1143,9 +1144,28 @@ fn in_row_order(left: vec4<u32>, right: vec4<u32>, across: vec4<u32>, pixel_is_r
 // Exchanges within a 2 × 2 quad of fragments. The fine derivative of a
 // value is the difference b − a between the two pixels of the row (or of
 // the column), the same in both, so each gets the other's value back as
-// a + (b − a) or b − (b − a). That is exact for small whole numbers, and
-// for two floats in [1, 2), whose difference is exact: so 32-bit words
-// travel as two such floats with 16 of their bits in the mantissa.
+// a + (b − a) or b − (b − a). That is exact for two floats in [1, 2),
+// whose difference is exact: so 32-bit words travel as two such floats
+// with 16 of their bits in the mantissa.
+
+/// Where a pixel sits in its 2 × 2 quad: `position` 0 top-left, 1
+/// top-right, 2 bottom-left, 3 bottom-right (bit 0 `right`, bit 1
+/// `lower`). The quad's pixels share the full path's samples
+/// (`fs_resolve_full`): the one at position p traces the samples p and
+/// p + 4 of the eight others (`traced_pair`) of every pixel of the quad
+/// that needs them.
+struct QuadPlace {
+    position: u32,
+    right: bool,
+    lower: bool,
+}
+
+/// The place in its quad of `pixel` (WGSL's rows).
+fn quad_place(pixel: vec2<i32>) -> QuadPlace {
+    let right = (pixel.x & 1) == 1;
+    let lower = (pixel.y & 1) == 1;
+    return QuadPlace(u32(right) | (u32(lower) << 1u), right, lower);
+}
 
 /// A vector of 32-bit words as two vectors of floats in [1, 2).
 struct CarriedWords {
@@ -1167,14 +1187,9 @@ fn words_carried(high: vec4<f32>, low: vec4<f32>) -> vec4<u32> {
          | ((bitcast<vec4<u32>>(low) >> vec4<u32>(7u)) & mask);
 }
 
-/// The partner's value from this pixel's `own` and the derivative
+/// The partner's values from this pixel's `own` and their derivatives
 /// `difference` (second pixel's value less the first's); `is_second`: this
 /// pixel is the right one of its row, or the lower one of its column.
-fn partner_value(own: f32, difference: f32, is_second: bool) -> f32 {
-    return select(own + difference, own - difference, is_second);
-}
-
-/// `partner_value` for four values at once.
 fn partner_values(own: vec4<f32>, difference: vec4<f32>, is_second: bool) -> vec4<f32> {
     return select(own + difference, own - difference, is_second);
 }
@@ -1191,16 +1206,6 @@ fn quad_partner_y(own: vec4<u32>, is_lower: bool) -> vec4<u32> {
     let carried = carried_words(own);
     return words_carried(partner_values(carried.high, dpdyFine(carried.high), is_lower),
                          partner_values(carried.low, dpdyFine(carried.low), is_lower));
-}
-
-/// The row partner's small whole number `own`.
-fn quad_partner_number_x(own: f32, is_right: bool) -> f32 {
-    return partner_value(own, dpdxFine(own), is_right);
-}
-
-/// `quad_partner_number_x` down the column.
-fn quad_partner_number_y(own: f32, is_lower: bool) -> f32 {
-    return partner_value(own, dpdyFine(own), is_lower);
 }
 
 /// The row partner's two colours `first` and `second`, to the bit.
@@ -1279,15 +1284,6 @@ fn resolve_easy(probed: array<vec4<u32>, 9>) -> EasyPixel {
     return EasyPixel(agrees, colour + 0.03 * correction);
 }
 
-/// Which pixel of its 2 × 2 quad `pixel` (WGSL's rows) is: bit 0 set for
-/// the right column, bit 1 for the lower row. The quad's pixels share the
-/// full path's samples (`fs_resolve_full`): the one at position p traces
-/// the samples p and p + 4 of the eight others (`traced_pair`) of every
-/// pixel of the quad that needs them.
-fn quad_position(pixel: vec2<i32>) -> u32 {
-    return u32(pixel.x & 1) | (u32(pixel.y & 1) << 1u);
-}
-
 /// The two of the eight other samples of the pixel at `frag_coord` that
 /// quad position `position` traces: the grid's samples `position` and
 /// `position` + 5 (the centre, 4, is the probe's), summed.
@@ -1345,17 +1341,17 @@ struct EasyFragment {
 }
 
 /// A quad's mark: the bits of its pixels that need the full path (1 <<
-/// `quad_position`) as a depth of that many fifteenths, exact in 16 bits
+/// their `QuadPlace::position`) as a depth of that many fifteenths, exact in 16 bits
 /// (65535 = 15 · 4369); 0 where none does.
 const MARK_STEPS: f32 = 15.0;
 
 /// The bits of the pixels of `pixel`'s quad that need the full path, from
-/// each pixel's own (`needs_full`), through the derivatives: small whole
-/// numbers, which they carry exactly.
+/// each pixel's own (`needs_full`): its row's, then its column's.
 fn quad_needs_full(pixel: vec2<i32>, needs_full: bool) -> u32 {
-    let own = select(0.0, f32(1u << quad_position(pixel)), needs_full);
-    let row = own + quad_partner_number_x(own, (pixel.x & 1) == 1);
-    return u32(row + quad_partner_number_y(row, (pixel.y & 1) == 1));
+    let place = quad_place(pixel);
+    let own = vec4<u32>(select(0u, 1u << place.position, needs_full));
+    let row = own | quad_partner_x(own, place.right);
+    return (row | quad_partner_y(row, place.lower)).x;
 }
 
 @fragment
@@ -1386,9 +1382,8 @@ fn picked(values: array<vec3<f32>, 4>, index: u32) -> vec3<f32> {
 @fragment
 fn fs_resolve_full(vertex: FullScreenVertex) -> @location(0) vec4<f32> {
     let pixel = vec2<i32>(vertex.position.xy);
-    let own = quad_position(pixel);
-    let right = (own & 1u) == 1u;
-    let lower = (own & 2u) == 2u;
+    let place = quad_place(pixel);
+    let own = place.position;
     // A quad's pixels share its mark; one beyond the frame's last column or
     // row (a helper, where the size is odd) reads its partner's.
     let inside = min(pixel, vec2<i32>(textureDimensions(marks)) - 1);
@@ -1419,8 +1414,8 @@ fn fs_resolve_full(vertex: FullScreenVertex) -> @location(0) vec4<f32> {
     // partner got from its own row partner in the same step. (Picked by
     // selects: an array indexed by a value that varies across lavapipe's
     // lanes goes through memory.)
-    let row_partners = quad_partner_colours_x(picked(mine, own ^ 1u), picked(mine, own ^ 3u), right);
-    let column_partners = quad_partner_colour_y(picked(mine, own ^ 2u) + row_partners[1], lower);
+    let row_partners = quad_partner_colours_x(picked(mine, own ^ 1u), picked(mine, own ^ 3u), place.right);
+    let column_partners = quad_partner_colour_y(picked(mine, own ^ 2u) + row_partners[1], place.lower);
     // As `others_total` adds them, so that both forms agree to the bit.
     let others = (picked(mine, own) + row_partners[0]) + column_partners;
     let colour = full_path_colour(others, bitcast<vec3<f32>>(load_probe(pixel).xyz));
@@ -1516,6 +1511,6 @@ fn cs_resolve_full(@builtin(global_invocation_id) id: vec3<u32>) {
 /// The full path of the compute pixel `pixel`, into the target.
 fn store_full_pixel(pixel: vec2<u32>) {
     let centre = bitcast<vec3<f32>>(load_probe(vec2<i32>(pixel)).xyz);
-    let own = quad_position(vec2<i32>(pixel));
+    let own = quad_place(vec2<i32>(pixel)).position;
     textureStore(compute_target, pixel, vec4<f32>(resolve_full(compute_coord(pixel), own, centre, frame_constants()), 1.0));
 }

@@ -301,15 +301,11 @@ class Raytracer {
       return;
     }
     this.probeSize = size;
-    this.probes = this.device.createTexture({
-      size,
-      format: PROBE_FORMAT,
-      usage: GPUTextureUsage.RENDER_ATTACHMENT | GPUTextureUsage.TEXTURE_BINDING,
-    });
-    this.marks = this.device
-      .createTexture({ size, format: MARK_FORMAT, usage: GPUTextureUsage.RENDER_ATTACHMENT | GPUTextureUsage.TEXTURE_BINDING })
-      .createView();
-    const probes = { binding: 2, resource: this.probes.createView() };
+    // Both are drawn into by one pass and read by a later one.
+    const usage = GPUTextureUsage.RENDER_ATTACHMENT | GPUTextureUsage.TEXTURE_BINDING;
+    this.probeView = this.device.createTexture({ size, format: PROBE_FORMAT, usage }).createView();
+    this.marks = this.device.createTexture({ size, format: MARK_FORMAT, usage }).createView();
+    const probes = { binding: 2, resource: this.probeView };
     const marks = { binding: 6, resource: this.marks };
     this.bindGroups = [
       this.bindGroup(this.passes[0].pipeline, []),
@@ -333,7 +329,7 @@ class Raytracer {
     this.passes.forEach(({ pipeline, target, depth }, index) => {
       const pass = encoder.beginRenderPass({
         colorAttachments: [{
-          view: target === 'probes' ? this.probes.createView() : view,
+          view: target === 'probes' ? this.probeView : view,
           // The full path draws only where the cheap half left it work.
           loadOp: depth === 'kept' ? 'load' : 'clear',
           storeOp: 'store',

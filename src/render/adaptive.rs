@@ -34,7 +34,7 @@ const PROBE_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba32Uint;
 /// 16 bits.
 const MARK_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Depth16Unorm;
 
-/// The two pipelines and the texture between them.
+/// The three pipelines and the textures between them.
 pub struct AdaptiveTracer {
     device: wgpu::Device,
     probe_pipeline: wgpu::RenderPipeline,
