@@ -835,12 +835,14 @@ fn cone_may_differ(scene: Scene, hit: Hit, sphere: Sphere, left_sphere: i32, ori
     // a wall is taken to its anchor's tangent plane: the wall sphere lies
     // wholly behind that plane, so no point of the room is nearer to the
     // wall than to the plane, and the test can only flag more.
+    // Each wall faces along an axis, so the footprint's reach towards it is
+    // that axis's component of the reach along all three.
     let lengthwise = normalize(direction - dot(direction, normal) * normal + 1e-6 * normal.yzx);
     let crosswise = cross(normal, lengthwise);
+    let reach_along_axes = along_surface * abs(lengthwise) + across * abs(crosswise);
     for (var index = BOUNCING_SPHERE_COUNT; index < SPHERE_COUNT; index++) {
         let wall = scene_sphere(scene, index);
-        let towards_wall = -wall.facing;
-        let reach_towards = along_surface * abs(dot(lengthwise, towards_wall)) + across * abs(dot(crosswise, towards_wall));
+        let reach_towards = dot(reach_along_axes, abs(wall.facing));
         let wall_near = dot(point - wall.anchor, wall.facing) < reach_towards;
         differs = differs | (index != hit_index && i32(index) != left_sphere && wall_near);
     }
@@ -858,8 +860,12 @@ fn cone_may_differ(scene: Scene, hit: Hit, sphere: Sphere, left_sphere: i32, ori
     // within its width across the light's direction, and they converge on
     // the light: at an occluder whose nearest approach is at t* (less its
     // radius, to be safe) they lie within that width times 1 − t* / distance.
-    let across_light = along_surface * length(cross(lengthwise, to_light))
-                     + across * length(cross(crosswise, to_light));
+    // (|a × l| = √(1 − (a·l)²) for unit vectors: a dot product, not a cross
+    // product and a length.)
+    let lengthwise_to_light = dot(lengthwise, to_light);
+    let crosswise_to_light = dot(crosswise, to_light);
+    let across_light = along_surface * sqrt(max(0.0, 1.0 - lengthwise_to_light * lengthwise_to_light))
+                     + across * sqrt(max(0.0, 1.0 - crosswise_to_light * crosswise_to_light));
     let per_light_distance = 1.0 / light_distance;
     for (var index = 0u; index < occluder_count(); index++) {
         let occluder = scene_sphere(scene, index);
@@ -1029,8 +1035,61 @@ fn cs_main(@builtin(global_invocation_id) id: vec3<u32>) {
 // Adaptive antialiasing's two passes (ANTIALIASING_MODE = "adaptive").
 // ---------------------------------------------------------------------------
 
-/// The flag bit of a probe's path word: its cone may meet an edge.
-const NEAR_EDGE_BIT: u32 = 0x80000000u;
+/// A probe as pass 1 leaves it: the colour's bits in xyz, and in w those
+/// of its path word carried as a float (`carried_path_word`). The cheap
+/// half takes the probes around a pixel as four floats each in [1, 2]
+/// (`carried`), which the fine derivatives pass on to the bit
+/// (`quad_partner_carried_x`), and the pixel's own colour as it is.
+///
+/// The path word, 22 bits of the path's hash and the flag bit that the
+/// cone may meet an edge, is carried as 1 + word · 2⁻²³, exactly: two paths
+/// whose hashes agree in 22 bits pass for one with a chance of one in four
+/// million.
+fn carried_path_word(path: u32, near_edge: bool) -> f32 {
+    let word = (path & (NEAR_EDGE_BIT - 1u)) | select(0u, NEAR_EDGE_BIT, near_edge);
+    return 1.0 + f32(word) * PATH_WORD_STEP;
+}
+
+const NEAR_EDGE_BIT: u32 = 0x400000u;
+const PATH_WORD_STEP: f32 = 1.0 / 8388608.0;
+/// The carried word from which on the flag is set.
+const CARRIED_NEAR_EDGE: f32 = 1.0 + f32(NEAR_EDGE_BIT) * PATH_WORD_STEP;
+
+/// The colour is carried as 1 + c / CARRIED_COLOUR_SPAN, to within 2⁻²⁰ (a
+/// millionth of a level), for the neighbours' range and curvature; colours
+/// stay below 6 (BRIGHTEST_HIT a bounce, weighted by reflectiveness of
+/// at most 0.5 but the mirror's, whose own colour is dark), and one beyond
+/// the span would be carried as the span.
+const CARRIED_COLOUR_SPAN: f32 = 8.0;
+
+/// The probe `probe` as the cheap half carries it.
+fn carried(probe: vec4<u32>) -> vec4<f32> {
+    let colour = clamp(bitcast<vec3<f32>>(probe.xyz), vec3<f32>(0.0), vec3<f32>(CARRIED_COLOUR_SPAN));
+    return vec4<f32>(1.0 + colour / CARRIED_COLOUR_SPAN, bitcast<f32>(probe.w));
+}
+
+/// The colour that `carried` carries (both steps back are exact).
+fn carried_colour(carried: vec4<f32>) -> vec3<f32> {
+    return (carried.xyz - 1.0) * CARRIED_COLOUR_SPAN;
+}
+
+/// Whether the probe's cone may meet an edge.
+fn carried_near_edge(carried: vec4<f32>) -> bool {
+    return carried.w >= CARRIED_NEAR_EDGE;
+}
+
+/// The carried path word without the flag: equal for equal hashes (the
+/// subtraction is exact in [1, 2]).
+fn carried_path(carried: vec4<f32>) -> f32 {
+    return select(carried.w, carried.w - (CARRIED_NEAR_EDGE - 1.0), carried_near_edge(carried));
+}
+
+/// The 3 × 3 probes around a pixel (WGSL's rows, origin top-left), row by
+/// row, carried, and the pixel's own colour.
+struct Neighbourhood {
+    carried: array<vec4<f32>, 9>,
+    colour: vec3<f32>,
+}
 
 /// The frame's constants as the vertex stage hands them over.
 fn vertex_constants(vertex: FullScreenVertex) -> FrameConstants {
@@ -1047,7 +1106,7 @@ fn shadertoy_coord(position: vec4<f32>) -> vec2<f32> {
 
 /// Pass 1 of either form: the centre sample of the pixel at `frag_coord`
 /// (Shadertoy's convention, jitter included), as the axis of its samples'
-/// cone: the colour's bits in xyz, the path's hash in w with NEAR_EDGE_BIT.
+/// cone (see `carried_path_word`).
 fn probe_pixel(frag_coord: vec2<f32>, constants: FrameConstants) -> vec4<u32> {
     let scene = build_scene(constants.bounce_heights);
     let camera = constants.camera;
@@ -1056,8 +1115,7 @@ fn probe_pixel(frag_coord: vec2<f32>, constants: FrameConstants) -> vec4<u32> {
     // (the plane is 1 high) and less away from it.
     let pixel_angle = 1.0 / (camera.distance_to_plane * frame.resolution.y);
     let traced = trace_ray(scene, camera.position, direction, true, Cone(0.0, CONE_PIXELS * pixel_angle));
-    let flag = select(0u, NEAR_EDGE_BIT, traced.near_edge);
-    return vec4<u32>(bitcast<vec3<u32>>(traced.colour), (traced.path & ~NEAR_EDGE_BIT) | flag);
+    return bitcast<vec4<u32>>(vec4<f32>(traced.colour, carried_path_word(traced.path, traced.near_edge)));
 }
 
 /// Pass 1 as a fragment pass.
@@ -1069,21 +1127,21 @@ fn fs_probe(vertex: FullScreenVertex) -> @location(0) vec4<u32> {
 /// Pass 1's results, read by pass 2 at the same pixels.
 @group(0) @binding(2) var probes: texture_2d<u32>;
 
+/// The probe at `pixel`, or at the frame's nearest pixel.
 fn load_probe(pixel: vec2<i32>) -> vec4<u32> {
     let last = vec2<i32>(textureDimensions(probes)) - 1;
     return textureLoad(probes, clamp(pixel, vec2<i32>(0), last), 0);
 }
 
-/// The probes of the 3 × 3 pixels around `pixel` (WGSL's rows, origin
-/// top-left), row by row, by nine loads (the compute form).
-fn probes_around(pixel: vec2<i32>) -> array<vec4<u32>, 9> {
-    var probed: array<vec4<u32>, 9>;
+/// The neighbourhood of `pixel` by nine loads (the compute form).
+fn probes_around(pixel: vec2<i32>) -> Neighbourhood {
+    var probed: array<vec4<f32>, 9>;
     for (var row = 0; row < 3; row++) {
         for (var column = 0; column < 3; column++) {
-            probed[3 * row + column] = load_probe(pixel + vec2<i32>(column - 1, row - 1));
+            probed[3 * row + column] = carried(load_probe(pixel + vec2<i32>(column - 1, row - 1)));
         }
     }
-    return probed;
+    return Neighbourhood(probed, bitcast<vec3<f32>>(load_probe(pixel).xyz));
 }
 
 /// `probes_around` in a fragment shader, by four loads instead of nine. The
@@ -1091,10 +1149,10 @@ fn probes_around(pixel: vec2<i32>) -> array<vec4<u32>, 9> {
 /// the 2 × 2 of them on its own side of the quad (all in its own 3 × 3) and
 /// takes the five more it needs from the other three, through the fine
 /// derivatives, which subtract one pixel's value from its neighbour's in
-/// the quad. The derivatives carry the probes' bits exactly
-/// (`quad_partner_x`). On lavapipe a load costs a little more than passing
-/// one probe on: the cheap half took 1 % less of the adaptive frame.
-fn probes_around_in_quad(pixel: vec2<i32>) -> array<vec4<u32>, 9> {
+/// the quad, exactly for the carried probes (`quad_partner_carried_x`). On
+/// lavapipe a load costs a little more than passing one probe on: the
+/// cheap half took 1 % less of the adaptive frame.
+fn probes_around_in_quad(pixel: vec2<i32>) -> Neighbourhood {
     let place = quad_place(pixel);
     let right = place.right;
     let lower = place.lower;
@@ -1102,10 +1160,17 @@ fn probes_around_in_quad(pixel: vec2<i32>) -> array<vec4<u32>, 9> {
     // pixel into it, and its row and column towards the quad's middle
     // (`inner`) are what the partners across the middle need.
     let corner = pixel - vec2<i32>(select(1, 0, right), select(1, 0, lower));
-    let top_left = load_probe(corner);
-    let top_right = load_probe(corner + vec2<i32>(1, 0));
-    let bottom_left = load_probe(corner + vec2<i32>(0, 1));
-    let bottom_right = load_probe(corner + vec2<i32>(1, 1));
+    let top_left_probe = load_probe(corner);
+    let top_right_probe = load_probe(corner + vec2<i32>(1, 0));
+    let bottom_left_probe = load_probe(corner + vec2<i32>(0, 1));
+    let bottom_right_probe = load_probe(corner + vec2<i32>(1, 1));
+    // The pixel's own is the loaded 2 × 2's corner nearest the quad's middle.
+    let own = select(select(bottom_right_probe, bottom_left_probe, right), select(top_right_probe, top_left_probe, right),
+                     lower);
+    let top_left = carried(top_left_probe);
+    let top_right = carried(top_right_probe);
+    let bottom_left = carried(bottom_left_probe);
+    let bottom_right = carried(bottom_right_probe);
     let inner_of_top = select(top_right, top_left, right);
     let inner_of_bottom = select(bottom_right, bottom_left, right);
     let inner_of_left = select(bottom_left, top_left, lower);
@@ -1113,31 +1178,31 @@ fn probes_around_in_quad(pixel: vec2<i32>) -> array<vec4<u32>, 9> {
     // From the partner across the quad's middle column: its inner column;
     // across the middle row: its inner row; and from the diagonal one its
     // inner corner, which the row partner got from it in the first step.
-    let across_top = quad_partner_x(inner_of_top, right);
-    let across_bottom = quad_partner_x(inner_of_bottom, right);
-    let across_left = quad_partner_y(inner_of_left, lower);
-    let across_right = quad_partner_y(inner_of_right, lower);
-    let across_corner = quad_partner_y(select(across_bottom, across_top, lower), lower);
+    let across_top = quad_partner_carried_x(inner_of_top, right);
+    let across_bottom = quad_partner_carried_x(inner_of_bottom, right);
+    let across_left = quad_partner_carried_y(inner_of_left, lower);
+    let across_right = quad_partner_carried_y(inner_of_right, lower);
+    let across_corner = quad_partner_carried_y(select(across_bottom, across_top, lower), lower);
     // The 3 × 3: the loaded 2 × 2 and the partners' row and column, placed
     // on the side of the pixel that they lie on.
     let own_top = in_row_order(top_left, top_right, across_top, right);
     let own_bottom = in_row_order(bottom_left, bottom_right, across_bottom, right);
     let partners = in_row_order(across_left, across_right, across_corner, right);
-    var probed: array<vec4<u32>, 9>;
+    var probed: array<vec4<f32>, 9>;
     for (var column = 0u; column < 3u; column++) {
         probed[column] = select(own_top[column], partners[column], lower);
         probed[3u + column] = select(own_bottom[column], own_top[column], lower);
         probed[6u + column] = select(partners[column], own_bottom[column], lower);
     }
-    return probed;
+    return Neighbourhood(probed, bitcast<vec3<f32>>(own.xyz));
 }
 
 /// The three probes of a row of `probes_around_in_quad` from left to
 /// right: the pixel's own two (`left`, `right`) and the partner's (`across`),
 /// which lies to the right of them, or, where the pixel is the quad's
 /// right one, to the left.
-fn in_row_order(left: vec4<u32>, right: vec4<u32>, across: vec4<u32>, pixel_is_right: bool) -> array<vec4<u32>, 3> {
-    return array<vec4<u32>, 3>(select(left, across, pixel_is_right), select(right, left, pixel_is_right),
+fn in_row_order(left: vec4<f32>, right: vec4<f32>, across: vec4<f32>, pixel_is_right: bool) -> array<vec4<f32>, 3> {
+    return array<vec4<f32>, 3>(select(left, across, pixel_is_right), select(right, left, pixel_is_right),
                                select(across, right, pixel_is_right));
 }
 
@@ -1194,6 +1259,17 @@ fn partner_values(own: vec4<f32>, difference: vec4<f32>, is_second: bool) -> vec
     return select(own + difference, own - difference, is_second);
 }
 
+/// The values `own` of the other pixel in this pixel's row of its quad, to
+/// the bit where all lie in [1, 2] (as `carried_probe`'s do).
+fn quad_partner_carried_x(own: vec4<f32>, is_right: bool) -> vec4<f32> {
+    return partner_values(own, dpdxFine(own), is_right);
+}
+
+/// The same in this pixel's column.
+fn quad_partner_carried_y(own: vec4<f32>, is_lower: bool) -> vec4<f32> {
+    return partner_values(own, dpdyFine(own), is_lower);
+}
+
 /// The words `own` of the other pixel in this pixel's row of its quad.
 fn quad_partner_x(own: vec4<u32>, is_right: bool) -> vec4<u32> {
     let carried = carried_words(own);
@@ -1243,10 +1319,11 @@ struct EasyPixel {
 /// than that is left to the grid: in frames of a few dozen pixels the
 /// estimate of a steep slope came out a level off in one pixel of a hundred.
 /// Every other pixel needs the full grid.
-fn resolve_easy(probed: array<vec4<u32>, 9>) -> EasyPixel {
+fn resolve_easy(neighbourhood: Neighbourhood) -> EasyPixel {
+    let probed = neighbourhood.carried;
     let centre = probed[4];
-    let colour = bitcast<vec3<f32>>(centre.xyz);
-    let path = centre.w & ~NEAR_EDGE_BIT;
+    let colour = carried_colour(centre);
+    let path = carried_path(centre);
     var lowest = clamp(colour, vec3<f32>(0.0), vec3<f32>(1.0));
     var highest = lowest;
     // The 3×3 centres row by row (WGSL's rows, top first), and which of
@@ -1257,9 +1334,9 @@ fn resolve_easy(probed: array<vec4<u32>, 9>) -> EasyPixel {
         for (var dx = -1; dx <= 1; dx++) {
             let index = u32(3 * (dy + 1) + dx + 1);
             let neighbour = probed[index];
-            let value = bitcast<vec3<f32>>(neighbour.xyz);
+            let value = carried_colour(neighbour);
             let stored = clamp(value, vec3<f32>(0.0), vec3<f32>(1.0));
-            let same_path = (neighbour.w & ~NEAR_EDGE_BIT) == path;
+            let same_path = carried_path(neighbour) == path;
             lowest = select(lowest, min(lowest, stored), same_path);
             highest = select(highest, max(highest, stored), same_path);
             around[index] = value;
@@ -1277,11 +1354,13 @@ fn resolve_easy(probed: array<vec4<u32>, 9>) -> EasyPixel {
              + abs(around[2] + around[8] - 2.0 * around[5] - along_y);
     let nearly_quadratic = sharing == 0x1ffu && all(range <= vec3<f32>(2.0 * ANTIALIASING_THRESHOLD))
                          && all(0.03 * 255.0 * bend <= vec3<f32>(ANTIALIASING_THRESHOLD / 3.0));
-    let agrees = (centre.w & NEAR_EDGE_BIT) == 0u && (within_range || nearly_quadratic);
+    let agrees = !carried_near_edge(centre) && (within_range || nearly_quadratic);
     let row_shares = (sharing & 0x28u) == 0x28u;
     let column_shares = (sharing & 0x82u) == 0x82u;
     let correction = select(vec3<f32>(0.0), along_x, row_shares) + select(vec3<f32>(0.0), along_y, column_shares);
-    return EasyPixel(agrees, colour + 0.03 * correction);
+    // The curvature from the carried colours (0 where they agree, as they
+    // do in a flat patch), added to the pixel's own colour as it is.
+    return EasyPixel(agrees, neighbourhood.colour + 0.03 * correction);
 }
 
 /// The two of the eight other samples of the pixel at `frag_coord` that
@@ -1294,12 +1373,13 @@ fn traced_pair(frag_coord: vec2<f32>, position: u32, scene: Scene, camera: Camer
 }
 
 /// The sum of the eight other samples of the pixel at quad position `own`
-/// from their four pairs, `pairs[p]` traced by quad position p. Both forms
-/// add in this one order, so their pixels agree to the bit: the pixel's own
+/// from their four pairs, `pairs[p]` traced by quad position p. Every form
+/// adds in this one order, so their pixels agree to the bit: the pixel's own
 /// pair and its row partner's, then its column partner's and the diagonal
-/// one's.
+/// one's. (Picked by selects: an array indexed by a value that varies across
+/// lavapipe's lanes goes through memory.)
 fn others_total(pairs: array<vec3<f32>, 4>, own: u32) -> vec3<f32> {
-    return (pairs[own] + pairs[own ^ 1u]) + (pairs[own ^ 2u] + pairs[own ^ 3u]);
+    return (picked(pairs, own) + picked(pairs, own ^ 1u)) + (picked(pairs, own ^ 2u) + picked(pairs, own ^ 3u));
 }
 
 /// The full path's pixel: the mean of the nine samples, the centre from the

@@ -58,8 +58,10 @@ impl Gpu {
         let mut required_limits = wgpu::Limits::downlevel_defaults().using_resolution(adapter_limits.clone());
         // And so do their readback buffers.
         required_limits.max_buffer_size = adapter_limits.max_buffer_size;
-        // Timestamp queries let the benchmark time the GPU itself.
-        let required_features = adapter.features() & wgpu::Features::TIMESTAMP_QUERY;
+        // Timestamp queries let the benchmark time the GPU itself; subgroup
+        // operations let lavapipe share adaptive antialiasing's full path
+        // across a vector (`FullPathSharing`).
+        let required_features = adapter.features() & (wgpu::Features::TIMESTAMP_QUERY | wgpu::Features::SUBGROUP);
         let (device, queue) = pollster::block_on(adapter.request_device(&wgpu::DeviceDescriptor {
             label: Some("spheres device"),
             required_features,

@@ -10,7 +10,8 @@
 //! samples everywhere else (`fs_resolve_full`), in a pass of its own: the
 //! first marks the 2 × 2 quads of pixels it cannot settle in a depth buffer,
 //! and the second's depth test lets only those through, reading the marks
-//! as a texture to share each quad's samples among its four pixels. The
+//! as a texture to share each quad's samples among its four pixels (or, on
+//! lavapipe, each SIMD vector's among its eight: [`FullPathSharing`]). The
 //! shader explains the tests, why two draws, and how a quad's pixels share
 //! their work.
 
@@ -33,6 +34,42 @@ const PROBE_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba32Uint;
 /// need the full path, in fifteenths (`MARK_STEPS` in the shader), exact in
 /// 16 bits.
 const MARK_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Depth16Unorm;
+
+/// How the pixels of a block that the marks let through share the full
+/// path's samples.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum FullPathSharing {
+    /// Within each 2 × 2 quad, through the fine derivatives
+    /// (`fs_resolve_full`): on every adapter.
+    Quad,
+    /// Within each SIMD vector of eight lanes, through subgroup operations
+    /// (`fs_resolve_full_vector` in `shaders/full_path_vector.wgsl`): 5 %
+    /// of the adaptive frame less on lavapipe at 640×360. It counts on every
+    /// lane of a vector running, which lavapipe's do.
+    Vector,
+}
+
+impl FullPathSharing {
+    /// [`Vector`](Self::Vector) on a CPU adapter whose subgroups have
+    /// exactly eight lanes, on a device with subgroup operations; else
+    /// [`Quad`](Self::Quad).
+    pub fn for_device(device: &wgpu::Device) -> Self {
+        let info = device.adapter_info();
+        let vector = device.features().contains(wgpu::Features::SUBGROUP)
+            && info.device_type == wgpu::DeviceType::Cpu
+            && info.subgroup_min_size == VECTOR_LANES
+            && info.subgroup_max_size == VECTOR_LANES;
+        if vector {
+            Self::Vector
+        } else {
+            Self::Quad
+        }
+    }
+}
+
+/// The lanes the vector form needs: one for each of a pixel's eight other
+/// samples.
+const VECTOR_LANES: u32 = 8;
 
 /// The three pipelines and the textures between them.
 pub struct AdaptiveTracer {
@@ -58,13 +95,31 @@ struct ProbeTexture {
 }
 
 impl AdaptiveTracer {
+    /// The tracer, sharing the full path as suits `device`.
     pub fn new(
         device: &wgpu::Device,
         target_format: wgpu::TextureFormat,
         options: &Options,
         source: &WgslSource,
     ) -> Self {
-        let module = source.create_module(device);
+        Self::with_sharing(device, target_format, options, source, FullPathSharing::for_device(device))
+    }
+
+    /// The tracer with the full path shared by `sharing`, which must be
+    /// what [`FullPathSharing::for_device`] allows.
+    pub fn with_sharing(
+        device: &wgpu::Device,
+        target_format: wgpu::TextureFormat,
+        options: &Options,
+        source: &WgslSource,
+        sharing: FullPathSharing,
+    ) -> Self {
+        let (module, full_entry) = match sharing {
+            FullPathSharing::Quad => (source.create_module(device), shader::RESOLVE_FULL_ENTRY),
+            FullPathSharing::Vector => {
+                (source.create_module_with_vector_full_path(device), shader::RESOLVE_FULL_VECTOR_ENTRY)
+            }
+        };
         let constants = shader::pipeline_constants(options, device);
         let uniform_size = std::mem::size_of::<FrameUniforms>();
         let stages = wgpu::ShaderStages::VERTEX_FRAGMENT;
@@ -129,8 +184,7 @@ impl AdaptiveTracer {
         };
         let easy_pipeline =
             resolve_pipeline(shader::RESOLVE_EASY_ENTRY, &easy_layout, true, wgpu::CompareFunction::Always);
-        let full_pipeline =
-            resolve_pipeline(shader::RESOLVE_FULL_ENTRY, &full_layout, false, wgpu::CompareFunction::Less);
+        let full_pipeline = resolve_pipeline(full_entry, &full_layout, false, wgpu::CompareFunction::Less);
         let probes = create_probe_texture(device, (&easy_layout, &full_layout), &uniforms.buffer, (1, 1));
         Self {
             device: device.clone(),

@@ -23,7 +23,7 @@ mod tracer;
 mod uniforms;
 
 pub use accumulate::{accumulate, Accumulator};
-pub use adaptive::AdaptiveTracer;
+pub use adaptive::{AdaptiveTracer, FullPathSharing};
 pub use adaptive_compute::AdaptiveComputeTracer;
 pub use compute::{ComputeTracer, COMPUTE_FORMAT};
 pub use fragment::FragmentTracer;

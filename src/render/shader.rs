@@ -33,6 +33,15 @@ pub const COMPUTE_PROBE_ENTRY: &str = "cs_probe";
 pub const COMPUTE_RESOLVE_EASY_ENTRY: &str = "cs_resolve_easy";
 pub const COMPUTE_RESOLVE_FULL_ENTRY: &str = "cs_resolve_full";
 
+/// Adaptive antialiasing's full path shared by a whole SIMD vector through
+/// subgroup operations, appended to the raytracer where the adapter suits
+/// it (`FullPathSharing` in `adaptive.rs`): a module that uses them is
+/// refused on a device without them, so the raytracer itself stays free of
+/// them.
+pub const FULL_PATH_VECTOR_PATH: &str = "shaders/full_path_vector.wgsl";
+pub const FULL_PATH_VECTOR_WGSL: &str = include_str!("../../shaders/full_path_vector.wgsl");
+pub const RESOLVE_FULL_VECTOR_ENTRY: &str = "fs_resolve_full_vector";
+
 /// The pass that copies a frame traced by [`COMPUTE_ENTRY`] onto the target.
 pub const COPY_WGSL: &str = include_str!("../../shaders/copy.wgsl");
 
@@ -65,6 +74,11 @@ pub enum ShaderError {
     MissingEntryPoint { path: String, entry: &'static str },
     #[error("{path}: the shader lacks the override constants {}", names.join(", "))]
     MissingOverrides { path: String, names: Vec<&'static str> },
+    /// The functions that [`FULL_PATH_VECTOR_WGSL`] uses are missing or differ.
+    #[error(
+        "{path}: {FULL_PATH_VECTOR_PATH} does not fit the shader, which it is appended to on CPU adapters: {reason}"
+    )]
+    VectorFullPathMisfit { path: String, reason: String },
     /// naga accepted it, wgpu did not.
     #[error("{path}: wgpu refused the shader: {message}")]
     Refused { path: String, message: String },
@@ -113,12 +127,19 @@ impl WgslSource {
         self.path == RAYTRACER_PATH && self.code == RAYTRACER_WGSL
     }
 
-    /// The shader module for `device`.
+    /// The shader module for `device` (see [`create_trusted_module`]).
     pub fn create_module(&self, device: &wgpu::Device) -> wgpu::ShaderModule {
-        device.create_shader_module(wgpu::ShaderModuleDescriptor {
-            label: Some(&self.path),
-            source: wgpu::ShaderSource::Wgsl(self.code.as_str().into()),
-        })
+        create_trusted_module(device, &self.path, &self.code)
+    }
+
+    /// The shader module with [`FULL_PATH_VECTOR_WGSL`] appended, for a
+    /// device with subgroup operations.
+    pub fn create_module_with_vector_full_path(&self, device: &wgpu::Device) -> wgpu::ShaderModule {
+        create_trusted_module(device, &self.path, &self.with_vector_full_path())
+    }
+
+    fn with_vector_full_path(&self) -> String {
+        format!("{}\n{FULL_PATH_VECTOR_WGSL}", self.code)
     }
 
     /// Parses and validates the WGSL with naga, as wgpu will, and checks
@@ -157,6 +178,36 @@ impl WgslSource {
         if !names.is_empty() {
             return Err(ShaderError::MissingOverrides { path: self.path.clone(), names });
         }
+        // Where the adapter suits it, the vector form of the full path is
+        // appended and uses the raytracer's functions.
+        let combined = self.with_vector_full_path();
+        let label = format!("{} + {FULL_PATH_VECTOR_PATH}", self.path);
+        let misfit = |reason: String| ShaderError::VectorFullPathMisfit { path: self.path.clone(), reason };
+        let module = naga::front::wgsl::parse_str(&combined)
+            .map_err(|error| misfit(error.emit_to_string_with_path(&combined, &label)))?;
+        naga::valid::Validator::new(naga::valid::ValidationFlags::all(), naga::valid::Capabilities::all())
+            .validate(&module)
+            .map_err(|error| misfit(error.emit_to_string_with_path(&combined, &label)))?;
         Ok(())
     }
+}
+
+/// The shader module for `device` from `code`, without the counter naga
+/// would add to every loop.
+///
+/// naga bounds each loop by a 64-bit counter of its own, so that a loop
+/// that never ends cannot let a driver's compiler assume the opposite
+/// and draw conclusions from it. The raytracer's loops all end: each
+/// runs over a constant range, up to `DEPTH` bounces, or over the bits
+/// of a mask it clears one by one; a `--shader` file, a variant of this
+/// one for experiments (`check` asks for its entry points and options),
+/// is taken to keep that promise. On lavapipe the counters cost 2 to 3 %
+/// of a frame (640×360: the grid 695 → 684 million instructions, adaptive
+/// 375 → 361; `docs/speed.md`). Bounds checks stay.
+fn create_trusted_module(device: &wgpu::Device, label: &str, code: &str) -> wgpu::ShaderModule {
+    let checks = wgpu::ShaderRuntimeChecks { force_loop_bounding: false, ..wgpu::ShaderRuntimeChecks::checked() };
+    let descriptor = wgpu::ShaderModuleDescriptor { label: Some(label), source: wgpu::ShaderSource::Wgsl(code.into()) };
+    // SAFETY: every loop of the raytracer ends (above); nothing else is
+    // left unchecked.
+    unsafe { device.create_shader_module_trusted(descriptor, checks) }
 }

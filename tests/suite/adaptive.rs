@@ -7,7 +7,9 @@ use crate::common::{
 };
 use spheres::config::{AntialiasingMode, Options, TracePass};
 use spheres::measure::compare::{self, Difference};
-use spheres::render::{OffscreenRenderer, LINEAR_FORMAT};
+use spheres::render::{
+    AdaptiveTracer, FrameInputs, FullPathSharing, OffscreenRenderer, WgslSource, LINEAR_FORMAT, OFFSCREEN_FORMAT,
+};
 
 fn adaptive(options: Options) -> Options {
     Options { antialiasing_mode: AntialiasingMode::Adaptive, ..options }
@@ -143,5 +145,33 @@ fn the_compute_form_draws_the_fragment_forms_pixels() {
         let difference = compare::compare(&fragment, &compute, 0);
         eprintln!("{size:?} time {time} DEPTH {depth} debug {antialiasing_debug}: {difference}");
         assert!(difference.max_level_difference <= 1, "{size:?} time {time}: {difference}");
+    }
+}
+
+/// The full path shared by a SIMD vector (where the adapter allows it, as
+/// lavapipe does) draws the quad form's pixels to the bit, at sizes whose
+/// vectors cross the frame's edge and in vectors with one quad marked.
+#[test]
+fn the_vector_form_draws_the_quad_forms_pixels() {
+    let gpu = gpu();
+    if FullPathSharing::for_device(&gpu.device) != FullPathSharing::Vector {
+        eprintln!("this adapter shares the full path by quads alone; nothing to compare");
+        return;
+    }
+    for (size, time, mouse_x, depth) in [((333, 187), 1.0, 0.0, 3), ((97, 55), 3.9, 250.0, 8), ((9, 31), 0.5, 640.0, 2)]
+    {
+        let options = adaptive(Options { depth, ..Options::default() });
+        let target = OffscreenRenderer::new(&gpu, &options, size).expect("an offscreen target");
+        let inputs = FrameInputs::new(time, size, [mouse_x, 0.0, 0.0, 0.0]);
+        let [quad, vector] = [FullPathSharing::Quad, FullPathSharing::Vector].map(|sharing| {
+            let tracer =
+                AdaptiveTracer::with_sharing(&gpu.device, OFFSCREEN_FORMAT, &options, &WgslSource::embedded(), sharing);
+            target.render_tracer(&gpu, &tracer, &inputs).expect("a frame")
+        });
+        let errors = gpu.take_errors();
+        assert!(errors.is_empty(), "wgpu reported errors: {errors:?}");
+        let difference = compare::compare(&quad, &vector, 0);
+        eprintln!("{size:?} time {time} DEPTH {depth}: {difference}");
+        assert_eq!(difference.max_level_difference, 0, "{size:?} time {time}: {difference}");
     }
 }

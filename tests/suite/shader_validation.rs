@@ -24,12 +24,29 @@ fn every_wgsl_file_parses_and_validates() {
     for entry in std::fs::read_dir(&dir).expect("the shaders folder") {
         let path = entry.expect("a directory entry").path();
         if path.extension().is_some_and(|extension| extension == "wgsl") {
-            let source = std::fs::read_to_string(&path).expect("a readable shader");
+            let mut source = std::fs::read_to_string(&path).expect("a readable shader");
+            // The vector form of the full path is an appendix to the raytracer.
+            if path.ends_with(shader::FULL_PATH_VECTOR_PATH) {
+                source = format!("{}\n{source}", shader::RAYTRACER_WGSL);
+            }
             parse_and_validate(&source, &path.display().to_string());
             checked += 1;
         }
     }
     assert!(checked >= 1, "no .wgsl file found in {}", dir.display());
+}
+
+#[test]
+fn a_shader_the_vector_full_path_does_not_fit_is_refused_with_the_reason() {
+    // A variant whose function the vector form calls took another name.
+    let code = shader::RAYTRACER_WGSL.replace("others_total(", "others_sum(");
+    match spheres::render::WgslSource::from_code("variant.wgsl", code) {
+        Err(error @ shader::ShaderError::VectorFullPathMisfit { .. }) => {
+            let message = error.to_string();
+            assert!(message.contains(shader::FULL_PATH_VECTOR_PATH) && message.contains("others_total"), "{message}");
+        }
+        other => panic!("expected the misfit to be refused, got {other:?}"),
+    }
 }
 
 #[test]

@@ -1,0 +1,64 @@
+// Adaptive antialiasing's full path shared by a whole SIMD vector: appended
+// to raytracer.wgsl, whose functions it uses, where the adapter runs
+// fragments in subgroups of eight lanes and the device has subgroup
+// operations (lavapipe on a CPU with 256-bit vectors; `FullPathSharing` in
+// src/render/adaptive.rs). Kept apart because a module that uses subgroup
+// operations is refused where the device lacks them; the quad form in
+// raytracer.wgsl (`fs_resolve_full`) serves everywhere else, and both draw
+// the same pixels to the bit.
+
+/// The full path in a fragment shader, for a vector of eight lanes (two
+/// 2 × 2 quads on lavapipe) of which at least one pixel needs it. One loop
+/// turn for each such pixel: all eight lanes trace one of its eight other
+/// samples each, lane l the grid's sample l, or l + 1 past the centre, and
+/// the pixel takes the eight values through broadcasts. The quad form
+/// takes as many turns of two samples as the busier of the vector's quads
+/// has pixels to settle; this form one sample a turn for each pixel of
+/// both: 0.83 of the quad form's samples at 640×360. The sum is the one
+/// `others_total` takes, so the pixels are those of the quad and compute
+/// forms.
+///
+/// It counts on what lavapipe does: every lane of a vector runs, also one
+/// whose quad failed the depth test or lies past the frame's edge (the
+/// WGSL subgroup rules leave a broadcast from such a lane undefined). The
+/// host chooses this form on CPU adapters alone, and the tests draw it
+/// beside the quad form.
+@fragment
+fn fs_resolve_full_vector(vertex: FullScreenVertex, @builtin(subgroup_invocation_id) lane: u32)
+    -> @location(0) vec4<f32> {
+    let pixel = vec2<i32>(vertex.position.xy);
+    let own = quad_place(pixel).position;
+    // As in `fs_resolve_full`: the quad's mark, a helper's from its partner.
+    let last = vec2<i32>(textureDimensions(marks)) - 1;
+    let needing = u32(round(textureLoad(marks, min(pixel, last), 0) * MARK_STEPS));
+    let needs_full = ((needing >> own) & 1u) == 1u && all(pixel <= last);
+    let constants = vertex_constants(vertex);
+    let scene = build_scene(constants.bounce_heights);
+    let offset = grid_sample_offset(lane + u32(lane >= 4u));
+    let coord = shadertoy_coord(vertex.position);
+    // (A vector that passed the depth test has at least one such pixel; the
+    // test comes last, see `pixel_colour`.)
+    var others = vec3<f32>(0.0);
+    var left_to_trace = subgroupBallot(needs_full).x;
+    loop {
+        let owner = firstTrailingBit(left_to_trace);
+        left_to_trace &= left_to_trace - 1u;
+        let at = subgroupShuffle(coord, owner);
+        let sample = trace(scene, constants.camera.position,
+                           primary_ray_direction(at + offset, frame.resolution, constants.camera));
+        // The pairs of `traced_pair`: samples p and p + 5, lanes p and p + 4.
+        let pairs = array<vec3<f32>, 4>(subgroupBroadcast(sample, 0u) + subgroupBroadcast(sample, 4u),
+                                        subgroupBroadcast(sample, 1u) + subgroupBroadcast(sample, 5u),
+                                        subgroupBroadcast(sample, 2u) + subgroupBroadcast(sample, 6u),
+                                        subgroupBroadcast(sample, 3u) + subgroupBroadcast(sample, 7u));
+        others = select(others, others_total(pairs, own), lane == owner);
+        if left_to_trace == 0u {
+            break;
+        }
+    }
+    let colour = full_path_colour(others, bitcast<vec3<f32>>(load_probe(pixel).xyz));
+    if !needs_full {
+        discard;
+    }
+    return vec4<f32>(colour, 1.0);
+}
