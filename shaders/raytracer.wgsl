@@ -1260,7 +1260,7 @@ fn partner_values(own: vec4<f32>, difference: vec4<f32>, is_second: bool) -> vec
 }
 
 /// The values `own` of the other pixel in this pixel's row of its quad, to
-/// the bit where all lie in [1, 2] (as `carried_probe`'s do).
+/// the bit where all lie in [1, 2] (as `carried`'s do).
 fn quad_partner_carried_x(own: vec4<f32>, is_right: bool) -> vec4<f32> {
     return partner_values(own, dpdxFine(own), is_right);
 }
@@ -1457,7 +1457,8 @@ fn picked(values: array<vec3<f32>, 4>, index: u32) -> vec3<f32> {
 /// derivatives. A quad whose pixels all need the full path traces eight
 /// samples in each as before; one with a single such pixel two. On
 /// lavapipe, whose 8-wide vectors hold two quads and run as long as their
-/// longest lane, 0.77 of the full path's samples are left at 640×360. The
+/// longest lane, 0.77 of the full path's samples are left at 640×360 (and
+/// there the whole vector shares them instead: `full_path_vector.wgsl`). The
 /// pixels of the quad that the cheap half settled keep its colour.
 @fragment
 fn fs_resolve_full(vertex: FullScreenVertex) -> @location(0) vec4<f32> {
