@@ -301,10 +301,12 @@ class Raytracer {
       return;
     }
     this.probeSize = size;
-    // Both are drawn into by one pass and read by a later one.
-    const usage = GPUTextureUsage.RENDER_ATTACHMENT | GPUTextureUsage.TEXTURE_BINDING;
-    this.probeView = this.device.createTexture({ size, format: PROBE_FORMAT, usage }).createView();
-    this.marks = this.device.createTexture({ size, format: MARK_FORMAT, usage }).createView();
+    // Both are drawn into by one pass and read by a later one: the probes
+    // as a read-only storage texture (see `probes` in the shader).
+    const probeUsage = GPUTextureUsage.RENDER_ATTACHMENT | GPUTextureUsage.STORAGE_BINDING;
+    this.probeView = this.device.createTexture({ size, format: PROBE_FORMAT, usage: probeUsage }).createView();
+    const markUsage = GPUTextureUsage.RENDER_ATTACHMENT | GPUTextureUsage.TEXTURE_BINDING;
+    this.marks = this.device.createTexture({ size, format: MARK_FORMAT, usage: markUsage }).createView();
     const probes = { binding: 2, resource: this.probeView };
     const marks = { binding: 6, resource: this.marks };
     this.bindGroups = [

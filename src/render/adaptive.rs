@@ -143,7 +143,18 @@ impl AdaptiveTracer {
             },
             count: None,
         };
-        let probes_entry = texture_entry(2, wgpu::TextureSampleType::Uint);
+        // The probes are read as a read-only storage texture (see `probes`
+        // in the shader).
+        let probes_entry = wgpu::BindGroupLayoutEntry {
+            binding: 2,
+            visibility: wgpu::ShaderStages::FRAGMENT,
+            ty: wgpu::BindingType::StorageTexture {
+                access: wgpu::StorageTextureAccess::ReadOnly,
+                format: PROBE_FORMAT,
+                view_dimension: wgpu::TextureViewDimension::D2,
+            },
+            count: None,
+        };
         let easy_layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
             label: Some("adaptive cheap half"),
             entries: &[uniform_layout_entry(stages, uniform_size), probes_entry],
@@ -252,7 +263,7 @@ fn create_probe_texture(
         "adaptive probes",
         (width, height),
         PROBE_FORMAT,
-        wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::TEXTURE_BINDING,
+        wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::STORAGE_BINDING,
     );
     let marks = create_frame_view(
         device,

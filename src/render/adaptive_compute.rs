@@ -70,14 +70,16 @@ fn storage_texture_entry(binding: u32, format: wgpu::TextureFormat) -> wgpu::Bin
     }
 }
 
+/// The probes, read as a read-only storage texture (see `probes` in the
+/// shader).
 fn probes_entry() -> wgpu::BindGroupLayoutEntry {
     wgpu::BindGroupLayoutEntry {
         binding: 2,
         visibility: wgpu::ShaderStages::COMPUTE,
-        ty: wgpu::BindingType::Texture {
-            sample_type: wgpu::TextureSampleType::Uint,
+        ty: wgpu::BindingType::StorageTexture {
+            access: wgpu::StorageTextureAccess::ReadOnly,
+            format: PROBE_FORMAT,
             view_dimension: wgpu::TextureViewDimension::D2,
-            multisampled: false,
         },
         count: None,
     }
@@ -146,7 +148,7 @@ impl AdaptiveComputeTracer {
             "adaptive compute probes",
             size,
             PROBE_FORMAT,
-            wgpu::TextureUsages::STORAGE_BINDING | wgpu::TextureUsages::TEXTURE_BINDING,
+            wgpu::TextureUsages::STORAGE_BINDING,
         );
         // Room for every pixel where the device allows it; the shader
         // traces any pixel that finds the list full where it stands.
