@@ -21,14 +21,15 @@ use super::full_screen::{
     draw_full_screen, draw_full_screen_with_depth, full_screen_pipeline, full_screen_pipeline_with_depth, Depth,
 };
 use super::shader::{self, WgslSource};
-use super::texture::create_frame_view;
+use super::texture::{create_frame_view, storage_texture_layout_entry};
 use super::tracer::{PassTimestamps, Tracer};
 use super::uniforms::{uniform_layout_entry, UniformBinding};
 use super::{FrameInputs, FrameUniforms};
 use crate::config::Options;
 
-/// What pass 1 writes and pass 2 reads: colour bits and the path word.
-const PROBE_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba32Uint;
+/// What pass 1 writes and pass 2 reads: colour bits and the path word (in
+/// the compute form too).
+pub(super) const PROBE_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba32Uint;
 
 /// Pass 2's marks: 0 for a settled quad of pixels, else which of its pixels
 /// need the full path, in fifteenths (`MARK_STEPS` in the shader), exact in
@@ -145,16 +146,12 @@ impl AdaptiveTracer {
         };
         // The probes are read as a read-only storage texture (see `probes`
         // in the shader).
-        let probes_entry = wgpu::BindGroupLayoutEntry {
-            binding: 2,
-            visibility: wgpu::ShaderStages::FRAGMENT,
-            ty: wgpu::BindingType::StorageTexture {
-                access: wgpu::StorageTextureAccess::ReadOnly,
-                format: PROBE_FORMAT,
-                view_dimension: wgpu::TextureViewDimension::D2,
-            },
-            count: None,
-        };
+        let probes_entry = storage_texture_layout_entry(
+            2,
+            wgpu::ShaderStages::FRAGMENT,
+            wgpu::StorageTextureAccess::ReadOnly,
+            PROBE_FORMAT,
+        );
         let easy_layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
             label: Some("adaptive cheap half"),
             entries: &[uniform_layout_entry(stages, uniform_size), probes_entry],

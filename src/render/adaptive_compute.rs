@@ -14,16 +14,14 @@
 
 use std::cell::RefCell;
 
+use super::adaptive::PROBE_FORMAT;
 use super::compute::COMPUTE_FORMAT;
 use super::shader::{self, WgslSource};
-use super::texture::create_frame_view;
+use super::texture::{create_frame_view, storage_texture_layout_entry};
 use super::tracer::{PassTimestamps, Tracer};
 use super::uniforms::{create_uniform_buffer, uniform_layout_entry};
 use super::{FrameInputs, FrameUniforms};
 use crate::config::Options;
-
-/// What the probe writes and the resolve reads: colour bits and path word.
-const PROBE_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba32Uint;
 
 /// The list's header: the indirect dispatch's (x, y, z) and the count, as
 /// `FullPathList` in the shader; reset to this before every frame. x is the
@@ -58,31 +56,13 @@ struct Bound {
 }
 
 fn storage_texture_entry(binding: u32, format: wgpu::TextureFormat) -> wgpu::BindGroupLayoutEntry {
-    wgpu::BindGroupLayoutEntry {
-        binding,
-        visibility: wgpu::ShaderStages::COMPUTE,
-        ty: wgpu::BindingType::StorageTexture {
-            access: wgpu::StorageTextureAccess::WriteOnly,
-            format,
-            view_dimension: wgpu::TextureViewDimension::D2,
-        },
-        count: None,
-    }
+    storage_texture_layout_entry(binding, wgpu::ShaderStages::COMPUTE, wgpu::StorageTextureAccess::WriteOnly, format)
 }
 
 /// The probes, read as a read-only storage texture (see `probes` in the
 /// shader).
 fn probes_entry() -> wgpu::BindGroupLayoutEntry {
-    wgpu::BindGroupLayoutEntry {
-        binding: 2,
-        visibility: wgpu::ShaderStages::COMPUTE,
-        ty: wgpu::BindingType::StorageTexture {
-            access: wgpu::StorageTextureAccess::ReadOnly,
-            format: PROBE_FORMAT,
-            view_dimension: wgpu::TextureViewDimension::D2,
-        },
-        count: None,
-    }
+    storage_texture_layout_entry(2, wgpu::ShaderStages::COMPUTE, wgpu::StorageTextureAccess::ReadOnly, PROBE_FORMAT)
 }
 
 fn list_entry(binding: u32, read_only: bool) -> wgpu::BindGroupLayoutEntry {

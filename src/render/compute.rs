@@ -10,6 +10,7 @@
 use std::cell::RefCell;
 
 use super::shader::{self, WgslSource};
+use super::texture::storage_texture_layout_entry;
 use super::tracer::{PassTimestamps, Tracer};
 use super::uniforms::{create_uniform_buffer, uniform_layout_entry};
 use super::{FrameInputs, FrameUniforms};
@@ -36,16 +37,12 @@ impl ComputeTracer {
             label: Some("compute tracer layout"),
             entries: &[
                 uniform_layout_entry(wgpu::ShaderStages::COMPUTE, std::mem::size_of::<FrameUniforms>()),
-                wgpu::BindGroupLayoutEntry {
-                    binding: 1,
-                    visibility: wgpu::ShaderStages::COMPUTE,
-                    ty: wgpu::BindingType::StorageTexture {
-                        access: wgpu::StorageTextureAccess::WriteOnly,
-                        format: COMPUTE_FORMAT,
-                        view_dimension: wgpu::TextureViewDimension::D2,
-                    },
-                    count: None,
-                },
+                storage_texture_layout_entry(
+                    1,
+                    wgpu::ShaderStages::COMPUTE,
+                    wgpu::StorageTextureAccess::WriteOnly,
+                    COMPUTE_FORMAT,
+                ),
             ],
         });
         let pipeline_layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
