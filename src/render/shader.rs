@@ -145,13 +145,7 @@ impl WgslSource {
     /// Parses and validates the WGSL with naga, as wgpu will, and checks
     /// that it has the raytracer's entry points and options.
     pub fn check(&self) -> Result<(), ShaderError> {
-        // naga's diagnostics start with "error: ", which the callers add themselves.
-        let invalid = |text: String| ShaderError::Invalid(text.trim_start_matches("error: ").to_string());
-        let module = naga::front::wgsl::parse_str(&self.code)
-            .map_err(|error| invalid(error.emit_to_string_with_path(&self.code, &self.path)))?;
-        naga::valid::Validator::new(naga::valid::ValidationFlags::all(), naga::valid::Capabilities::all())
-            .validate(&module)
-            .map_err(|error| invalid(error.emit_to_string_with_path(&self.code, &self.path)))?;
+        let module = validated_module(&self.code, &self.path).map_err(ShaderError::Invalid)?;
         for entry in [
             VERTEX_ENTRY,
             FRAGMENT_ENTRY,
@@ -180,16 +174,24 @@ impl WgslSource {
         }
         // Where the adapter suits it, the vector form of the full path is
         // appended and uses the raytracer's functions.
-        let combined = self.with_vector_full_path();
         let label = format!("{} + {FULL_PATH_VECTOR_PATH}", self.path);
-        let misfit = |reason: String| ShaderError::VectorFullPathMisfit { path: self.path.clone(), reason };
-        let module = naga::front::wgsl::parse_str(&combined)
-            .map_err(|error| misfit(error.emit_to_string_with_path(&combined, &label)))?;
-        naga::valid::Validator::new(naga::valid::ValidationFlags::all(), naga::valid::Capabilities::all())
-            .validate(&module)
-            .map_err(|error| misfit(error.emit_to_string_with_path(&combined, &label)))?;
+        validated_module(&self.with_vector_full_path(), &label)
+            .map_err(|reason| ShaderError::VectorFullPathMisfit { path: self.path.clone(), reason })?;
         Ok(())
     }
+}
+
+/// `code` parsed and validated by naga, as wgpu will, or naga's diagnostic
+/// with file (`label`), line and column.
+fn validated_module(code: &str, label: &str) -> Result<naga::Module, String> {
+    // naga's diagnostics start with "error: ", which the callers add themselves.
+    let diagnostic = |text: String| text.trim_start_matches("error: ").to_string();
+    let module =
+        naga::front::wgsl::parse_str(code).map_err(|error| diagnostic(error.emit_to_string_with_path(code, label)))?;
+    naga::valid::Validator::new(naga::valid::ValidationFlags::all(), naga::valid::Capabilities::all())
+        .validate(&module)
+        .map_err(|error| diagnostic(error.emit_to_string_with_path(code, label)))?;
+    Ok(module)
 }
 
 /// The shader module for `device` from `code`, without the counter naga
