@@ -28,10 +28,9 @@ fn fs_resolve_full_vector(vertex: FullScreenVertex, @builtin(subgroup_invocation
     -> @location(0) vec4<f32> {
     let pixel = vec2<i32>(vertex.position.xy);
     let own = quad_place(pixel).position;
-    // As in `fs_resolve_full`: the quad's mark, a helper's from its partner.
-    let last = vec2<i32>(textureDimensions(marks)) - 1;
-    let needing = u32(round(textureLoad(marks, min(pixel, last), 0) * MARK_STEPS));
-    let needs_full = ((needing >> own) & 1u) == 1u && all(pixel <= last);
+    // A helper beyond the frame's edge traces but never owns a pixel.
+    let inside = all(pixel < vec2<i32>(textureDimensions(marks)));
+    let needs_full = ((quad_mark(pixel) >> own) & 1u) == 1u && inside;
     let constants = vertex_constants(vertex);
     let scene = build_scene(constants.bounce_heights);
     let offset = grid_sample_offset(lane + u32(lane >= 4u));

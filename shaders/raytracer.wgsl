@@ -1139,12 +1139,17 @@ fn load_probe(pixel: vec2<i32>) -> vec4<u32> {
 /// The neighbourhood of `pixel` by nine loads (the compute form).
 fn probes_around(pixel: vec2<i32>) -> Neighbourhood {
     var probed: array<vec4<f32>, 9>;
+    var colour = vec3<f32>(0.0);
     for (var row = 0; row < 3; row++) {
         for (var column = 0; column < 3; column++) {
-            probed[3 * row + column] = carried(load_probe(pixel + vec2<i32>(column - 1, row - 1)));
+            let probe = load_probe(pixel + vec2<i32>(column - 1, row - 1));
+            probed[3 * row + column] = carried(probe);
+            if row == 1 && column == 1 {
+                colour = bitcast<vec3<f32>>(probe.xyz);
+            }
         }
     }
-    return Neighbourhood(probed, bitcast<vec3<f32>>(load_probe(pixel).xyz));
+    return Neighbourhood(probed, colour);
 }
 
 /// `probes_around` in a fragment shader, by four loads instead of nine. The
@@ -1453,6 +1458,15 @@ fn picked(values: array<vec3<f32>, 4>, index: u32) -> vec3<f32> {
 /// Pass 2's marks, read by its full path where they pass its depth test.
 @group(0) @binding(6) var marks: texture_depth_2d;
 
+/// The bits of the pixels of `pixel`'s quad that need the full path
+/// (`quad_needs_full`): a quad's pixels share its mark, and one beyond the
+/// frame's last column or row (a helper, where the size is odd) reads its
+/// partner's.
+fn quad_mark(pixel: vec2<i32>) -> u32 {
+    let inside = min(pixel, vec2<i32>(textureDimensions(marks)) - 1);
+    return u32(round(textureLoad(marks, inside, 0) * MARK_STEPS));
+}
+
 /// The full path in a fragment shader, for a quad of which at least one
 /// pixel needs it. The quad's four pixels share the work: each traces two
 /// of the eight other samples (`traced_pair`) of every pixel of the quad
@@ -1468,10 +1482,7 @@ fn fs_resolve_full(vertex: FullScreenVertex) -> @location(0) vec4<f32> {
     let pixel = vec2<i32>(vertex.position.xy);
     let place = quad_place(pixel);
     let own = place.position;
-    // A quad's pixels share its mark; one beyond the frame's last column or
-    // row (a helper, where the size is odd) reads its partner's.
-    let inside = min(pixel, vec2<i32>(textureDimensions(marks)) - 1);
-    let needing = u32(round(textureLoad(marks, inside, 0) * MARK_STEPS));
+    let needing = quad_mark(pixel);
     let constants = vertex_constants(vertex);
     let scene = build_scene(constants.bounce_heights);
     // This pixel's pair of samples for each pixel of the quad (zero for
