@@ -21,7 +21,7 @@ const MEASURED: &[(&str, TracePass, &str)] = &[
     (
         "NVIDIA H100",
         TracePass::Compute,
-        "measured on an H100: fragment 49.3 ms, compute 1.52 ms at 1920×1080 (docs/speed.md)",
+        "measured on an H100: fragment 26.5 ms, compute 0.839 ms at 1920×1080 (docs/speed.md)",
     ),
 ];
 
