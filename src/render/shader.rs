@@ -135,17 +135,28 @@ impl WgslSource {
     /// The shader module with [`FULL_PATH_VECTOR_WGSL`] appended, for a
     /// device with subgroup operations.
     pub fn create_module_with_vector_full_path(&self, device: &wgpu::Device) -> wgpu::ShaderModule {
-        create_trusted_module(device, &self.path, &self.with_vector_full_path())
+        create_trusted_module(device, &self.path, &self.code_with_vector_full_path())
     }
 
-    fn with_vector_full_path(&self) -> String {
+    /// The code with [`FULL_PATH_VECTOR_WGSL`] appended, as a CPU adapter
+    /// builds it.
+    pub fn code_with_vector_full_path(&self) -> String {
         format!("{}\n{FULL_PATH_VECTOR_WGSL}", self.code)
     }
 
     /// Parses and validates the WGSL with naga, as wgpu will, and checks
     /// that it has the raytracer's entry points and options.
     pub fn check(&self) -> Result<(), ShaderError> {
-        let module = validated_module(&self.code, &self.path).map_err(ShaderError::Invalid)?;
+        // Where the adapter suits it, the vector form of the full path is
+        // appended and uses the raytracer's functions. The appendix only
+        // adds an entry point, so where the whole validates the shader does
+        // too and one parse serves both; where it does not, the shader alone
+        // tells whether the fault is its own or the appendix's misfit.
+        let label = format!("{} + {FULL_PATH_VECTOR_PATH}", self.path);
+        let (module, misfit) = match validated_module(&self.code_with_vector_full_path(), &label) {
+            Ok(module) => (module, None),
+            Err(reason) => (validated_module(&self.code, &self.path).map_err(ShaderError::Invalid)?, Some(reason)),
+        };
         for entry in [
             VERTEX_ENTRY,
             FRAGMENT_ENTRY,
@@ -172,12 +183,10 @@ impl WgslSource {
         if !names.is_empty() {
             return Err(ShaderError::MissingOverrides { path: self.path.clone(), names });
         }
-        // Where the adapter suits it, the vector form of the full path is
-        // appended and uses the raytracer's functions.
-        let label = format!("{} + {FULL_PATH_VECTOR_PATH}", self.path);
-        validated_module(&self.with_vector_full_path(), &label)
-            .map_err(|reason| ShaderError::VectorFullPathMisfit { path: self.path.clone(), reason })?;
-        Ok(())
+        match misfit {
+            Some(reason) => Err(ShaderError::VectorFullPathMisfit { path: self.path.clone(), reason }),
+            None => Ok(()),
+        }
     }
 }
 

@@ -25,9 +25,11 @@ fn every_wgsl_file_parses_and_validates() {
         let path = entry.expect("a directory entry").path();
         if path.extension().is_some_and(|extension| extension == "wgsl") {
             let mut source = std::fs::read_to_string(&path).expect("a readable shader");
-            // The vector form of the full path is an appendix to the raytracer.
+            // The vector form of the full path is an appendix to the raytracer
+            // (the one embedded, which is the file on disk: below).
             if path.ends_with(shader::FULL_PATH_VECTOR_PATH) {
-                source = format!("{}\n{source}", shader::RAYTRACER_WGSL);
+                assert_eq!(source, shader::FULL_PATH_VECTOR_WGSL, "the embedded appendix is the file on disk");
+                source = spheres::render::WgslSource::embedded().code_with_vector_full_path();
             }
             parse_and_validate(&source, &path.display().to_string());
             checked += 1;
