@@ -11,8 +11,10 @@
 #
 # THREADS (default "1 2 4 8 16"), SIZES ("640x360 1000x563"), RUNS (3) and
 # FRAMES (20) set the matrix. Lavapipe is chosen through VK_ICD_FILENAMES,
-# so a machine with a GPU measures it too; an ICD set beforehand (a
-# lavapipe of another Mesa) is kept. Time it on an otherwise idle machine:
+# so a machine with a GPU measures it too; an ICD set beforehand is kept
+# (a lavapipe of another Mesa: for one carried to another machine, its
+# libvulkan_lvp.so and the libraries `ldd` lists but libc and libm, on
+# LD_LIBRARY_PATH, and a copy of lvp_icd.*.json naming that file). Time it on an otherwise idle machine:
 # on a loaded VM the adaptive frame's three passes suffer more from a
 # descheduled thread than the grid's one.
 set -uo pipefail
