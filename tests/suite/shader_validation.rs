@@ -25,8 +25,8 @@ fn every_wgsl_file_parses_and_validates() {
         let path = entry.expect("a directory entry").path();
         if path.extension().is_some_and(|extension| extension == "wgsl") {
             let mut source = std::fs::read_to_string(&path).expect("a readable shader");
-            // The vector form of the full path is an appendix to the raytracer
-            // (the one embedded, which is the file on disk: below).
+            // The vector form of the full path is an appendix to the raytracer,
+            // appended as the host appends it (its embedded copy is this file).
             if path.ends_with(shader::FULL_PATH_VECTOR_PATH) {
                 assert_eq!(source, shader::FULL_PATH_VECTOR_WGSL, "the embedded appendix is the file on disk");
                 source = spheres::render::WgslSource::embedded().code_with_vector_full_path();
