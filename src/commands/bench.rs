@@ -64,6 +64,9 @@ pub fn run(request: &BenchRequest) -> anyhow::Result<()> {
     for (name, measurement) in names.iter().zip(&measurements).skip(1) {
         println!("ratio {name}/{}: {:.2}", names[0], measurement.median_ms / first.median_ms);
     }
+    if let Some(note) = bench::wide_spread_note(&measurements) {
+        println!("{note}");
+    }
     println!("median_ms_per_frame: {:.3}", first.median_ms);
     Ok(())
 }

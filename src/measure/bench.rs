@@ -152,6 +152,35 @@ pub struct Measurement {
     pub source: TimingSource,
 }
 
+impl Measurement {
+    /// The slowest frame's time over the fastest's.
+    pub fn spread(&self) -> f64 {
+        self.max_ms / self.min_ms
+    }
+}
+
+/// Frames of one configuration whose slowest took more than this many
+/// times the fastest make medians, and their ratios, that move from run to
+/// run. Measured on lavapipe, adaptive against the grid (docs/adaptive.md,
+/// "How fast"): on an idle host at 1 to 8 rasterizer threads a run's frames
+/// lay within 1 to 24 % of each other and its ratio within 0.01 of the next
+/// run's; at 16 threads 14 to 44 % apart, the ratios up to 0.04; on this
+/// project's VM, which shares its two cores, 17 to 82 %, the ratios up to
+/// 0.17.
+pub const WIDE_SPREAD: f64 = 1.25;
+
+/// A warning for the report where any of `measurements` spread more than
+/// [`WIDE_SPREAD`], else `None`.
+pub fn wide_spread_note(measurements: &[Measurement]) -> Option<String> {
+    let widest = measurements.iter().map(Measurement::spread).fold(1.0, f64::max);
+    (widest > WIDE_SPREAD).then(|| {
+        format!(
+            "note: a slowest frame took {widest:.2} times its fastest, so these medians and ratios may move \
+             between runs (a busy machine, or many threads for small frames): compare several runs"
+        )
+    })
+}
+
 /// Why a measurement could not be made.
 #[derive(Debug, thiserror::Error)]
 pub enum MeasureError {
@@ -326,5 +355,25 @@ impl Timestamps {
         self.readback.unmap();
         let nanoseconds = ticks[1].wrapping_sub(ticks[0]) as f64 * f64::from(gpu.queue.get_timestamp_period());
         Ok(nanoseconds / 1e6)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn measured(min_ms: f64, max_ms: f64) -> Measurement {
+        Measurement { median_ms: min_ms, min_ms, max_ms, frames: 8, source: TimingSource::WallClock }
+    }
+
+    #[test]
+    fn frames_as_close_as_an_idle_hosts_get_no_note() {
+        assert_eq!(wide_spread_note(&[measured(49.7, 51.8), measured(22.4, 23.0)]), None);
+    }
+
+    #[test]
+    fn one_tracer_spread_as_on_a_shared_vm_gets_the_note_with_its_spread() {
+        let note = wide_spread_note(&[measured(49.7, 51.8), measured(28.7, 46.2)]).expect("a note");
+        assert!(note.contains("1.61 times"), "{note}");
     }
 }
