@@ -14,9 +14,10 @@
 # so a machine with a GPU measures it too; an ICD set beforehand is kept
 # (a lavapipe of another Mesa: for one carried to another machine, its
 # libvulkan_lvp.so and the libraries `ldd` lists but libc and libm, on
-# LD_LIBRARY_PATH, and a copy of lvp_icd.*.json naming that file). Time it on an otherwise idle machine:
-# on a loaded VM the adaptive frame's three passes suffer more from a
-# descheduled thread than the grid's one.
+# LD_LIBRARY_PATH, and a copy of lvp_icd.*.json naming that file).
+#
+# Time it on an otherwise idle machine: on a loaded VM the adaptive frame's
+# three passes suffer more from a descheduled thread than the grid's one.
 set -uo pipefail
 out=${1:?usage: scripts/lavapipe-bench.sh OUT_DIR [SPHERES_BINARY [ORIGINAL.glsl]]}
 spheres=${2:-target/release/spheres}
