@@ -3,9 +3,11 @@
 //! A port of the Shadertoy shader documented in the seed document
 //! ("Springende Sphären"); the chapter and formula numbers below are the
 //! document's. Everything the host changes per frame arrives in `frame`
-//! (resolution, time, mouse); everything that changes rarely is a pipeline
-//! constant (`override`), so the compiled shader holds only what the
-//! configuration needs. The expressions follow the original shader's order of
+//! (resolution, time, mouse), and so do the continuous options (field of
+//! view, camera, bounce, walls, threshold), so that dragging one rebuilds
+//! nothing; the discrete options (depth, sampling, modes) are pipeline
+//! constants (`override`), so the compiled shader holds only the branches
+//! and loops that the configuration needs. The expressions follow the original shader's order of
 //! operations where that order changes f32 rounding, so that frames match the
 //! original pixel for pixel away from object edges.
 
@@ -24,29 +26,10 @@ override SAMPLE_GRID: u32 = 0u;
 /// where they can change the pixel (`fs_resolve_easy`, `fs_resolve_full`).
 override ANTIALIASING_MODE: u32 = 0u;
 const ANTIALIASING_ADAPTIVE: u32 = 1u;
-/// Adaptive: how many 8-bit levels the centre samples of a pixel's 3×3
-/// neighbourhood may differ by, per channel, for it to take the centre
-/// sample with a curvature correction instead of all nine (or a third of
-/// it for what that correction leaves out; see `resolve_easy`).
-override ANTIALIASING_THRESHOLD: f32 = 6.0;
 /// Adaptive: tint the pixels that traced all nine samples magenta.
 override ANTIALIASING_DEBUG: bool = false;
 /// Rays per sample: the primary ray plus up to DEPTH − 1 reflections (chapter 8).
 override DEPTH: u32 = 3u;
-/// Field of view in degrees, centre of its oscillation (chapter 3.3).
-override START_FOV: f32 = 90.0;
-/// Amplitude of the field-of-view oscillation, degrees.
-override VARIANCE_FOV: f32 = 20.0;
-/// Camera y.
-override CAMERA_HEIGHT: f32 = 2.0;
-/// Radius of the camera's orbit around the y axis (chapter 3.5).
-override RADIUS_OF_CAMERA_ORBIT: f32 = 5.0;
-/// Bounce amplitude of the four spheres (chapter 10).
-override JUMP_HEIGHT: f32 = 2.0;
-/// Radius of the six spheres that form the room. Their surfaces stay where the
-/// seed puts them (y = 0 and 5, x = ±5, z = −5 and 15) at any radius: each
-/// centre lies WALL_RADIUS behind its surface.
-override WALL_RADIUS: f32 = 9000.0;
 /// The config's INTERSECTION as its index in the list of choices:
 /// 0 "robust", the cancellation-free intersection (`sphere_intersect_robust`);
 /// 1 "textbook", the original's quadratic (`sphere_intersect_textbook`).
@@ -61,13 +44,44 @@ const INTERSECTION_ROBUST: u32 = 0u;
 /// 8.04 with both; docs/speed.md).
 override CPU_ADAPTER: bool = false;
 /// Whether shadow rays also test the six room spheres. They cannot occlude
-/// the light (see `in_shadow`) once the walls are flat enough, so the host
-/// leaves this off; the tests turn it on to prove the frame unchanged.
+/// the light (see `occluder_count`) once the walls are flat enough, so the
+/// host sets this only for a WALL_RADIUS below 1000 (`pipeline_constants` in
+/// src/render/shader.rs); the tests turn it on to prove the frame unchanged.
 override SHADOW_RAYS_TEST_WALLS: bool = false;
 
 // ---------------------------------------------------------------------------
 // Per-frame input, laid out in 16-byte groups (see src/render/frame.rs).
 // ---------------------------------------------------------------------------
+
+/// The original's continuous options, which the host writes into the uniform
+/// block with every frame, so that changing one rebuilds nothing (the keys
+/// that `reaches: Uniform` in src/config/options.rs, in the table's order).
+struct LiveOptions {
+    /// START_FOV: field of view in degrees, centre of its oscillation
+    /// (chapter 3.3).
+    start_fov: f32,
+    /// VARIANCE_FOV: amplitude of the field-of-view oscillation, degrees.
+    variance_fov: f32,
+    /// CAMERA_HEIGHT: camera y.
+    camera_height: f32,
+    /// RADIUS_OF_CAMERA_ORBIT: radius of the camera's orbit around the y
+    /// axis (chapter 3.5).
+    radius_of_camera_orbit: f32,
+    /// JUMP_HEIGHT: bounce amplitude of the four spheres (chapter 10).
+    jump_height: f32,
+    /// WALL_RADIUS: radius of the six spheres that form the room. Their
+    /// surfaces stay where the seed puts them (y = 0 and 5, x = ±5, z = −5
+    /// and 15) at any radius: each centre lies WALL_RADIUS behind its surface.
+    wall_radius: f32,
+    /// ANTIALIASING_THRESHOLD, adaptive: how many 8-bit levels the centre
+    /// samples of a pixel's 3×3 neighbourhood may differ by, per channel, for
+    /// it to take the centre sample with a curvature correction instead of
+    /// all nine (or a third of it for what that correction leaves out; see
+    /// `resolve_easy`).
+    antialiasing_threshold: f32,
+    /// Rounds the block up to a multiple of 16 bytes.
+    padding: f32,
+}
 
 struct FrameUniforms {
     /// iResolution.xy: the target's size in pixels.
@@ -81,8 +95,10 @@ struct FrameUniforms {
     /// Offset in pixels added to every sample of the frame: (0, 0) except
     /// when frames are accumulated, which jitter it over the pixel.
     jitter: vec2<f32>,
-    /// Rounds the block up to a multiple of 16 bytes.
+    /// Keeps `options` on a 16-byte boundary.
     padding_end: vec2<f32>,
+    /// The continuous options.
+    options: LiveOptions,
 }
 
 @group(0) @binding(0) var<uniform> frame: FrameUniforms;
@@ -188,7 +204,7 @@ fn portable_tan(x: f32) -> f32 {
 /// Height of a bouncing sphere's centre: Formel 24 plus the radius, so that
 /// the sphere rests on the floor instead of sinking to its middle.
 fn bounce_height(time: f32, frequency: f32, radius: f32) -> f32 {
-    return abs(JUMP_HEIGHT * portable_sin(time * frequency)) + radius;
+    return abs(frame.options.jump_height * portable_sin(time * frequency)) + radius;
 }
 
 /// A bouncing sphere resting on its centre; its anchor is its top.
@@ -203,8 +219,9 @@ fn bouncing_sphere(centre: vec3<f32>, radius: f32, colour: vec3<f32>, ambient_st
 fn wall_sphere(anchor: vec3<f32>, facing: vec3<f32>, colour: vec3<f32>, reflectiveness: f32) -> Sphere {
     // With the seed's radius and anchors every coordinate is a whole number,
     // so the centre is exact (for example −5 − 9000 = −9005).
-    let centre = anchor - WALL_RADIUS * facing;
-    return Sphere(centre, WALL_RADIUS, anchor, facing, colour, 0.1, 0.8, 128.0, reflectiveness);
+    let radius = frame.options.wall_radius;
+    let centre = anchor - radius * facing;
+    return Sphere(centre, radius, anchor, facing, colour, 0.1, 0.8, 128.0, reflectiveness);
 }
 
 /// The heights of the four bouncing spheres' centres at time `time`, in
@@ -319,7 +336,7 @@ fn rotation_matrix(pitch: f32, yaw: f32, roll: f32) -> mat3x3<f32> {
 fn build_camera(time: f32, mouse_x: f32, resolution: vec2<f32>) -> Camera {
     let mouse_input = mouse_x / 100.0;
     let angle = time - mouse_input;
-    let fov = START_FOV + portable_sin(angle) * VARIANCE_FOV;
+    let fov = frame.options.start_fov + portable_sin(angle) * frame.options.variance_fov;
     // The original's "window ratio" is height / width (the document's
     // Formel 4); the plane's width is its inverse, its height 1. Formel 3:
     // half the width over the tangent of half the field of view.
@@ -327,9 +344,9 @@ fn build_camera(time: f32, mouse_x: f32, resolution: vec2<f32>) -> Camera {
     let plane_width = 1.0 / window_ratio;
     let distance = abs((plane_width / 2.0) / portable_tan(radians(fov / 2.0)));
     let position = vec3<f32>(
-        portable_sin(angle) * RADIUS_OF_CAMERA_ORBIT,
-        CAMERA_HEIGHT + 0.01 * portable_cos(time),
-        portable_cos(angle) * RADIUS_OF_CAMERA_ORBIT,
+        portable_sin(angle) * frame.options.radius_of_camera_orbit,
+        frame.options.camera_height + 0.01 * portable_cos(time),
+        portable_cos(angle) * frame.options.radius_of_camera_orbit,
     );
     let rotation = rotation_matrix(0.1 * portable_sin(angle), angle, 0.2 * portable_sin(angle));
     return Camera(position, rotation, distance);
@@ -574,9 +591,10 @@ fn in_shadow(scene: Scene, point: vec3<f32>, light: Lighting) -> bool {
 /// and a shaded point lies on the room side of every plane or, on a curved
 /// wall, less than the wall's sagitta (at most 20² / (8 · WALL_RADIUS), 0.05
 /// at radius 1000) behind one, from where its ray to the light leaves the
-/// wall. Below radius 1000 the walls are tested after all.
+/// wall. Below radius 1000 the host has the walls tested after all
+/// (SHADOW_RAYS_TEST_WALLS).
 fn occluder_count() -> u32 {
-    return select(BOUNCING_SPHERE_COUNT, SPHERE_COUNT, SHADOW_RAYS_TEST_WALLS || WALL_RADIUS < 1000.0);
+    return select(BOUNCING_SPHERE_COUNT, SPHERE_COUNT, SHADOW_RAYS_TEST_WALLS);
 }
 
 /// The Phong model's directions at a hit (Formeln 15–18), and how far the
@@ -1328,6 +1346,7 @@ struct EasyPixel {
 /// estimate of a steep slope came out a level off in one pixel of a hundred.
 /// Every other pixel needs the full grid.
 fn resolve_easy(neighbourhood: Neighbourhood) -> EasyPixel {
+    let threshold = frame.options.antialiasing_threshold;
     let probed = neighbourhood.carried;
     let centre = probed[4];
     let colour = carried_colour(centre);
@@ -1354,14 +1373,14 @@ fn resolve_easy(neighbourhood: Neighbourhood) -> EasyPixel {
     let along_x = around[3] + around[5] - 2.0 * colour;
     let along_y = around[1] + around[7] - 2.0 * colour;
     let range = (highest - lowest) * 255.0;
-    let within_range = all(range <= vec3<f32>(ANTIALIASING_THRESHOLD));
+    let within_range = all(range <= vec3<f32>(threshold));
     let bend = abs(along_x) + abs(along_y)
              + abs(around[0] + around[2] - 2.0 * around[1] - along_x)
              + abs(around[6] + around[8] - 2.0 * around[7] - along_x)
              + abs(around[0] + around[6] - 2.0 * around[3] - along_y)
              + abs(around[2] + around[8] - 2.0 * around[5] - along_y);
-    let nearly_quadratic = sharing == 0x1ffu && all(range <= vec3<f32>(2.0 * ANTIALIASING_THRESHOLD))
-                         && all(0.03 * 255.0 * bend <= vec3<f32>(ANTIALIASING_THRESHOLD / 3.0));
+    let nearly_quadratic = sharing == 0x1ffu && all(range <= vec3<f32>(2.0 * threshold))
+                         && all(0.03 * 255.0 * bend <= vec3<f32>(threshold / 3.0));
     let agrees = !carried_near_edge(centre) && (within_range || nearly_quadratic);
     let row_shares = (sharing & 0x28u) == 0x28u;
     let column_shares = (sharing & 0x82u) == 0x82u;

@@ -2,10 +2,13 @@
 //!
 //! The page (`web/`) runs the very WGSL file the native app is built from
 //! (`shaders/raytracer.wgsl`), read from disk on every request so that an
-//! edit shows on reload. What the page must agree on with the native app,
-//! the options, is not restated in JavaScript: the page sends its URL's query
-//! to `/settings`, and this server answers with the pipeline constants that
-//! `config` makes of it, or with the same error message `--set` would give.
+//! edit shows on reload. What the page must agree on with the native app is
+//! not restated in JavaScript: the page sends its URL's query to
+//! `/settings`, and this server answers with the pipeline constants and the
+//! live uniforms that `config` makes of it and the GPU interface
+//! (`render::interface`: the uniform block's layout, the formats, the
+//! passes and their bindings), or with the same error message `--set`
+//! would give.
 //!
 //! Only `web/` and `shaders/` are served, only files directly inside them,
 //! and only to 127.0.0.1.
@@ -16,6 +19,9 @@
 use std::path::{Path, PathBuf};
 
 use crate::config::{self, ConfigBuilder, ConfigError, FrameValueError, Options, TracePass};
+use crate::render::interface::page_interface;
+use crate::render::shader::option_constants;
+use crate::render::{LiveUniforms, TracerKind, OFFSCREEN_FORMAT};
 
 /// The folders the page may load files from, relative to the root.
 const SERVED_FOLDERS: [&str; 2] = ["web", "shaders"];
@@ -183,17 +189,19 @@ pub fn parse_query(query: &str) -> Result<PageSettings, PageError> {
     Ok(settings)
 }
 
-/// The JSON the page reads: the pipeline constants, the still frame's time
+/// The JSON the page reads: the pipeline constants, the live options, the
+/// GPU interface of the tracer the options choose, the still frame's time
 /// and mouse, and the options for display; or `{"error": …}` with 400.
 fn settings_response(query: &str) -> Response {
     match parse_query(query) {
         Ok(settings) => {
-            let constants: serde_json::Map<String, serde_json::Value> = settings
-                .options
-                .pipeline_constants()
+            // The page draws the fragment passes into an 8-bit canvas.
+            let adaptive = TracerKind::choose(&settings.options, OFFSCREEN_FORMAT).is_adaptive();
+            let constants: serde_json::Map<String, serde_json::Value> = option_constants(&settings.options)
                 .into_iter()
                 .map(|(name, value)| (name.to_string(), serde_json::Value::from(value)))
                 .collect();
+            let live = LiveUniforms::of(&settings.options);
             let described: Vec<String> =
                 settings.options.key_values().iter().map(|(key, value)| format!("{key}={value}")).collect();
             let body = serde_json::json!({
@@ -201,7 +209,8 @@ fn settings_response(query: &str) -> Response {
                 "time": settings.time,
                 "mouse": settings.mouse,
                 "mouseMode": settings.options.mouse_mode.name(),
-                "adaptive": crate::render::adapts(&settings.options),
+                "live": bytemuck::cast_slice::<LiveUniforms, f32>(std::slice::from_ref(&live)),
+                "interface": page_interface(adaptive),
                 "present": if settings.present_by_copy { "copy" } else { "canvas" },
                 "options": described.join(" "),
             });

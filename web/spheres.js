@@ -2,9 +2,11 @@
 // through WebGPU.
 //
 // The page loads ../shaders/raytracer.wgsl (the file the native app is built
-// from), asks the server's /settings for the pipeline constants that its URL
-// means (so the options are checked by the same code as `--set`), and draws
-// the shader's full-screen triangle with Shadertoy's inputs fed as the native
+// from), asks the server's /settings for the pipeline constants and live
+// options that its URL means (so the options are checked by the same code as
+// `--set`) and for the GPU interface (src/render/interface.rs: the uniform
+// block's layout, the passes, their targets, formats and bindings), and draws
+// the shader's full-screen passes with Shadertoy's inputs fed as the native
 // host feeds them: resolution in physical pixels, time reduced modulo 2π,
 // iMouse with Shadertoy's signs.
 //
@@ -16,8 +18,6 @@
 
 // Every frame repeats after 2π seconds (see ANIMATION_PERIOD in src/render/frame.rs).
 const ANIMATION_PERIOD = 2 * Math.PI;
-// FrameUniforms in shaders/raytracer.wgsl: resolution, time, padding, mouse, jitter, padding.
-const UNIFORM_FLOATS = 12;
 // WebGPU copies rows of a texture to a buffer in multiples of this many bytes.
 const ROW_ALIGNMENT = 256;
 // Frame times shown as the median of this many frames.
@@ -210,13 +210,11 @@ async function createDevice() {
   return { device, timestamps, cpu };
 }
 
-// The raytracer's passes for `format`, one pipeline each: its one fragment
-// pass, or, with adaptive antialiasing (settings.adaptive), the probe pass
-// into an rgba32uint texture, the cheap half, which marks in a depth buffer
-// the quads of pixels that need the full path, and the full path, whose
-// depth test reads those marks and whose shader reads them as a texture,
-// as src/render/adaptive.rs builds them. `depth` says what a pass does with
-// the marks: 'written' or 'kept' (tested, read-only).
+// The raytracer's passes for `format`, one pipeline each, as the server's
+// interface lists them: the grid's one pass, or adaptive antialiasing's
+// probes, cheap half (which marks in a depth buffer the quads of pixels that
+// need the full path) and full path (whose depth test reads those marks),
+// as src/render/adaptive.rs builds them from the same list.
 async function createPipelines(device, settings, format, cpu) {
   const shaderUrl = new URL('../shaders/raytracer.wgsl', location.href);
   const response = await fetch(shaderUrl, { cache: 'no-store' });
@@ -229,33 +227,30 @@ async function createPipelines(device, settings, format, cpu) {
     throw new Error('shaders/raytracer.wgsl does not compile:\n' +
       errors.map((message) => `${message.lineNum}:${message.linePos}: ${message.message}`).join('\n'));
   }
+  const { interface: gpu } = settings;
   const constants = { ...settings.constants, CPU_ADAPTER: cpu ? 1 : 0 };
-  const pipeline = (entryPoint, targetFormat, depthStencil) => device.createRenderPipeline({
-    label: entryPoint,
-    layout: 'auto',
-    vertex: { module, entryPoint: 'vs_main', constants },
-    fragment: { module, entryPoint, constants, targets: [{ format: targetFormat }] },
-    primitive: { topology: 'triangle-list' },
-    depthStencil,
-  });
+  // The marks' depth test: written everywhere by one pass, tested by a later.
+  const depthStencil = {
+    written: { format: gpu.formats.marks, depthWriteEnabled: true, depthCompare: 'always' },
+    kept: { format: gpu.formats.marks, depthWriteEnabled: false, depthCompare: 'less' },
+  };
   device.pushErrorScope('validation');
-  const passes = settings.adaptive
-    ? [
-      { pipeline: pipeline('fs_probe', PROBE_FORMAT), target: 'probes' },
-      {
-        pipeline: pipeline('fs_resolve_easy', format,
-          { format: MARK_FORMAT, depthWriteEnabled: true, depthCompare: 'always' }),
-        target: 'frame',
-        depth: 'written',
+  const passes = gpu.passes.map((pass) => ({
+    ...pass,
+    pipeline: device.createRenderPipeline({
+      label: pass.entry,
+      layout: 'auto',
+      vertex: { module, entryPoint: gpu.vertexEntry, constants },
+      fragment: {
+        module,
+        entryPoint: pass.entry,
+        constants,
+        targets: [{ format: pass.target === 'probes' ? gpu.formats.probes : format }],
       },
-      {
-        pipeline: pipeline('fs_resolve_full', format,
-          { format: MARK_FORMAT, depthWriteEnabled: false, depthCompare: 'less' }),
-        target: 'frame',
-        depth: 'kept',
-      },
-    ]
-    : [{ pipeline: pipeline('fs_main', format), target: 'frame' }];
+      primitive: { topology: 'triangle-list' },
+      depthStencil: pass.marks ? depthStencil[pass.marks] : undefined,
+    }),
+  }));
   const error = await device.popErrorScope();
   if (error) {
     throw new Error(`WebGPU refused the pipeline: ${error.message}`);
@@ -263,81 +258,82 @@ async function createPipelines(device, settings, format, cpu) {
   return passes;
 }
 
-// What adaptive antialiasing's first pass writes: the centre samples'
-// colour bits and paths.
-const PROBE_FORMAT = 'rgba32uint';
-
-// The cheap half's marks: per quad of pixels, which need the full path
-// (see MARK_STEPS in the shader), 0 where none does.
-const MARK_FORMAT = 'depth16unorm';
-
 // Everything one frame needs besides its target.
 class Raytracer {
-  constructor(device, passes, timer) {
+  constructor(device, settings, passes, timer) {
     this.device = device;
+    this.gpu = settings.interface;
+    this.live = settings.live;
     this.passes = passes;
     this.timer = timer;
-    this.probeSize = [0, 0];
+    this.size = [0, 0];
     this.uniforms = device.createBuffer({
-      size: UNIFORM_FLOATS * 4,
+      size: this.gpu.uniforms.bytes,
       usage: GPUBufferUsage.UNIFORM | GPUBufferUsage.COPY_DST,
     });
-    // One bind group per pipeline (their 'auto' layouts are their own);
-    // the adaptive passes' follow the frame's size.
-    this.bindGroups = passes.length > 1 ? [] : [this.bindGroup(passes[0].pipeline, [])];
   }
 
-  bindGroup(pipeline, extra) {
-    return this.device.createBindGroup({
-      layout: pipeline.getBindGroupLayout(0),
-      entries: [{ binding: 0, resource: { buffer: this.uniforms } }, ...extra],
-    });
-  }
-
-  // The probe texture, the marks and the adaptive passes' bind groups, for
-  // `size`.
-  resizeProbes(size) {
-    if (size[0] === this.probeSize[0] && size[1] === this.probeSize[1]) {
+  // The textures between the passes (the probes and the marks, where the
+  // passes use them) and each pass's bind group, for `size`. One bind group
+  // per pipeline: their 'auto' layouts are their own.
+  resize(size) {
+    if (size[0] === this.size[0] && size[1] === this.size[1]) {
       return;
     }
-    this.probeSize = size;
-    // Both are drawn into by one pass and read by a later one: the probes
-    // as a read-only storage texture (see `probes` in the shader).
-    const probeUsage = GPUTextureUsage.RENDER_ATTACHMENT | GPUTextureUsage.STORAGE_BINDING;
-    this.probeView = this.device.createTexture({ size, format: PROBE_FORMAT, usage: probeUsage }).createView();
-    const markUsage = GPUTextureUsage.RENDER_ATTACHMENT | GPUTextureUsage.TEXTURE_BINDING;
-    this.marks = this.device.createTexture({ size, format: MARK_FORMAT, usage: markUsage }).createView();
-    const probes = { binding: 2, resource: this.probeView };
-    const marks = { binding: 6, resource: this.marks };
-    this.bindGroups = [
-      this.bindGroup(this.passes[0].pipeline, []),
-      this.bindGroup(this.passes[1].pipeline, [probes]),
-      this.bindGroup(this.passes[2].pipeline, [probes, marks]),
-    ];
+    this.size = size;
+    const uses = new Set(this.passes.flatMap((pass) => [pass.target, pass.marks ? 'marks' : null]));
+    const views = {};
+    if (uses.has('probes')) {
+      // Drawn into by one pass and read by a later one as a read-only
+      // storage texture (see `probes` in the shader).
+      const usage = GPUTextureUsage.RENDER_ATTACHMENT | GPUTextureUsage.STORAGE_BINDING;
+      views.probes = this.device.createTexture({ size, format: this.gpu.formats.probes, usage }).createView();
+    }
+    if (uses.has('marks')) {
+      const usage = GPUTextureUsage.RENDER_ATTACHMENT | GPUTextureUsage.TEXTURE_BINDING;
+      views.marks = this.device.createTexture({ size, format: this.gpu.formats.marks, usage }).createView();
+    }
+    this.views = views;
+    this.bindGroups = this.passes.map((pass) => this.device.createBindGroup({
+      layout: pass.pipeline.getBindGroupLayout(0),
+      entries: [
+        { binding: this.gpu.uniformSlot, resource: { buffer: this.uniforms } },
+        ...pass.reads.map(({ slot, resource }) => ({ binding: slot, resource: views[resource] })),
+      ],
+    }));
+  }
+
+  // The uniform block at the interface's offsets: the frame's inputs, then
+  // the live options.
+  writeUniforms([width, height], time, mouse) {
+    const layout = this.gpu.uniforms;
+    const data = new Float32Array(layout.bytes / 4);
+    data.set([width, height], layout.resolution / 4);
+    data[layout.time / 4] = shaderTime(time);
+    data.set(mouse, layout.mouse / 4);
+    data.set([0, 0], layout.jitter / 4);
+    data.set(this.live, layout.options / 4);
+    this.device.queue.writeBuffer(this.uniforms, 0, data);
   }
 
   // Records one frame into `view`; returns whether it is being timed.
-  encode(encoder, view, [width, height], time, mouse) {
-    const data = new Float32Array(UNIFORM_FLOATS);
-    data.set([width, height, shaderTime(time), 0, ...mouse, 0, 0, 0, 0]);
-    this.device.queue.writeBuffer(this.uniforms, 0, data);
-    if (this.passes.length > 1) {
-      this.resizeProbes([width, height]);
-    }
+  encode(encoder, view, size, time, mouse) {
+    this.writeUniforms(size, time, mouse);
+    this.resize(size);
     const depthAttachments = {
-      written: { view: this.marks, depthLoadOp: 'clear', depthClearValue: 1, depthStoreOp: 'store' },
-      kept: { view: this.marks, depthReadOnly: true },
+      written: { view: this.views.marks, depthLoadOp: 'clear', depthClearValue: 1, depthStoreOp: 'store' },
+      kept: { view: this.views.marks, depthReadOnly: true },
     };
-    this.passes.forEach(({ pipeline, target, depth }, index) => {
+    this.passes.forEach(({ pipeline, target, marks }, index) => {
       const pass = encoder.beginRenderPass({
         colorAttachments: [{
-          view: target === 'probes' ? this.probeView : view,
+          view: target === 'probes' ? this.views.probes : view,
           // The full path draws only where the cheap half left it work.
-          loadOp: depth === 'kept' ? 'load' : 'clear',
+          loadOp: marks === 'kept' ? 'load' : 'clear',
           storeOp: 'store',
           clearValue: [0, 0, 0, 1],
         }],
-        depthStencilAttachment: depth ? depthAttachments[depth] : undefined,
+        depthStencilAttachment: marks ? depthAttachments[marks] : undefined,
         timestampWrites: this.timer ? this.timer.passWrites(index, this.passes.length) : undefined,
       });
       pass.setPipeline(pipeline);
@@ -353,8 +349,9 @@ class Raytracer {
 // a 2D context: exact 8-bit pixels, and it works where presenting a WebGPU
 // canvas does not (headless browsers). Used for ?time=T and ?present=copy.
 class CopyPresenter {
-  constructor(device) {
+  constructor(device, format) {
     this.device = device;
+    this.format = format;
     this.size = [0, 0];
     this.context = canvas.getContext('2d');
   }
@@ -368,7 +365,7 @@ class CopyPresenter {
     [canvas.width, canvas.height] = size;
     this.texture = this.device.createTexture({
       size,
-      format: 'rgba8unorm',
+      format: this.format,
       usage: GPUTextureUsage.RENDER_ATTACHMENT | GPUTextureUsage.COPY_SRC,
     });
     this.bytesPerRow = Math.ceil((size[0] * 4) / ROW_ALIGNMENT) * ROW_ALIGNMENT;
@@ -407,8 +404,8 @@ class CopyPresenter {
 }
 
 // ?time=T: one frame, and the page says it is done.
-async function drawStill(device, raytracer, time, mouse) {
-  await new CopyPresenter(device).present(raytracer, physicalSize(), time, mouse);
+async function drawStill(device, raytracer, format, time, mouse) {
+  await new CopyPresenter(device, format).present(raytracer, physicalSize(), time, mouse);
   // Nothing over the frame: a screenshot of the window is exactly the frame.
   status.hidden = true;
   window.spheresFrameMs = raytracer.timer ? raytracer.timer.medianMs() : null;
@@ -421,7 +418,7 @@ async function drawStill(device, raytracer, time, mouse) {
 function animate(device, raytracer, format, settings) {
   let presentFrame;
   if (settings.present === 'copy') {
-    const presenter = new CopyPresenter(device);
+    const presenter = new CopyPresenter(device, format);
     presentFrame = (size, time, mouse) => presenter.present(raytracer, size, time, mouse);
   } else {
     const context = canvas.getContext('webgpu');
@@ -487,11 +484,15 @@ async function main() {
   const settings = await fetchSettings();
   const { device, timestamps, cpu } = await createDevice();
   const still = settings.time !== null;
-  const format = still || settings.present === 'copy' ? 'rgba8unorm' : navigator.gpu.getPreferredCanvasFormat();
+  // Frames read back into a 2D canvas are drawn in the 8-bit RGBA format of
+  // the native app's PNGs, whose bytes ImageData takes as they are.
+  const format = still || settings.present === 'copy'
+    ? settings.interface.formats.frame
+    : navigator.gpu.getPreferredCanvasFormat();
   const passes = await createPipelines(device, settings, format, cpu);
-  const raytracer = new Raytracer(device, passes, timestamps ? new PassTimer(device) : null);
+  const raytracer = new Raytracer(device, settings, passes, timestamps ? new PassTimer(device) : null);
   if (still) {
-    await drawStill(device, raytracer, settings.time, settings.mouse || [0, 0, 0, 0]);
+    await drawStill(device, raytracer, format, settings.time, settings.mouse || [0, 0, 0, 0]);
   } else {
     animate(device, raytracer, format, settings);
   }

@@ -10,8 +10,8 @@ use super::progress_bar;
 use crate::config::Options;
 use crate::gpu::Gpu;
 use crate::measure::bench::{self, Entry, NamedTracer};
-use crate::measure::pass_choice::resolve_pass;
 use crate::measure::sweep;
+use crate::render::resolve_pass;
 use crate::render::WgslSource;
 
 /// One configuration to time.
@@ -41,7 +41,7 @@ pub fn run(request: &BenchRequest) -> anyhow::Result<()> {
             std::fs::read_to_string(path).with_context(|| format!("cannot read the GLSL shader {}", path.display()))?;
         tracers.push(NamedTracer::glsl(&gpu.device, &path.display().to_string(), &source, options)?);
     }
-    let measurements = bench::measure_side_by_side(&gpu, request.size, request.frames as usize, &tracers)?;
+    let measurements = bench::measure_side_by_side(&gpu, request.size, request.frames as usize, &mut tracers)?;
     let settings: Vec<String> = options.key_values().iter().map(|(key, value)| format!("{key}={value}")).collect();
     let names: Vec<&str> = tracers.iter().map(|tracer| tracer.name.as_str()).collect();
     println!("device: {}", gpu.adapter_description());

@@ -10,8 +10,8 @@ use std::sync::atomic::{AtomicBool, Ordering};
 use super::progress_bar;
 use crate::config::Options;
 use crate::gpu::Gpu;
-use crate::measure::pass_choice::resolve_pass;
 use crate::output::{open_sink, ClipError, ClipSettings, ClipTarget, Provenance};
+use crate::render::resolve_pass;
 use crate::render::{FrameInputs, OffscreenRenderer, WgslSource, ANIMATION_PERIOD, OFFSCREEN_FORMAT};
 
 /// The most frames one command writes.
@@ -121,7 +121,7 @@ pub fn run(request: &RecordRequest, stop: &AtomicBool) -> anyhow::Result<Recorde
     let settings = ClipSettings { size: request.size, fps: request.fps, crf: request.crf, comment: request.command() };
     let gpu = Gpu::new()?;
     let (options, _) = resolve_pass(&gpu, &request.options, &request.shader)?;
-    let renderer = OffscreenRenderer::with_shader(&gpu, &options, request.size, OFFSCREEN_FORMAT, &request.shader)?;
+    let mut renderer = OffscreenRenderer::with_shader(&gpu, &options, request.size, OFFSCREEN_FORMAT, &request.shader)?;
     let adapter = gpu.adapter_description();
     let mut sink = open_sink(&target, &settings)?;
     let bar = progress_bar(count, "frame {pos}/{len}");

@@ -8,8 +8,8 @@ use anyhow::Context as _;
 use super::progress_bar;
 use crate::config::Options;
 use crate::gpu::Gpu;
-use crate::measure::pass_choice::resolve_pass;
 use crate::output::{write_png, Provenance};
+use crate::render::resolve_pass;
 use crate::render::{accumulate, FrameInputs, OffscreenRenderer, WgslSource, OFFSCREEN_FORMAT};
 
 /// One frame to render.

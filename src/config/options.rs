@@ -3,7 +3,9 @@
 //! `--help`, the example config, the README's table, the pipeline constants,
 //! the provenance of a PNG, the browser page's settings, the window's panel)
 //! is made from this table. Adding an option is one entry here, plus the
-//! `override` of the same name in the shader when it `reaches: Shader`.
+//! `override` of the same name in the shader when it `reaches: Constant`,
+//! or a field of `LiveOptions` in the shader and of
+//! [`crate::render::LiveUniforms`] when it `reaches: Uniform`.
 
 use super::table::{choice_enum, option_table};
 use super::ValueKind;
@@ -70,79 +72,79 @@ option_table! {
         ANTIALIASING_ENABLED {
             field: antialiasing_enabled: bool = true,
             kind: ValueKind::Boolean,
-            reaches: Shader,
+            reaches: Constant,
             help: "9 samples per pixel on a 3×3 grid 0.3 px apart instead of 1",
         }
         DEPTH {
             field: depth: u32 = 3,
             kind: ValueKind::Integer { min: 1, max: 16 },
-            reaches: Shader,
+            reaches: Constant,
             help: "Rays per sample: the primary ray plus up to DEPTH − 1 reflections",
         }
         START_FOV {
             field: start_fov: f64 = 90.0,
             kind: ValueKind::Number { min: 1.0, max: 179.0 },
-            reaches: Shader,
+            reaches: Uniform,
             help: "Field of view in degrees, centre of its oscillation",
         }
         VARIANCE_FOV {
             field: variance_fov: f64 = 20.0,
             kind: ValueKind::Number { min: 0.0, max: 89.0 },
-            reaches: Shader,
+            reaches: Uniform,
             help: "Amplitude of the field-of-view oscillation in degrees; START_FOV ± VARIANCE_FOV must stay within 1 to 179",
         }
         CAMERA_HEIGHT {
             field: camera_height: f64 = 2.0,
             kind: ValueKind::Number { min: 0.05, max: 4.95 },
-            reaches: Shader,
+            reaches: Uniform,
             help: "Camera height; the floor is at 0 and the ceiling at 5",
         }
         RADIUS_OF_CAMERA_ORBIT {
             field: radius_of_camera_orbit: f64 = 5.0,
             kind: ValueKind::Number { min: 0.0, max: 5.0 },
-            reaches: Shader,
+            reaches: Uniform,
             help: "Radius of the camera's orbit around the room's y axis; the side walls are at x = ±5",
         }
         JUMP_HEIGHT {
             field: jump_height: f64 = 2.0,
             kind: ValueKind::Number { min: 0.0, max: 3.0 },
-            reaches: Shader,
+            reaches: Uniform,
             help: "Bounce amplitude of the four spheres; above 3 the big sphere would rise into the ceiling",
         }
         WALL_RADIUS {
             field: wall_radius: f64 = 9000.0,
             kind: ValueKind::Number { min: 100.0, max: 1e8 },
-            reaches: Shader,
+            reaches: Uniform,
             help: "Radius of the six spheres that form the room; their surfaces stay where the seed puts them at any radius",
         }
         SAMPLE_GRID {
             field: sample_grid: u32 = 0,
             kind: ValueKind::Integer { min: 0, max: 16 },
-            reaches: Shader,
+            reaches: Constant,
             help: "Samples per pixel: 0 keeps the seed's (1, or 9 with ANTIALIASING_ENABLED); n from 1 to 16 takes n × n spread evenly over the pixel",
         }
         ANTIALIASING_MODE {
             field: antialiasing_mode: AntialiasingMode = "grid",
             kind: AntialiasingMode::KIND,
-            reaches: Shader,
+            reaches: Constant,
             help: "With ANTIALIASING_ENABLED: \"grid\" traces the seed's nine samples in every pixel, \"adaptive\" the centre sample first and the other eight only where they can change the pixel (edges, shadows, highlights, fast change)",
         }
         ANTIALIASING_THRESHOLD {
             field: antialiasing_threshold: f64 = 6.0,
             kind: ValueKind::Number { min: 0.0, max: 255.0 },
-            reaches: Shader,
+            reaches: Uniform,
             help: "Adaptive antialiasing: how many 8-bit levels a pixel's neighbourhood may vary by (or a third of that for how far it bends from a quadratic) for its centre sample to stand for all nine; 0 traces all nine wherever the colour changes, higher is faster and less exact",
         }
         ANTIALIASING_DEBUG {
             field: antialiasing_debug: bool = false,
             kind: ValueKind::Boolean,
-            reaches: Shader,
+            reaches: Constant,
             help: "Adaptive antialiasing: tint the pixels that traced all nine samples magenta, to show where the work goes",
         }
         INTERSECTION {
             field: intersection: Intersection = "robust",
             kind: Intersection::KIND,
-            reaches: Shader,
+            reaches: Constant,
             help: "Ray-sphere intersection: \"robust\" stays exact in f32 at any WALL_RADIUS, \"textbook\" is the original's quadratic",
         }
         MOUSE_MODE {

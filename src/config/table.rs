@@ -22,12 +22,17 @@ pub enum ValueKind {
     Choice(&'static [&'static str]),
 }
 
-/// Who reads an option.
+/// Who reads an option, and so what a change of it costs.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Reach {
-    /// The shader, as the pipeline constant (`override`) of the key's name;
-    /// the host may read it too.
-    Shader,
+    /// The shader, as the pipeline constant (`override`) of the key's name:
+    /// a change builds the tracer's pipelines again (the discrete keys,
+    /// whose values let the compiler drop whole branches and loops).
+    Constant,
+    /// The shader, through the uniform block each frame (`LiveOptions` in
+    /// the shader, [`crate::render::LiveUniforms`] here): a change costs no
+    /// build, so a dragged slider steers the picture live.
+    Uniform,
     /// Only the host (the window, the choice of pass).
     Host,
 }
@@ -244,12 +249,16 @@ macro_rules! option_table {
         ];
 
         impl Options {
-            /// The options as WGSL pipeline constants (`override` names and values).
+            /// The options that are WGSL pipeline constants, with their
+            /// `override` names and values ([`Reach::Constant`] keys and the
+            /// internal fields).
+            ///
+            /// [`Reach::Constant`]: $crate::config::Reach::Constant
             pub fn pipeline_constants(&self) -> Vec<(&'static str, f64)> {
                 use $crate::config::OptionValue as _;
                 let mut constants = Vec::new();
                 $(
-                    if $crate::config::Reach::$reach == $crate::config::Reach::Shader {
+                    if $crate::config::Reach::$reach == $crate::config::Reach::Constant {
                         constants.push((stringify!($key), self.$field.constant()));
                     }
                 )*

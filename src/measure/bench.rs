@@ -1,5 +1,7 @@
-//! Timing frames: GPU timestamps around a tracer's passes where the adapter
-//! has them, wall time from submit to completion otherwise.
+//! Timing frames side by side: each frame through
+//! [`FrameTimer`](crate::render::FrameTimer), GPU timestamps around a
+//! tracer's passes where the adapter has them, wall time from submit to
+//! completion otherwise.
 //!
 //! A measurement renders warm-up frames first (pipeline compilation, caches,
 //! clocks), then times each frame on its own and reports the median. The
@@ -9,13 +11,12 @@
 //! in turn before the clock moves on, so all of them see the same frames
 //! under the same conditions (a CPU device's load, a GPU's clocks).
 
-use std::time::Instant;
-
-use crate::config::{AntialiasingMode, Options, TracePass};
+use crate::config::{AntialiasingMode, Options};
 use crate::gpu::Gpu;
 use crate::render::{
-    create_frame_view, AdaptiveComputeTracer, AdaptiveTracer, ComputeTracer, FragmentTracer, FrameInputs, GlslError,
-    OffscreenError, PassTimestamps, Renderer, ShadertoyHost, Tracer, WgslSource, COMPUTE_FORMAT,
+    median, timing_target, AdaptiveComputeTracer, AdaptiveTracer, ComputeTracer, FragmentTracer, FrameInputs,
+    FrameTimer, GlslError, OffscreenError, Renderer, ShadertoyHost, TimingError, TimingSource, Tracer, TracerKind,
+    WgslSource, COMPUTE_FORMAT,
 };
 
 /// The built-in tracers `spheres bench --entry` names.
@@ -46,14 +47,14 @@ pub enum Entry {
 }
 
 impl Entry {
-    /// The entry the options make the window and `render` use.
+    /// The entry of the tracer the options make the window and `render`
+    /// use ([`TracerKind::choose`]).
     pub fn chosen_by(options: &Options) -> Self {
-        let compute = options.pass == TracePass::Compute;
-        match (crate::render::adapts(options), compute) {
-            (true, true) => Entry::AdaptiveCompute,
-            (true, false) => Entry::Adaptive,
-            (false, true) => Entry::Compute,
-            (false, false) => Entry::Fragment,
+        match TracerKind::choose(options, COMPUTE_FORMAT) {
+            TracerKind::AdaptiveCompute => Entry::AdaptiveCompute,
+            TracerKind::Adaptive => Entry::Adaptive,
+            TracerKind::Compute => Entry::Compute,
+            TracerKind::Fragment => Entry::Fragment,
         }
     }
 
@@ -118,30 +119,6 @@ impl NamedTracer {
     }
 }
 
-/// How the frame times were taken.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum TimingSource {
-    /// Timestamp queries at the beginning and end of the tracer's passes.
-    GpuTimestamps,
-    /// Wall time from submit until the device is idle: where the adapter
-    /// has no timestamp queries, or is a CPU (lavapipe), whose timestamps
-    /// were seen to read compute passes at half their wall time. Includes
-    /// submission and synchronisation overhead, well under a millisecond.
-    WallClock,
-}
-
-impl TimingSource {
-    /// How the times were taken, in words.
-    pub fn describe(self) -> &'static str {
-        match self {
-            TimingSource::GpuTimestamps => "GPU timestamps around the pass",
-            TimingSource::WallClock => {
-                "wall time from submit to idle (a CPU adapter, or one without timestamp queries)"
-            }
-        }
-    }
-}
-
 /// One measured configuration.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Measurement {
@@ -190,10 +167,8 @@ pub enum MeasureError {
     NothingToTime,
     #[error("a frame of {width}×{height} pixels is not possible: width and height must each be from 1 to {max} on this adapter")]
     BadSize { width: u32, height: u32, max: u32 },
-    #[error("waiting for the GPU failed: {0}")]
-    Poll(#[from] wgpu::PollError),
-    #[error("reading the GPU timestamps back failed: {0}")]
-    Timestamps(String),
+    #[error(transparent)]
+    Timing(#[from] TimingError),
     #[error("wgpu reported errors while benchmarking: {0}")]
     Validation(String),
     #[error(transparent)]
@@ -217,7 +192,7 @@ const TIME_STEP: f64 = 1.0 / 60.0;
 /// choose (see [`Entry::chosen_by`]).
 pub fn measure(gpu: &Gpu, options: &Options, size: (u32, u32), frames: usize) -> Result<Measurement, MeasureError> {
     let tracer = NamedTracer::entry(&gpu.device, Entry::chosen_by(options), options, &WgslSource::embedded());
-    let mut measurements = measure_side_by_side(gpu, size, frames, &[tracer])?;
+    let mut measurements = measure_side_by_side(gpu, size, frames, &mut [tracer])?;
     Ok(measurements.remove(0))
 }
 
@@ -227,7 +202,7 @@ pub fn measure_side_by_side(
     gpu: &Gpu,
     size: (u32, u32),
     frames: usize,
-    tracers: &[NamedTracer],
+    tracers: &mut [NamedTracer],
 ) -> Result<Vec<Measurement>, MeasureError> {
     if frames == 0 {
         return Err(MeasureError::NoFrames);
@@ -239,22 +214,13 @@ pub fn measure_side_by_side(
     if size.0 == 0 || size.1 == 0 || size.0 > max || size.1 > max {
         return Err(MeasureError::BadSize { width: size.0, height: size.1, max });
     }
-    let device = &gpu.device;
-    let view = create_frame_view(
-        device,
-        "bench target",
-        size,
-        COMPUTE_FORMAT,
-        wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::STORAGE_BINDING,
-    );
-    let trusted = gpu.adapter.get_info().device_type != wgpu::DeviceType::Cpu;
-    let timestamps =
-        (trusted && device.features().contains(wgpu::Features::TIMESTAMP_QUERY)).then(|| Timestamps::new(device));
+    let view = timing_target(&gpu.device, size);
+    let timer = FrameTimer::new(gpu);
     let mut times = vec![Vec::with_capacity(frames); tracers.len()];
     for index in 0..WARM_UP_FRAMES + frames {
         let inputs = FrameInputs::new(START_TIME + index as f64 * TIME_STEP, size, [0.0; 4]);
-        for (named, times) in tracers.iter().zip(&mut times) {
-            let frame_ms = time_frame(gpu, named.tracer.as_ref(), &view, &inputs, timestamps.as_ref())?;
+        for (named, times) in tracers.iter_mut().zip(&mut times) {
+            let frame_ms = timer.time_frame(gpu, named.tracer.as_mut(), &view, &inputs)?;
             if index >= WARM_UP_FRAMES {
                 times.push(frame_ms);
             }
@@ -264,7 +230,7 @@ pub fn measure_side_by_side(
     if !errors.is_empty() {
         return Err(MeasureError::Validation(errors.join("; ")));
     }
-    let source = if timestamps.is_some() { TimingSource::GpuTimestamps } else { TimingSource::WallClock };
+    let source = timer.source();
     Ok(times
         .into_iter()
         .map(|mut times| {
@@ -272,90 +238,6 @@ pub fn measure_side_by_side(
             Measurement { median_ms: median(&times), min_ms: times[0], max_ms: times[times.len() - 1], frames, source }
         })
         .collect())
-}
-
-/// Renders one frame through `tracer` and returns its time in milliseconds.
-fn time_frame(
-    gpu: &Gpu,
-    tracer: &dyn Tracer,
-    view: &wgpu::TextureView,
-    inputs: &FrameInputs,
-    timestamps: Option<&Timestamps>,
-) -> Result<f64, MeasureError> {
-    let mut encoder = gpu.device.create_command_encoder(&wgpu::CommandEncoderDescriptor { label: Some("bench frame") });
-    let writes = timestamps.map(|t| PassTimestamps::around(&t.query_set, 0, 1));
-    tracer.encode(&gpu.queue, &mut encoder, view, inputs, writes);
-    if let Some(timestamps) = timestamps {
-        timestamps.resolve(&mut encoder);
-    }
-    let submitted = Instant::now();
-    gpu.queue.submit([encoder.finish()]);
-    gpu.device.poll(wgpu::PollType::wait_indefinitely())?;
-    let wall_ms = submitted.elapsed().as_secs_f64() * 1000.0;
-    match timestamps {
-        Some(timestamps) => timestamps.read_ms(gpu),
-        None => Ok(wall_ms),
-    }
-}
-
-/// Median of sorted values.
-pub fn median(sorted: &[f64]) -> f64 {
-    let middle = sorted.len() / 2;
-    if sorted.len() % 2 == 1 {
-        sorted[middle]
-    } else {
-        (sorted[middle - 1] + sorted[middle]) / 2.0
-    }
-}
-
-/// Two timestamps per frame and the buffers to read them back.
-struct Timestamps {
-    query_set: wgpu::QuerySet,
-    resolve: wgpu::Buffer,
-    readback: wgpu::Buffer,
-}
-
-impl Timestamps {
-    fn new(device: &wgpu::Device) -> Self {
-        let query_set = device.create_query_set(&wgpu::QuerySetDescriptor {
-            label: Some("bench timestamps"),
-            ty: wgpu::QueryType::Timestamp,
-            count: 2,
-        });
-        let size = 2 * std::mem::size_of::<u64>() as u64;
-        let resolve = device.create_buffer(&wgpu::BufferDescriptor {
-            label: Some("bench timestamps resolve"),
-            size,
-            usage: wgpu::BufferUsages::QUERY_RESOLVE | wgpu::BufferUsages::COPY_SRC,
-            mapped_at_creation: false,
-        });
-        let readback = device.create_buffer(&wgpu::BufferDescriptor {
-            label: Some("bench timestamps readback"),
-            size,
-            usage: wgpu::BufferUsages::COPY_DST | wgpu::BufferUsages::MAP_READ,
-            mapped_at_creation: false,
-        });
-        Self { query_set, resolve, readback }
-    }
-
-    fn resolve(&self, encoder: &mut wgpu::CommandEncoder) {
-        encoder.resolve_query_set(&self.query_set, 0..2, &self.resolve, 0);
-        encoder.copy_buffer_to_buffer(&self.resolve, 0, &self.readback, 0, self.resolve.size());
-    }
-
-    /// The passes' duration in milliseconds, once the frame has completed.
-    fn read_ms(&self, gpu: &Gpu) -> Result<f64, MeasureError> {
-        let slice = self.readback.slice(..);
-        slice.map_async(wgpu::MapMode::Read, |_| {});
-        gpu.device.poll(wgpu::PollType::wait_indefinitely())?;
-        let ticks: [u64; 2] = {
-            let mapped = slice.get_mapped_range().map_err(|error| MeasureError::Timestamps(error.to_string()))?;
-            bytemuck::pod_read_unaligned(&mapped[..16])
-        };
-        self.readback.unmap();
-        let nanoseconds = ticks[1].wrapping_sub(ticks[0]) as f64 * f64::from(gpu.queue.get_timestamp_period());
-        Ok(nanoseconds / 1e6)
-    }
 }
 
 #[cfg(test)]

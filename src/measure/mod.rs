@@ -1,5 +1,4 @@
-//! Measuring the product: how fast (the benchmark and its sweep, and the
-//! choice of pass it informs), how exact (the f64 reference renderer and the
+//! Measuring the product: how fast (the benchmark and its sweep), how exact (the f64 reference renderer and the
 //! comparison of frames), and the chart of the trade between the two.
 //!
 //! May import `config`, `gpu` and `render`.
@@ -7,6 +6,5 @@
 pub mod bench;
 pub mod chart;
 pub mod compare;
-pub mod pass_choice;
 pub mod reference;
 pub mod sweep;

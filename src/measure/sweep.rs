@@ -13,12 +13,13 @@
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 
-use super::bench::{self, MeasureError, Measurement, TimingSource};
+use super::bench::{self, MeasureError, Measurement};
 use super::chart::{self, ChartPoint};
 use super::compare;
 use super::reference::Frame;
 use crate::config::{AntialiasingMode, Intersection, Options};
 use crate::gpu::Gpu;
+use crate::render::TimingSource;
 use crate::render::{linear_to_rgba8, OffscreenRenderer, LINEAR_FORMAT};
 
 /// The instant whose frame the errors are measured on.
@@ -136,7 +137,7 @@ pub fn converged_reference(size: (u32, u32), grid: u32) -> image::RgbaImage {
 /// Error of `case`'s frame at [`ERROR_TIME`] against `reference`, rendered
 /// into a float target so that NaNs are counted too.
 pub fn measure_error(gpu: &Gpu, case: &SweepCase, reference: &image::RgbaImage) -> Result<ErrorStats, MeasureError> {
-    let renderer = OffscreenRenderer::with_format(gpu, &case.options, case.size, LINEAR_FORMAT)?;
+    let mut renderer = OffscreenRenderer::with_format(gpu, &case.options, case.size, LINEAR_FORMAT)?;
     let pixels = renderer.render_linear(gpu, ERROR_TIME, [0.0; 4])?;
     let nan_count = pixels.iter().flatten().filter(|value| !value.is_finite()).count();
     let frame = linear_to_rgba8(case.size, pixels.iter().map(|p| [p[0].into(), p[1].into(), p[2].into()]));

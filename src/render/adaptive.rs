@@ -15,26 +15,16 @@
 //! shader explains the tests, why two draws, and how a quad's pixels share
 //! their work.
 
-use std::cell::RefCell;
-
-use super::full_screen::{
-    draw_full_screen, draw_full_screen_with_depth, full_screen_pipeline, full_screen_pipeline_with_depth, Depth,
+use super::full_screen::{draw_full_screen_with_depth, full_screen_pipeline_with_depth, Depth};
+use super::interface::{
+    FragmentPass, MarksUse, PassTarget, ADAPTIVE_PASSES, FRAME_UNIFORMS, MARKS, MARK_FORMAT, PROBES, PROBE_FORMAT,
 };
 use super::shader::{self, WgslSource};
 use super::texture::{create_frame_view, storage_texture_layout_entry};
 use super::tracer::{PassTimestamps, Tracer};
 use super::uniforms::{uniform_layout_entry, UniformBinding};
-use super::{FrameInputs, FrameUniforms};
+use super::{FrameInputs, FrameUniforms, LiveUniforms};
 use crate::config::Options;
-
-/// What pass 1 writes and pass 2 reads: colour bits and the path word (in
-/// the compute form too).
-pub(super) const PROBE_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba32Uint;
-
-/// Pass 2's marks: 0 for a settled quad of pixels, else which of its pixels
-/// need the full path, in fifteenths (`MARK_STEPS` in the shader), exact in
-/// 16 bits.
-const MARK_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Depth16Unorm;
 
 /// How the pixels of a block that the marks let through share the full
 /// path's samples.
@@ -75,24 +65,28 @@ const VECTOR_LANES: u32 = 8;
 /// The three pipelines and the textures between them.
 pub struct AdaptiveTracer {
     device: wgpu::Device,
-    probe_pipeline: wgpu::RenderPipeline,
-    /// The cheap half, which writes the marks, and the full path, which
-    /// runs where they pass its depth test, each in a pass of its own.
-    easy_pipeline: wgpu::RenderPipeline,
-    full_pipeline: wgpu::RenderPipeline,
-    easy_layout: wgpu::BindGroupLayout,
-    full_layout: wgpu::BindGroupLayout,
+    /// One for each of [`ADAPTIVE_PASSES`], in order.
+    passes: Vec<BuiltPass>,
     uniforms: UniformBinding,
+    live: LiveUniforms,
     /// Follows the size of the frames asked for.
-    probes: RefCell<ProbeTexture>,
+    probes: ProbeTexture,
 }
 
+/// One of [`ADAPTIVE_PASSES`], built.
+struct BuiltPass {
+    plan: FragmentPass,
+    pipeline: wgpu::RenderPipeline,
+    layout: wgpu::BindGroupLayout,
+}
+
+/// The textures between the passes at one size, and each pass's bind group
+/// over them.
 struct ProbeTexture {
     size: (u32, u32),
     view: wgpu::TextureView,
     marks: wgpu::TextureView,
-    easy_bind_group: wgpu::BindGroup,
-    full_bind_group: wgpu::BindGroup,
+    bind_groups: Vec<wgpu::BindGroup>,
 }
 
 impl AdaptiveTracer {
@@ -115,143 +109,131 @@ impl AdaptiveTracer {
         source: &WgslSource,
         sharing: FullPathSharing,
     ) -> Self {
-        let (module, full_entry) = match sharing {
-            FullPathSharing::Quad => (source.create_module(device), shader::RESOLVE_FULL_ENTRY),
-            FullPathSharing::Vector => {
-                (source.create_module_with_vector_full_path(device), shader::RESOLVE_FULL_VECTOR_ENTRY)
-            }
+        let module = match sharing {
+            FullPathSharing::Quad => source.create_module(device),
+            FullPathSharing::Vector => source.create_module_with_vector_full_path(device),
         };
         let constants = shader::pipeline_constants(options, device);
         let uniform_size = std::mem::size_of::<FrameUniforms>();
         let stages = wgpu::ShaderStages::VERTEX_FRAGMENT;
         let uniforms = UniformBinding::new(device, "adaptive frame uniforms", stages, uniform_size);
-        let probe_layout = uniforms.pipeline_layout(device, "adaptive probe pipeline layout");
-        let probe_pipeline = full_screen_pipeline(
-            device,
-            &probe_layout,
-            (&module, shader::VERTEX_ENTRY),
-            (&module, shader::PROBE_ENTRY),
-            &constants,
-            PROBE_FORMAT,
-        );
-        let texture_entry = |binding, sample_type| wgpu::BindGroupLayoutEntry {
-            binding,
-            visibility: wgpu::ShaderStages::FRAGMENT,
+        let passes = ADAPTIVE_PASSES
+            .iter()
+            .map(|plan| {
+                // The vector form replaces the full path's entry point.
+                let entry = match (plan.entry, sharing) {
+                    (shader::RESOLVE_FULL_ENTRY, FullPathSharing::Vector) => shader::RESOLVE_FULL_VECTOR_ENTRY,
+                    (entry, _) => entry,
+                };
+                let mut entries = vec![uniform_layout_entry(stages, uniform_size)];
+                entries.extend(plan.reads.iter().map(|binding| read_layout_entry(binding.slot)));
+                let layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
+                    label: Some(entry),
+                    entries: &entries,
+                });
+                let pipeline_layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
+                    label: Some(entry),
+                    bind_group_layouts: &[Some(&layout)],
+                    immediate_size: 0,
+                });
+                let format = match plan.target {
+                    PassTarget::Probes => PROBE_FORMAT,
+                    PassTarget::Frame => target_format,
+                };
+                // The cheap half writes every pixel's mark; the full path
+                // passes where its triangle's depth 0 is less than the mark.
+                let depth_stencil = plan.marks.map(|marks| wgpu::DepthStencilState {
+                    format: MARK_FORMAT,
+                    depth_write_enabled: Some(marks == MarksUse::Written),
+                    depth_compare: Some(match marks {
+                        MarksUse::Written => wgpu::CompareFunction::Always,
+                        MarksUse::Kept => wgpu::CompareFunction::Less,
+                    }),
+                    stencil: wgpu::StencilState::default(),
+                    bias: wgpu::DepthBiasState::default(),
+                });
+                let pipeline = full_screen_pipeline_with_depth(
+                    device,
+                    &pipeline_layout,
+                    (&module, shader::VERTEX_ENTRY),
+                    (&module, entry),
+                    &constants,
+                    format,
+                    depth_stencil,
+                );
+                BuiltPass { plan: *plan, pipeline, layout }
+            })
+            .collect::<Vec<_>>();
+        let probes = create_probe_texture(device, &passes, &uniforms.buffer, (1, 1));
+        Self { device: device.clone(), passes, uniforms, live: LiveUniforms::of(options), probes }
+    }
+}
+
+/// The layout entry of what a pass reads at `slot`: the probes as a
+/// read-only storage texture (see `probes` in the shader), or the marks as
+/// a depth texture.
+fn read_layout_entry(slot: u32) -> wgpu::BindGroupLayoutEntry {
+    let visibility = wgpu::ShaderStages::FRAGMENT;
+    match slot {
+        _ if slot == PROBES.slot => {
+            storage_texture_layout_entry(slot, visibility, wgpu::StorageTextureAccess::ReadOnly, PROBE_FORMAT)
+        }
+        _ if slot == MARKS.slot => wgpu::BindGroupLayoutEntry {
+            binding: slot,
+            visibility,
             ty: wgpu::BindingType::Texture {
-                sample_type,
+                sample_type: wgpu::TextureSampleType::Depth,
                 view_dimension: wgpu::TextureViewDimension::D2,
                 multisampled: false,
             },
             count: None,
-        };
-        // The probes are read as a read-only storage texture (see `probes`
-        // in the shader).
-        let probes_entry = storage_texture_layout_entry(
-            2,
-            wgpu::ShaderStages::FRAGMENT,
-            wgpu::StorageTextureAccess::ReadOnly,
-            PROBE_FORMAT,
-        );
-        let easy_layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
-            label: Some("adaptive cheap half"),
-            entries: &[uniform_layout_entry(stages, uniform_size), probes_entry],
-        });
-        // The full path reads the marks that its depth test tests.
-        let full_layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
-            label: Some("adaptive full path"),
-            entries: &[
-                uniform_layout_entry(stages, uniform_size),
-                probes_entry,
-                texture_entry(6, wgpu::TextureSampleType::Depth),
-            ],
-        });
-        // The cheap half writes every pixel's mark; the full path passes
-        // where its triangle's depth 0 is less than the mark.
-        let resolve_pipeline = |entry, layout: &wgpu::BindGroupLayout, writes_marks, depth_compare| {
-            let pipeline_layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
-                label: Some(entry),
-                bind_group_layouts: &[Some(layout)],
-                immediate_size: 0,
-            });
-            let depth_stencil = wgpu::DepthStencilState {
-                format: MARK_FORMAT,
-                depth_write_enabled: Some(writes_marks),
-                depth_compare: Some(depth_compare),
-                stencil: wgpu::StencilState::default(),
-                bias: wgpu::DepthBiasState::default(),
-            };
-            full_screen_pipeline_with_depth(
-                device,
-                &pipeline_layout,
-                (&module, shader::VERTEX_ENTRY),
-                (&module, entry),
-                &constants,
-                target_format,
-                Some(depth_stencil),
-            )
-        };
-        let easy_pipeline =
-            resolve_pipeline(shader::RESOLVE_EASY_ENTRY, &easy_layout, true, wgpu::CompareFunction::Always);
-        let full_pipeline = resolve_pipeline(full_entry, &full_layout, false, wgpu::CompareFunction::Less);
-        let probes = create_probe_texture(device, (&easy_layout, &full_layout), &uniforms.buffer, (1, 1));
-        Self {
-            device: device.clone(),
-            probe_pipeline,
-            easy_pipeline,
-            full_pipeline,
-            easy_layout,
-            full_layout,
-            uniforms,
-            probes: RefCell::new(probes),
-        }
+        },
+        _ => unreachable!("no adaptive pass reads binding {slot}"),
     }
 }
 
 impl Tracer for AdaptiveTracer {
+    fn set_live(&mut self, live: &LiveUniforms) {
+        self.live = *live;
+    }
+
     /// The timestamps bracket all three passes.
     fn encode(
-        &self,
+        &mut self,
         queue: &wgpu::Queue,
         encoder: &mut wgpu::CommandEncoder,
         target: &wgpu::TextureView,
         inputs: &FrameInputs,
         timestamps: Option<PassTimestamps<'_>>,
     ) {
-        queue.write_buffer(&self.uniforms.buffer, 0, bytemuck::bytes_of(&inputs.uniforms()));
-        let mut probes = self.probes.borrow_mut();
-        if probes.size != inputs.size {
-            let layouts = (&self.easy_layout, &self.full_layout);
-            *probes = create_probe_texture(&self.device, layouts, &self.uniforms.buffer, inputs.size);
+        queue.write_buffer(&self.uniforms.buffer, 0, bytemuck::bytes_of(&inputs.uniforms(&self.live)));
+        if self.probes.size != inputs.size {
+            self.probes = create_probe_texture(&self.device, &self.passes, &self.uniforms.buffer, inputs.size);
         }
-        draw_full_screen(
-            encoder,
-            &probes.view,
-            &self.probe_pipeline,
-            &self.uniforms.bind_group,
-            timestamps.map(|t| t.first_half().render_pass()),
-        );
-        draw_full_screen_with_depth(
-            encoder,
-            target,
-            Some(Depth::Written(&probes.marks)),
-            &self.easy_pipeline,
-            &probes.easy_bind_group,
-            None,
-        );
-        draw_full_screen_with_depth(
-            encoder,
-            target,
-            Some(Depth::Kept(&probes.marks)),
-            &self.full_pipeline,
-            &probes.full_bind_group,
-            timestamps.map(|t| t.second_half().render_pass()),
-        );
+        let probes = &self.probes;
+        let last = self.passes.len() - 1;
+        for (index, (pass, bind_group)) in self.passes.iter().zip(&probes.bind_groups).enumerate() {
+            let view = match pass.plan.target {
+                PassTarget::Probes => &probes.view,
+                PassTarget::Frame => target,
+            };
+            let depth = pass.plan.marks.map(|marks| match marks {
+                MarksUse::Written => Depth::Written(&probes.marks),
+                MarksUse::Kept => Depth::Kept(&probes.marks),
+            });
+            let writes = timestamps.and_then(|t| match index {
+                0 => Some(t.first_half().render_pass()),
+                _ if index == last => Some(t.second_half().render_pass()),
+                _ => None,
+            });
+            draw_full_screen_with_depth(encoder, view, depth, &pass.pipeline, bind_group, writes);
+        }
     }
 }
 
 fn create_probe_texture(
     device: &wgpu::Device,
-    (easy_layout, full_layout): (&wgpu::BindGroupLayout, &wgpu::BindGroupLayout),
+    passes: &[BuiltPass],
     uniform_buffer: &wgpu::Buffer,
     (width, height): (u32, u32),
 ) -> ProbeTexture {
@@ -269,21 +251,23 @@ fn create_probe_texture(
         MARK_FORMAT,
         wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::TEXTURE_BINDING,
     );
-    let uniforms = wgpu::BindGroupEntry { binding: 0, resource: uniform_buffer.as_entire_binding() };
-    let probes = wgpu::BindGroupEntry { binding: 2, resource: wgpu::BindingResource::TextureView(&view) };
-    let easy_bind_group = device.create_bind_group(&wgpu::BindGroupDescriptor {
-        label: Some("adaptive cheap half"),
-        layout: easy_layout,
-        entries: &[uniforms.clone(), probes.clone()],
-    });
-    let full_bind_group = device.create_bind_group(&wgpu::BindGroupDescriptor {
-        label: Some("adaptive full path"),
-        layout: full_layout,
-        entries: &[
-            uniforms,
-            probes,
-            wgpu::BindGroupEntry { binding: 6, resource: wgpu::BindingResource::TextureView(&marks) },
-        ],
-    });
-    ProbeTexture { size: (width, height), view, marks, easy_bind_group, full_bind_group }
+    let bind_groups = passes
+        .iter()
+        .map(|pass| {
+            let mut entries = vec![wgpu::BindGroupEntry {
+                binding: FRAME_UNIFORMS.slot,
+                resource: uniform_buffer.as_entire_binding(),
+            }];
+            entries.extend(pass.plan.reads.iter().map(|binding| {
+                let view = if *binding == MARKS { &marks } else { &view };
+                wgpu::BindGroupEntry { binding: binding.slot, resource: wgpu::BindingResource::TextureView(view) }
+            }));
+            device.create_bind_group(&wgpu::BindGroupDescriptor {
+                label: Some(pass.plan.entry),
+                layout: &pass.layout,
+                entries: &entries,
+            })
+        })
+        .collect();
+    ProbeTexture { size: (width, height), view, marks, bind_groups }
 }

@@ -12,15 +12,14 @@
 //! every invocation of a warp has a full pixel to trace. Frames are the
 //! fragment form's, pixel for pixel.
 
-use std::cell::RefCell;
-
-use super::adaptive::PROBE_FORMAT;
-use super::compute::COMPUTE_FORMAT;
+use super::interface::{
+    COMPUTE_FORMAT, COMPUTE_TARGET, FRAME_UNIFORMS, FULL_PATH_LIST, LISTED_PIXELS, PROBES, PROBE_FORMAT, PROBE_TARGET,
+};
 use super::shader::{self, WgslSource};
 use super::texture::{create_frame_view, storage_texture_layout_entry};
 use super::tracer::{PassTimestamps, Tracer};
 use super::uniforms::{create_uniform_buffer, uniform_layout_entry};
-use super::{FrameInputs, FrameUniforms};
+use super::{FrameInputs, FrameUniforms, LiveUniforms};
 use crate::config::Options;
 
 /// The list's header: the indirect dispatch's (x, y, z) and the count, as
@@ -41,8 +40,9 @@ pub struct AdaptiveComputeTracer {
     resolve_layout: wgpu::BindGroupLayout,
     full_layout: wgpu::BindGroupLayout,
     uniform_buffer: wgpu::Buffer,
+    live: LiveUniforms,
     /// Follows the target: made again when its view or size changes.
-    bound: RefCell<Option<Bound>>,
+    bound: Option<Bound>,
 }
 
 /// The resources of one target size and the bind groups over them.
@@ -62,7 +62,12 @@ fn storage_texture_entry(binding: u32, format: wgpu::TextureFormat) -> wgpu::Bin
 /// The probes, read as a read-only storage texture (see `probes` in the
 /// shader).
 fn probes_entry() -> wgpu::BindGroupLayoutEntry {
-    storage_texture_layout_entry(2, wgpu::ShaderStages::COMPUTE, wgpu::StorageTextureAccess::ReadOnly, PROBE_FORMAT)
+    storage_texture_layout_entry(
+        PROBES.slot,
+        wgpu::ShaderStages::COMPUTE,
+        wgpu::StorageTextureAccess::ReadOnly,
+        PROBE_FORMAT,
+    )
 }
 
 fn list_entry(binding: u32, read_only: bool) -> wgpu::BindGroupLayoutEntry {
@@ -88,10 +93,12 @@ impl AdaptiveComputeTracer {
         let layout = |label: &str, entries: &[wgpu::BindGroupLayoutEntry]| {
             device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor { label: Some(label), entries })
         };
-        let probe_layout = layout("adaptive compute probe", &[uniform, storage_texture_entry(3, PROBE_FORMAT)]);
-        let resolve_entries = [uniform, storage_texture_entry(1, COMPUTE_FORMAT), probes_entry(), list_entry(4, false)];
+        let probe_layout =
+            layout("adaptive compute probe", &[uniform, storage_texture_entry(PROBE_TARGET.slot, PROBE_FORMAT)]);
+        let frame = storage_texture_entry(COMPUTE_TARGET.slot, COMPUTE_FORMAT);
+        let resolve_entries = [uniform, frame, probes_entry(), list_entry(FULL_PATH_LIST.slot, false)];
         let resolve_layout = layout("adaptive compute resolve", &resolve_entries);
-        let full_entries = [uniform, storage_texture_entry(1, COMPUTE_FORMAT), probes_entry(), list_entry(5, true)];
+        let full_entries = [uniform, frame, probes_entry(), list_entry(LISTED_PIXELS.slot, true)];
         let full_layout = layout("adaptive compute full path", &full_entries);
         let pipeline = |label: &str, bind_layout: &wgpu::BindGroupLayout, entry: &str| {
             let pipeline_layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
@@ -117,7 +124,8 @@ impl AdaptiveComputeTracer {
             resolve_layout,
             full_layout,
             uniform_buffer: create_uniform_buffer(device, "adaptive compute uniforms", uniform_size),
-            bound: RefCell::new(None),
+            live: LiveUniforms::of(options),
+            bound: None,
         }
     }
 
@@ -142,21 +150,23 @@ impl AdaptiveComputeTracer {
             usage: wgpu::BufferUsages::STORAGE | wgpu::BufferUsages::INDIRECT | wgpu::BufferUsages::COPY_DST,
             mapped_at_creation: false,
         });
-        let uniform = wgpu::BindGroupEntry { binding: 0, resource: self.uniform_buffer.as_entire_binding() };
-        let target_entry = wgpu::BindGroupEntry { binding: 1, resource: wgpu::BindingResource::TextureView(target) };
-        let probes_entry = wgpu::BindGroupEntry { binding: 2, resource: wgpu::BindingResource::TextureView(&probes) };
+        let view = wgpu::BindingResource::TextureView;
+        let uniform =
+            wgpu::BindGroupEntry { binding: FRAME_UNIFORMS.slot, resource: self.uniform_buffer.as_entire_binding() };
+        let target_entry = wgpu::BindGroupEntry { binding: COMPUTE_TARGET.slot, resource: view(target) };
+        let probes_entry = wgpu::BindGroupEntry { binding: PROBES.slot, resource: view(&probes) };
         let group = |label: &str, layout: &wgpu::BindGroupLayout, entries: &[wgpu::BindGroupEntry]| {
             device.create_bind_group(&wgpu::BindGroupDescriptor { label: Some(label), layout, entries })
         };
-        let probe_target = wgpu::BindGroupEntry { binding: 3, resource: wgpu::BindingResource::TextureView(&probes) };
+        let probe_target = wgpu::BindGroupEntry { binding: PROBE_TARGET.slot, resource: view(&probes) };
         let probe_group = group("adaptive compute probe", &self.probe_layout, &[uniform.clone(), probe_target]);
-        let listing = wgpu::BindGroupEntry { binding: 4, resource: list.as_entire_binding() };
+        let listing = wgpu::BindGroupEntry { binding: FULL_PATH_LIST.slot, resource: list.as_entire_binding() };
         let resolve_group = group(
             "adaptive compute resolve",
             &self.resolve_layout,
             &[uniform.clone(), target_entry.clone(), probes_entry.clone(), listing],
         );
-        let listed = wgpu::BindGroupEntry { binding: 5, resource: list.as_entire_binding() };
+        let listed = wgpu::BindGroupEntry { binding: LISTED_PIXELS.slot, resource: list.as_entire_binding() };
         let full_group =
             group("adaptive compute full path", &self.full_layout, &[uniform, target_entry, probes_entry, listed]);
         Bound { target: target.clone(), size, list, probe_group, resolve_group, full_group }
@@ -164,22 +174,25 @@ impl AdaptiveComputeTracer {
 }
 
 impl Tracer for AdaptiveComputeTracer {
+    fn set_live(&mut self, live: &LiveUniforms) {
+        self.live = *live;
+    }
+
     /// Draws into a [`COMPUTE_FORMAT`] view with `STORAGE_BINDING` usage;
     /// the timestamps bracket all three dispatches.
     fn encode(
-        &self,
+        &mut self,
         queue: &wgpu::Queue,
         encoder: &mut wgpu::CommandEncoder,
         target: &wgpu::TextureView,
         inputs: &FrameInputs,
         timestamps: Option<PassTimestamps<'_>>,
     ) {
-        let mut bound = self.bound.borrow_mut();
-        if !bound.as_ref().is_some_and(|b| b.target == *target && b.size == inputs.size) {
-            *bound = Some(self.bind(target, inputs.size));
+        if !self.bound.as_ref().is_some_and(|b| b.target == *target && b.size == inputs.size) {
+            self.bound = Some(self.bind(target, inputs.size));
         }
-        let bound = bound.as_ref().expect("bound just above");
-        queue.write_buffer(&self.uniform_buffer, 0, bytemuck::bytes_of(&inputs.uniforms()));
+        let bound = self.bound.as_ref().expect("bound just above");
+        queue.write_buffer(&self.uniform_buffer, 0, bytemuck::bytes_of(&inputs.uniforms(&self.live)));
         queue.write_buffer(&bound.list, 0, bytemuck::cast_slice(&LIST_HEADER));
         let mut pass = encoder.begin_compute_pass(&wgpu::ComputePassDescriptor {
             label: Some("adaptive compute"),

@@ -7,17 +7,15 @@
 //! PNGs get it through [`super::compute_copy`], which copies its frame onto
 //! targets that cannot be storage textures.
 
-use std::cell::RefCell;
-
 use super::shader::{self, WgslSource};
 use super::texture::storage_texture_layout_entry;
 use super::tracer::{PassTimestamps, Tracer};
 use super::uniforms::{create_uniform_buffer, uniform_layout_entry};
-use super::{FrameInputs, FrameUniforms};
+use super::{FrameInputs, FrameUniforms, LiveUniforms};
 use crate::config::Options;
 
-/// The storage format `cs_main` writes (WGSL `rgba8unorm`).
-pub const COMPUTE_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba8Unorm;
+pub use super::interface::COMPUTE_FORMAT;
+use super::interface::{COMPUTE_TARGET, FRAME_UNIFORMS};
 
 /// The compiled compute tracer for one set of options.
 pub struct ComputeTracer {
@@ -25,9 +23,10 @@ pub struct ComputeTracer {
     pipeline: wgpu::ComputePipeline,
     layout: wgpu::BindGroupLayout,
     uniform_buffer: wgpu::Buffer,
+    live: LiveUniforms,
     /// The bind group of the last target drawn into: targets change only
     /// when a window resizes, so it is made again only then.
-    bound: RefCell<Option<(wgpu::TextureView, wgpu::BindGroup)>>,
+    bound: Option<(wgpu::TextureView, wgpu::BindGroup)>,
 }
 
 impl ComputeTracer {
@@ -38,7 +37,7 @@ impl ComputeTracer {
             entries: &[
                 uniform_layout_entry(wgpu::ShaderStages::COMPUTE, std::mem::size_of::<FrameUniforms>()),
                 storage_texture_layout_entry(
-                    1,
+                    COMPUTE_TARGET.slot,
                     wgpu::ShaderStages::COMPUTE,
                     wgpu::StorageTextureAccess::WriteOnly,
                     COMPUTE_FORMAT,
@@ -61,12 +60,12 @@ impl ComputeTracer {
         });
         let uniform_buffer =
             create_uniform_buffer(device, "compute frame uniforms", std::mem::size_of::<FrameUniforms>());
-        Self { device: device.clone(), pipeline, layout, uniform_buffer, bound: RefCell::new(None) }
+        let live = LiveUniforms::of(options);
+        Self { device: device.clone(), pipeline, layout, uniform_buffer, live, bound: None }
     }
 
-    fn bind_group_for(&self, target: &wgpu::TextureView) -> wgpu::BindGroup {
-        let mut bound = self.bound.borrow_mut();
-        if let Some((view, bind_group)) = bound.as_ref() {
+    fn bind_group_for(&mut self, target: &wgpu::TextureView) -> wgpu::BindGroup {
+        if let Some((view, bind_group)) = self.bound.as_ref() {
             if view == target {
                 return bind_group.clone();
             }
@@ -75,25 +74,35 @@ impl ComputeTracer {
             label: Some("compute tracer"),
             layout: &self.layout,
             entries: &[
-                wgpu::BindGroupEntry { binding: 0, resource: self.uniform_buffer.as_entire_binding() },
-                wgpu::BindGroupEntry { binding: 1, resource: wgpu::BindingResource::TextureView(target) },
+                wgpu::BindGroupEntry {
+                    binding: FRAME_UNIFORMS.slot,
+                    resource: self.uniform_buffer.as_entire_binding(),
+                },
+                wgpu::BindGroupEntry {
+                    binding: COMPUTE_TARGET.slot,
+                    resource: wgpu::BindingResource::TextureView(target),
+                },
             ],
         });
-        *bound = Some((target.clone(), bind_group.clone()));
+        self.bound = Some((target.clone(), bind_group.clone()));
         bind_group
     }
 }
 
 impl Tracer for ComputeTracer {
+    fn set_live(&mut self, live: &LiveUniforms) {
+        self.live = *live;
+    }
+
     fn encode(
-        &self,
+        &mut self,
         queue: &wgpu::Queue,
         encoder: &mut wgpu::CommandEncoder,
         target: &wgpu::TextureView,
         inputs: &FrameInputs,
         timestamps: Option<PassTimestamps<'_>>,
     ) {
-        queue.write_buffer(&self.uniform_buffer, 0, bytemuck::bytes_of(&inputs.uniforms()));
+        queue.write_buffer(&self.uniform_buffer, 0, bytemuck::bytes_of(&inputs.uniforms(&self.live)));
         let bind_group = self.bind_group_for(target);
         let mut pass = encoder.begin_compute_pass(&wgpu::ComputePassDescriptor {
             label: Some("compute tracer pass"),

@@ -5,13 +5,14 @@ use super::full_screen::{draw_full_screen, full_screen_pipeline};
 use super::shader::{self, WgslSource};
 use super::tracer::{PassTimestamps, Tracer};
 use super::uniforms::UniformBinding;
-use super::{FrameInputs, FrameUniforms};
+use super::{FrameInputs, FrameUniforms, LiveUniforms};
 use crate::config::Options;
 
 /// The compiled fragment pass for one target format and one set of options.
 pub struct FragmentTracer {
     pipeline: wgpu::RenderPipeline,
     uniforms: UniformBinding,
+    live: LiveUniforms,
 }
 
 impl FragmentTracer {
@@ -41,20 +42,24 @@ impl FragmentTracer {
             &shader::pipeline_constants(options, device),
             target_format,
         );
-        Self { pipeline, uniforms }
+        Self { pipeline, uniforms, live: LiveUniforms::of(options) }
     }
 }
 
 impl Tracer for FragmentTracer {
+    fn set_live(&mut self, live: &LiveUniforms) {
+        self.live = *live;
+    }
+
     fn encode(
-        &self,
+        &mut self,
         queue: &wgpu::Queue,
         encoder: &mut wgpu::CommandEncoder,
         target: &wgpu::TextureView,
         inputs: &FrameInputs,
         timestamps: Option<PassTimestamps<'_>>,
     ) {
-        queue.write_buffer(&self.uniforms.buffer, 0, bytemuck::bytes_of(&inputs.uniforms()));
+        queue.write_buffer(&self.uniforms.buffer, 0, bytemuck::bytes_of(&inputs.uniforms(&self.live)));
         let writes = timestamps.map(PassTimestamps::render_pass);
         draw_full_screen(encoder, target, &self.pipeline, &self.uniforms.bind_group, writes);
     }

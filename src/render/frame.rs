@@ -1,4 +1,5 @@
-//! What changes from frame to frame, and the uniform block it becomes.
+//! What changes from frame to frame, and the uniform block it becomes: the
+//! frame's inputs and the continuous options.
 //!
 //! WGSL lays out a uniform struct by its own rules (a `vec4<f32>` is aligned
 //! to 16 bytes, a `vec2<f32>` to 8), and a `#[repr(C)]` Rust struct by C's. The
@@ -7,6 +8,8 @@
 //! offset against naga's reflection of the shader so that they cannot drift.
 
 use bytemuck::{Pod, Zeroable};
+
+use crate::config::Options;
 
 /// What changes from frame to frame.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -45,8 +48,8 @@ impl FrameInputs {
         self.time.rem_euclid(ANIMATION_PERIOD) as f32
     }
 
-    /// The uniform block the shader reads for these inputs.
-    pub fn uniforms(&self) -> FrameUniforms {
+    /// The uniform block the shader reads for these inputs under `live`.
+    pub fn uniforms(&self, live: &LiveUniforms) -> FrameUniforms {
         FrameUniforms {
             resolution: [self.size.0 as f32, self.size.1 as f32],
             time: self.shader_time(),
@@ -54,6 +57,42 @@ impl FrameInputs {
             mouse: self.mouse,
             jitter: self.jitter,
             padding_end: [0.0; 2],
+            options: *live,
+        }
+    }
+}
+
+/// Mirrors `LiveOptions` in `shaders/raytracer.wgsl`: the options that
+/// `reaches: Uniform` in the option table, in its order, as the shader reads
+/// them from every frame's uniforms. Changing one costs no pipeline build.
+/// The tests check each field against the table and naga's reflection.
+#[repr(C)]
+#[derive(Debug, Clone, Copy, PartialEq, Pod, Zeroable)]
+pub struct LiveUniforms {
+    pub start_fov: f32,
+    pub variance_fov: f32,
+    pub camera_height: f32,
+    pub radius_of_camera_orbit: f32,
+    pub jump_height: f32,
+    pub wall_radius: f32,
+    pub antialiasing_threshold: f32,
+    /// Rounds the block up to a multiple of 16 bytes.
+    pub padding: f32,
+}
+
+impl LiveUniforms {
+    /// The continuous options of `options`, rounded to f32 as the
+    /// pipeline constants were.
+    pub fn of(options: &Options) -> Self {
+        Self {
+            start_fov: options.start_fov as f32,
+            variance_fov: options.variance_fov as f32,
+            camera_height: options.camera_height as f32,
+            radius_of_camera_orbit: options.radius_of_camera_orbit as f32,
+            jump_height: options.jump_height as f32,
+            wall_radius: options.wall_radius as f32,
+            antialiasing_threshold: options.antialiasing_threshold as f32,
+            padding: 0.0,
         }
     }
 }
@@ -72,6 +111,8 @@ pub struct FrameUniforms {
     pub mouse: [f32; 4],
     /// Pixel offset of every sample, for accumulating jittered frames.
     pub jitter: [f32; 2],
-    /// Rounds the block up to a multiple of 16 bytes.
+    /// Keeps `options` on a 16-byte boundary.
     pub padding_end: [f32; 2],
+    /// The continuous options.
+    pub options: LiveUniforms,
 }

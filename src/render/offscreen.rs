@@ -36,6 +36,11 @@ pub enum OffscreenError {
 /// A renderer with a target texture of one size, reusable across frames.
 pub struct OffscreenRenderer {
     renderer: Renderer,
+    target: ReadbackTarget,
+}
+
+/// The texture a frame is drawn into and the buffer it is read back through.
+struct ReadbackTarget {
     texture: wgpu::Texture,
     view: wgpu::TextureView,
     readback: wgpu::Buffer,
@@ -99,11 +104,11 @@ impl OffscreenRenderer {
             usage: wgpu::BufferUsages::COPY_DST | wgpu::BufferUsages::MAP_READ,
             mapped_at_creation: false,
         });
-        Ok(Self { renderer, texture, view, readback, size, format, padded_row_bytes })
+        Ok(Self { renderer, target: ReadbackTarget { texture, view, readback, size, format, padded_row_bytes } })
     }
 
     pub fn size(&self) -> (u32, u32) {
-        self.size
+        self.target.size
     }
 
     /// The options the frames are rendered with.
@@ -113,10 +118,18 @@ impl OffscreenRenderer {
 
     /// Renders one frame at `time` with `mouse` into the 8-bit target and
     /// returns its pixels.
-    pub fn render(&self, gpu: &Gpu, time: f64, mouse: [f32; 4]) -> Result<image::RgbaImage, OffscreenError> {
-        let inputs = FrameInputs::new(time, self.size, mouse);
-        self.render_bytes(gpu, |encoder, view| self.renderer.encode(&gpu.queue, encoder, view, &inputs, None))
-            .map(|pixels| self.to_image(pixels))
+    pub fn render(&mut self, gpu: &Gpu, time: f64, mouse: [f32; 4]) -> Result<image::RgbaImage, OffscreenError> {
+        let inputs = FrameInputs::new(time, self.target.size, mouse);
+        let renderer = &mut self.renderer;
+        self.target
+            .render_bytes(gpu, |encoder, view| renderer.encode(&gpu.queue, encoder, view, &inputs, None))
+            .map(|pixels| self.target.to_image(pixels))
+    }
+
+    /// Takes `options` for the next frames, building only what their plan
+    /// changes (see [`Renderer::set_options`]).
+    pub fn set_options(&mut self, options: &Options) {
+        self.renderer.set_options(options);
     }
 
     /// Lets another tracer (the Shadertoy host, the compute entry point)
@@ -124,39 +137,43 @@ impl OffscreenRenderer {
     pub fn render_tracer(
         &self,
         gpu: &Gpu,
-        tracer: &dyn Tracer,
+        tracer: &mut dyn Tracer,
         inputs: &FrameInputs,
     ) -> Result<image::RgbaImage, OffscreenError> {
-        self.render_bytes(gpu, |encoder, view| tracer.encode(&gpu.queue, encoder, view, inputs, None))
-            .map(|pixels| self.to_image(pixels))
-    }
-
-    fn to_image(&self, pixels: Vec<u8>) -> image::RgbaImage {
-        assert_eq!(self.format, OFFSCREEN_FORMAT, "an 8-bit image is read from an 8-bit target");
-        let (width, height) = self.size;
-        image::RgbaImage::from_raw(width, height, pixels).expect("the readback holds exactly width × height pixels")
+        self.target
+            .render_bytes(gpu, |encoder, view| tracer.encode(&gpu.queue, encoder, view, inputs, None))
+            .map(|pixels| self.target.to_image(pixels))
     }
 
     /// Renders one frame into the float target and returns RGBA values,
     /// top row first, exactly as the shader wrote them.
-    pub fn render_linear(&self, gpu: &Gpu, time: f64, mouse: [f32; 4]) -> Result<Vec<[f32; 4]>, OffscreenError> {
+    pub fn render_linear(&mut self, gpu: &Gpu, time: f64, mouse: [f32; 4]) -> Result<Vec<[f32; 4]>, OffscreenError> {
         self.render_linear_jittered(gpu, time, mouse, [0.0; 2])
     }
 
     /// Like [`Self::render_linear`], with every sample shifted by `jitter` pixels.
     pub fn render_linear_jittered(
-        &self,
+        &mut self,
         gpu: &Gpu,
         time: f64,
         mouse: [f32; 4],
         jitter: [f32; 2],
     ) -> Result<Vec<[f32; 4]>, OffscreenError> {
-        assert_eq!(self.format, LINEAR_FORMAT, "render_linear() reads a float target");
-        let inputs = FrameInputs { jitter, ..FrameInputs::new(time, self.size, mouse) };
+        assert_eq!(self.target.format, LINEAR_FORMAT, "render_linear() reads a float target");
+        let inputs = FrameInputs { jitter, ..FrameInputs::new(time, self.target.size, mouse) };
+        let renderer = &mut self.renderer;
         let bytes =
-            self.render_bytes(gpu, |encoder, view| self.renderer.encode(&gpu.queue, encoder, view, &inputs, None))?;
+            self.target.render_bytes(gpu, |encoder, view| renderer.encode(&gpu.queue, encoder, view, &inputs, None))?;
         // The byte vector is not aligned for f32, so copy rather than cast.
         Ok(bytemuck::pod_collect_to_vec::<u8, [f32; 4]>(&bytes))
+    }
+}
+
+impl ReadbackTarget {
+    fn to_image(&self, pixels: Vec<u8>) -> image::RgbaImage {
+        assert_eq!(self.format, OFFSCREEN_FORMAT, "an 8-bit image is read from an 8-bit target");
+        let (width, height) = self.size;
+        image::RgbaImage::from_raw(width, height, pixels).expect("the readback holds exactly width × height pixels")
     }
 
     /// Lets `draw` record the frame, then reads back the target's bytes

@@ -1,20 +1,27 @@
 //! The renderer: the scene's frames into any texture view of one format,
-//! through the tracer that the options' `PASS` names.
+//! through the tracer that the options' render plan names.
 //!
 //! The window, the offscreen path and the tests are thin callers of
-//! [`Renderer`]. The options reach the shader as pipeline constants, so
-//! changing one rebuilds the tracer (milliseconds) while each frame only
-//! uploads 48 bytes of uniforms and draws.
+//! [`Renderer`]. A change of options costs what it changes: the continuous
+//! options go into the next frame's uniforms (nothing is built), the
+//! window's own keys do not reach the renderer's pipelines at all, and a
+//! change of the plan (a discrete option, the pass) switches to a tracer
+//! built for it, kept from earlier when the plan was in force before, else
+//! built now (0.3 to 0.7 s on lavapipe), which the log says with
+//! `RUST_LOG=spheres=info`.
 
-use super::adaptive::AdaptiveTracer;
-use super::adaptive_compute::AdaptiveComputeTracer;
-use super::compute::ComputeTracer;
-use super::compute_copy::ComputeCopyTracer;
-use super::fragment::FragmentTracer;
+use std::time::Instant;
+
+use super::plan::RenderPlan;
 use super::shader::{ShaderError, WgslSource};
 use super::tracer::{PassTimestamps, Tracer};
-use super::FrameInputs;
-use crate::config::{AntialiasingMode, Options, TracePass};
+use super::{FrameInputs, LiveUniforms};
+use crate::config::Options;
+
+/// How many tracers of earlier plans are kept besides the current one, so
+/// that switching back (antialiasing off and on, DEPTH down and up) costs
+/// no build. Each keeps its textures at the size it last drew.
+const KEPT_TRACERS: usize = 3;
 
 /// The compiled raytracer for one target format, one set of options and
 /// one shader.
@@ -23,17 +30,18 @@ pub struct Renderer {
     target_format: wgpu::TextureFormat,
     options: Options,
     source: WgslSource,
+    plan: RenderPlan,
     tracer: Box<dyn Tracer>,
+    /// Tracers of earlier plans for the same shader, the most recent last.
+    kept: Vec<(RenderPlan, Box<dyn Tracer>)>,
 }
 
 impl Renderer {
-    /// Builds the tracer `options.pass` names for `target_format`, which
+    /// Builds the tracer of `options`' plan for `target_format`, which
     /// must not be sRGB (the original writes linear values straight into 8
     /// bits). `PASS = "auto"` is resolved by the caller, who knows the
-    /// adapter (`measure::pass_choice`); left unresolved it is the fragment
-    /// pass. A float target always gets the fragment pass: it exists to see
-    /// the shader's values before rounding, and the compute pass stores them
-    /// in 8 bits first. `source` has passed its check (see [`WgslSource`]);
+    /// adapter ([`super::resolve_pass`]); left unresolved it is the
+    /// fragment pass. `source` has passed its check (see [`WgslSource`]);
     /// wgpu's own refusals reach the device's error handler.
     pub fn new(
         device: &wgpu::Device,
@@ -41,13 +49,27 @@ impl Renderer {
         options: &Options,
         source: &WgslSource,
     ) -> Self {
-        let tracer = build_tracer(device, target_format, options, source);
-        Self { device: device.clone(), target_format, options: *options, source: source.clone(), tracer }
+        let plan = RenderPlan::new(device, target_format, options);
+        let tracer = build_logged(device, target_format, &plan, options, source, "the first frame");
+        Self {
+            device: device.clone(),
+            target_format,
+            options: *options,
+            source: source.clone(),
+            plan,
+            tracer,
+            kept: Vec::new(),
+        }
     }
 
-    /// The options the current tracer was built with.
+    /// The options in force (the pass resolved).
     pub fn options(&self) -> &Options {
         &self.options
+    }
+
+    /// The plan in force.
+    pub fn plan(&self) -> &RenderPlan {
+        &self.plan
     }
 
     /// The shader in force.
@@ -56,60 +78,71 @@ impl Renderer {
     }
 
     /// Replaces the shader. Built inside an error scope, so a shader that
-    /// wgpu refuses leaves the last good tracer in place.
+    /// wgpu refuses leaves the last good tracer in place. The tracers kept
+    /// for other plans belong to the old shader and go.
     pub fn set_shader(&mut self, source: &WgslSource) -> Result<(), ShaderError> {
         let scope = self.device.push_error_scope(wgpu::ErrorFilter::Validation);
-        let tracer = build_tracer(&self.device, self.target_format, &self.options, source);
+        let why = format!("the shader {}", source.path());
+        let tracer = build_logged(&self.device, self.target_format, &self.plan, &self.options, source, &why);
         if let Some(error) = pollster::block_on(scope.pop()) {
             return Err(ShaderError::Refused { path: source.path().to_string(), message: error.to_string() });
         }
         self.tracer = tracer;
         self.source = source.clone();
+        self.kept.clear();
         Ok(())
     }
 
-    /// Rebuilds the tracer when the options changed.
+    /// Takes `options` for the frames that follow: their continuous options
+    /// at once, and the tracer of their plan where that changed, kept from
+    /// earlier or built now.
     pub fn set_options(&mut self, options: &Options) {
-        if *options != self.options {
-            self.tracer = build_tracer(&self.device, self.target_format, options, &self.source);
-            self.options = *options;
+        let plan = RenderPlan::new(&self.device, self.target_format, options);
+        if plan != self.plan {
+            let why = plan.changes_from(&self.plan);
+            let tracer = match self.kept.iter().position(|(kept, _)| *kept == plan) {
+                Some(index) => {
+                    log::info!("reused tracer {} kept from earlier ({why})", plan.describe());
+                    self.kept.remove(index).1
+                }
+                None => build_logged(&self.device, self.target_format, &plan, options, &self.source, &why),
+            };
+            let earlier = std::mem::replace(&mut self.plan, plan);
+            self.kept.push((earlier, std::mem::replace(&mut self.tracer, tracer)));
+            if self.kept.len() > KEPT_TRACERS {
+                self.kept.remove(0);
+            }
         }
+        self.tracer.set_live(&LiveUniforms::of(options));
+        self.options = *options;
     }
 }
 
-/// Whether `options` ask for adaptive antialiasing: the seed's grid
-/// (antialiasing on, no `SAMPLE_GRID`) in adaptive mode.
-pub fn adapts(options: &Options) -> bool {
-    options.antialiasing_enabled && options.sample_grid == 0 && options.antialiasing_mode == AntialiasingMode::Adaptive
-}
-
-fn build_tracer(
+/// Builds `plan`'s tracer and logs one line that says what, why and how
+/// long it took.
+fn build_logged(
     device: &wgpu::Device,
     target_format: wgpu::TextureFormat,
+    plan: &RenderPlan,
     options: &Options,
     source: &WgslSource,
+    why: &str,
 ) -> Box<dyn Tracer> {
-    // RGBA or BGRA in 8 bits: 4 bytes a pixel; the float targets have more.
-    let finer_than_8_bits = target_format.block_copy_size(None).is_some_and(|bytes| bytes > 4);
-    if options.pass != TracePass::Compute || finer_than_8_bits {
-        return if adapts(options) {
-            Box::new(AdaptiveTracer::new(device, target_format, options, source))
-        } else {
-            Box::new(FragmentTracer::new(device, target_format, options, source))
-        };
-    }
-    let tracer: Box<dyn Tracer> = if adapts(options) {
-        Box::new(AdaptiveComputeTracer::new(device, options, source))
-    } else {
-        Box::new(ComputeTracer::new(device, options, source))
-    };
-    Box::new(ComputeCopyTracer::new(device, target_format, tracer))
+    let started = Instant::now();
+    let tracer = plan.build(device, target_format, options, source);
+    let ms = started.elapsed().as_secs_f64() * 1000.0;
+    log::info!("built tracer {} onto {target_format:?} for {why} in {ms:.0} ms", plan.describe());
+    tracer
 }
 
 impl Tracer for Renderer {
-    /// Whichever tracer the options chose.
+    fn set_live(&mut self, live: &LiveUniforms) {
+        self.tracer.set_live(live);
+    }
+
+    /// Whichever tracer the plan chose.
     fn encode(
-        &self,
+        &mut self,
         queue: &wgpu::Queue,
         encoder: &mut wgpu::CommandEncoder,
         target: &wgpu::TextureView,

@@ -42,7 +42,8 @@ pub const FULL_PATH_VECTOR_PATH: &str = "shaders/full_path_vector.wgsl";
 pub const FULL_PATH_VECTOR_WGSL: &str = include_str!("../../shaders/full_path_vector.wgsl");
 pub const RESOLVE_FULL_VECTOR_ENTRY: &str = "fs_resolve_full_vector";
 
-/// The pass that copies a frame traced by [`COMPUTE_ENTRY`] onto the target.
+/// The pass that copies a traced frame onto a target of another format or
+/// size (`super::CopyPass`).
 pub const COPY_WGSL: &str = include_str!("../../shaders/copy.wgsl");
 
 /// Side of the compute entry point's square workgroup, as in `@workgroup_size`.
@@ -53,12 +54,38 @@ pub const COMPUTE_WORKGROUP_SIDE: u32 = 8;
 /// code than a GPU does (see `CPU_ADAPTER` in the shader).
 pub const CPU_ADAPTER: &str = "CPU_ADAPTER";
 
-/// The pipeline constants of `options` on `device`: the options' own and
+/// The pipeline constant that makes shadow rays test the room spheres too.
+pub const SHADOW_RAYS_TEST_WALLS: &str = "SHADOW_RAYS_TEST_WALLS";
+
+/// Below this `WALL_RADIUS` the walls curve enough to shadow a point on
+/// another wall (a wall's sagitta over the 20-unit room, 20² / (8 · radius),
+/// passes 0.05 here; see `occluder_count` in the shader), so shadow rays
+/// test them.
+pub const CURVED_WALL_RADIUS: f64 = 1000.0;
+
+/// The pipeline constants of `options` on `device`: the options' own, with
+/// [`SHADOW_RAYS_TEST_WALLS`] also set where `WALL_RADIUS` is below
+/// [`CURVED_WALL_RADIUS`] (a decision the host makes from a continuous
+/// option, so that the shadow loop's length stays a constant: dragging
+/// WALL_RADIUS rebuilds only where it crosses that radius), and
 /// [`CPU_ADAPTER`].
 pub fn pipeline_constants(options: &crate::config::Options, device: &wgpu::Device) -> Vec<(&'static str, f64)> {
-    let mut constants = options.pipeline_constants();
+    let mut constants = option_constants(options);
     let cpu = device.adapter_info().device_type == wgpu::DeviceType::Cpu;
     constants.push((CPU_ADAPTER, f64::from(u8::from(cpu))));
+    constants
+}
+
+/// [`pipeline_constants`] but [`CPU_ADAPTER`], which the browser page sets
+/// by its own adapter.
+pub fn option_constants(options: &crate::config::Options) -> Vec<(&'static str, f64)> {
+    let curved = options.wall_radius < CURVED_WALL_RADIUS;
+    let mut constants = options.pipeline_constants();
+    for (name, value) in &mut constants {
+        if *name == SHADOW_RAYS_TEST_WALLS && curved {
+            *value = 1.0;
+        }
+    }
     constants
 }
 

@@ -134,10 +134,14 @@ impl ShadertoyHost {
 }
 
 impl Tracer for ShadertoyHost {
+    /// The GLSL shader has its options as `#define`s, fixed when it is
+    /// built (`with_options`): there are no live ones to take.
+    fn set_live(&mut self, _live: &super::LiveUniforms) {}
+
     /// Like Shadertoy, the host hands the shader the raw time as an f32 (no
     /// reduction) and the mouse as given.
     fn encode(
-        &self,
+        &mut self,
         queue: &wgpu::Queue,
         encoder: &mut wgpu::CommandEncoder,
         target: &wgpu::TextureView,

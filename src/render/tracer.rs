@@ -3,7 +3,7 @@
 //! and the Shadertoy host. The renderer, the benchmark and the tests hold
 //! tracers and need not know which kind they have.
 
-use super::FrameInputs;
+use super::{FrameInputs, LiveUniforms};
 
 /// Two timestamp queries around a tracer's GPU work: the first is written
 /// when its first pass begins, the second when its last pass ends. A tracer
@@ -51,13 +51,22 @@ impl<'a> PassTimestamps<'a> {
 }
 
 /// Draws frames of the scene.
+///
+/// A tracer is built for one set of pipeline constants (the discrete
+/// options) and keeps the continuous ones ([`LiveUniforms`]) as values it
+/// writes with every frame, so [`set_live`](Tracer::set_live) costs nothing.
 pub trait Tracer {
+    /// The continuous options for the frames recorded after this call.
+    fn set_live(&mut self, live: &LiveUniforms);
+
     /// Records one frame of `inputs` into `encoder`, over all of `target`,
     /// which must be `inputs.size` and of the format the tracer was built
-    /// for. Uniforms are written through `queue`, so submit `encoder` before
-    /// the next call.
+    /// for. The tracer first fits its own textures to the size (made again
+    /// only when it changes) and writes the frame's uniforms through
+    /// `queue`, which takes effect at the next submit of any encoder: so
+    /// submit `encoder` before recording the next frame with this tracer.
     fn encode(
-        &self,
+        &mut self,
         queue: &wgpu::Queue,
         encoder: &mut wgpu::CommandEncoder,
         target: &wgpu::TextureView,

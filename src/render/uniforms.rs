@@ -15,7 +15,7 @@ pub fn create_uniform_buffer(device: &wgpu::Device, label: &str, size: usize) ->
 /// binding 0.
 pub fn uniform_layout_entry(visibility: wgpu::ShaderStages, size: usize) -> wgpu::BindGroupLayoutEntry {
     wgpu::BindGroupLayoutEntry {
-        binding: 0,
+        binding: super::interface::FRAME_UNIFORMS.slot,
         visibility,
         ty: wgpu::BindingType::Buffer {
             ty: wgpu::BufferBindingType::Uniform,
@@ -44,7 +44,10 @@ impl UniformBinding {
         let bind_group = device.create_bind_group(&wgpu::BindGroupDescriptor {
             label: Some(label),
             layout: &layout,
-            entries: &[wgpu::BindGroupEntry { binding: 0, resource: buffer.as_entire_binding() }],
+            entries: &[wgpu::BindGroupEntry {
+                binding: super::interface::FRAME_UNIFORMS.slot,
+                resource: buffer.as_entire_binding(),
+            }],
         });
         Self { layout, buffer, bind_group }
     }

@@ -19,8 +19,8 @@ use super::scale::{traced_size, Scaler};
 use super::surface::{remembered_pass, GpuParts};
 use super::title::{Activity, TitleBar};
 use crate::config::{AntialiasingMode, Options, TracePass};
-use crate::measure::pass_choice::resolve_pass;
 use crate::output::{write_png, Provenance};
+use crate::render::resolve_pass;
 use crate::render::{FrameInputs, OffscreenRenderer, Tracer as _, WgslSource, OFFSCREEN_FORMAT};
 
 pub struct WindowState {
@@ -154,7 +154,7 @@ impl WindowState {
         self.visible = visible;
     }
 
-    /// A good edit of the config file: rebuild the renderer with it.
+    /// A good edit of the config file: apply it (see `set_options`).
     pub fn apply_config(&mut self, options: Options, path: &std::path::Path) {
         self.set_options(&options);
         self.title.config_error = None;
@@ -168,9 +168,22 @@ impl WindowState {
         self.title.refresh_soon(Instant::now());
     }
 
-    /// Rebuilds what the options change. `PASS = "auto"` keeps the pass it
-    /// chose while PASS stays "auto"; a change of PASS chooses again.
+    /// Applies what the options change: the renderer builds only where
+    /// their render plan changed (see `Renderer::set_options`), the window's
+    /// own keys touch no pipeline. `PASS = "auto"` keeps the pass it chose
+    /// while PASS stays "auto"; a change of PASS chooses again.
     fn set_options(&mut self, options: &Options) {
+        let changes: Vec<String> = self
+            .options()
+            .key_values()
+            .into_iter()
+            .zip(options.key_values())
+            .filter(|(before, after)| before != after)
+            .map(|((key, before), (_, after))| format!("{key} {before} → {after}"))
+            .collect();
+        if !changes.is_empty() {
+            log::info!("options changed: {}", changes.join(", "));
+        }
         let present_mode_changed = options.present_mode != self.options().present_mode;
         self.asked = *options;
         let kept = self.parts.auto_pass.filter(|_| options.pass == TracePass::Auto);
@@ -333,7 +346,7 @@ impl WindowState {
         let options = self.options();
         let gpu = &self.parts.gpu;
         let result = OffscreenRenderer::with_shader(gpu, &options, inputs.size, OFFSCREEN_FORMAT, self.shader())
-            .and_then(|renderer| renderer.render(gpu, inputs.time, inputs.mouse))
+            .and_then(|mut renderer| renderer.render(gpu, inputs.time, inputs.mouse))
             .map_err(anyhow::Error::from)
             .and_then(|image| {
                 let provenance = Provenance::new(&inputs, &options, &gpu.adapter_description(), self.shader());

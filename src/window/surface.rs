@@ -10,7 +10,7 @@ use winit::window::Window;
 
 use crate::config::{Options, PresentMode, TracePass};
 use crate::gpu::{self, Gpu};
-use crate::measure::pass_choice::resolve_pass;
+use crate::render::resolve_pass;
 use crate::render::{Renderer, WgslSource};
 
 pub struct GpuParts {

@@ -88,7 +88,7 @@ fn highlights_and_deep_reflections_match_the_grid() {
 fn adaptive_frames_have_no_nan() {
     let gpu = gpu();
     let options = adaptive(Options { depth: 8, wall_radius: 1e7, ..Options::default() });
-    let renderer = OffscreenRenderer::with_format(&gpu, &options, (160, 90), LINEAR_FORMAT).unwrap();
+    let mut renderer = OffscreenRenderer::with_format(&gpu, &options, (160, 90), LINEAR_FORMAT).unwrap();
     for time in [0.0, 1.0, 42.0] {
         let pixels = renderer.render_linear(&gpu, time, [0.0; 4]).unwrap();
         let nan = pixels.iter().flatten().filter(|value| !value.is_finite()).count();
@@ -164,9 +164,9 @@ fn the_vector_form_draws_the_quad_forms_pixels() {
         let target = OffscreenRenderer::new(&gpu, &options, size).expect("an offscreen target");
         let inputs = FrameInputs::new(time, size, [mouse_x, 0.0, 0.0, 0.0]);
         let [quad, vector] = [FullPathSharing::Quad, FullPathSharing::Vector].map(|sharing| {
-            let tracer =
+            let mut tracer =
                 AdaptiveTracer::with_sharing(&gpu.device, OFFSCREEN_FORMAT, &options, &WgslSource::embedded(), sharing);
-            target.render_tracer(&gpu, &tracer, &inputs).expect("a frame")
+            target.render_tracer(&gpu, &mut tracer, &inputs).expect("a frame")
         });
         let errors = gpu.take_errors();
         assert!(errors.is_empty(), "wgpu reported errors: {errors:?}");

@@ -175,7 +175,7 @@ fn the_loop_closes_on_its_first_frame() {
     let after_last = request.frame_time(count, step);
     assert!((after_last - (0.5 + std::f64::consts::TAU)).abs() < 1e-12, "{after_last}");
     let gpu = gpu();
-    let renderer = OffscreenRenderer::new(&gpu, &Options::default(), (96, 54)).unwrap();
+    let mut renderer = OffscreenRenderer::new(&gpu, &Options::default(), (96, 54)).unwrap();
     let first = renderer.render(&gpu, request.frame_time(0, step), [0.0; 4]).unwrap();
     let closing = renderer.render(&gpu, after_last, [0.0; 4]).unwrap();
     let last = renderer.render(&gpu, request.frame_time(count - 1, step), [0.0; 4]).unwrap();

@@ -34,14 +34,14 @@ fn the_compute_pass_draws_the_fragment_pass_pixels() {
 #[test]
 fn one_compute_renderer_follows_the_frame_size() {
     let gpu = gpu();
-    let compute =
+    let mut compute =
         Renderer::new(&gpu.device, OFFSCREEN_FORMAT, &through(TracePass::Compute, true, 3), &WgslSource::embedded());
     // Larger, smaller, then the first size again: each resize rebuilds the
     // storage texture and the tracer's bind group.
     for size in [(120, 70), (37, 91), (120, 70)] {
-        let target = OffscreenRenderer::new(&gpu, &Options::default(), size).expect("an offscreen target");
+        let mut target = OffscreenRenderer::new(&gpu, &Options::default(), size).expect("an offscreen target");
         let inputs = FrameInputs::new(1.0, size, [0.0; 4]);
-        let drawn = target.render_tracer(&gpu, &compute, &inputs).expect("a frame");
+        let drawn = target.render_tracer(&gpu, &mut compute, &inputs).expect("a frame");
         let fragment = target.render(&gpu, 1.0, [0.0; 4]).expect("a frame");
         let errors = gpu.take_errors();
         assert!(errors.is_empty(), "wgpu reported errors: {errors:?}");

@@ -1,7 +1,7 @@
 //! The config file and `--set`: defaults, overrides, and every kind of bad
 //! input refused with a message that names where, which key and why.
 
-use spheres::config::{self, ConfigBuilder, Options, OPTION_SPECS};
+use spheres::config::{self, ConfigBuilder, Options, Reach, OPTION_SPECS};
 
 fn from_toml(text: &str) -> Result<Options, config::ConfigError> {
     let mut builder = ConfigBuilder::new();
@@ -198,23 +198,53 @@ fn a_missing_config_file_is_an_error_naming_it() {
 }
 
 #[test]
-fn pipeline_constants_carry_every_value() {
+fn pipeline_constants_carry_every_discrete_value() {
     let options = Options { antialiasing_enabled: false, depth: 6, jump_height: 1.25, ..Options::default() };
     let constants = options.pipeline_constants();
     assert!(constants.contains(&("ANTIALIASING_ENABLED", 0.0)));
     assert!(constants.contains(&("DEPTH", 6.0)));
-    assert!(constants.contains(&("JUMP_HEIGHT", 1.25)));
-    // Every config key but the host's (the window's MOUSE_MODE,
-    // RENDER_SCALE, PRESENT_MODE and MAX_FPS, and PASS), plus the test-only
-    // SHADOW_RAYS_TEST_WALLS.
+    // A continuous key reaches the shader through the uniforms instead.
+    assert!(!constants.iter().any(|(name, _)| *name == "JUMP_HEIGHT"));
+    assert_eq!(spheres::render::LiveUniforms::of(&options).jump_height, 1.25);
+    // Every config key that reaches the shader as a constant (not the
+    // host's, nor the uniforms'), plus the test-only SHADOW_RAYS_TEST_WALLS.
     let mut names: Vec<&str> = constants.iter().map(|(name, _)| *name).collect();
     let mut expected: Vec<&str> = OPTION_SPECS
         .iter()
+        .filter(|spec| spec.reach == Reach::Constant)
         .map(|spec| spec.key)
-        .filter(|key| !matches!(*key, "MOUSE_MODE" | "RENDER_SCALE" | "PRESENT_MODE" | "MAX_FPS" | "PASS"))
         .chain(["SHADOW_RAYS_TEST_WALLS"])
         .collect();
     names.sort_unstable();
     expected.sort_unstable();
     assert_eq!(names, expected);
+    let uniform: Vec<&str> =
+        OPTION_SPECS.iter().filter(|spec| spec.reach == Reach::Uniform).map(|spec| spec.key).collect();
+    assert_eq!(
+        uniform,
+        [
+            "START_FOV",
+            "VARIANCE_FOV",
+            "CAMERA_HEIGHT",
+            "RADIUS_OF_CAMERA_ORBIT",
+            "JUMP_HEIGHT",
+            "WALL_RADIUS",
+            "ANTIALIASING_THRESHOLD"
+        ],
+        "the continuous keys are uniforms"
+    );
+}
+
+#[test]
+fn walls_curved_enough_to_cast_shadows_have_shadow_rays_test_them() {
+    let constant = |wall_radius: f64| {
+        let options = Options { wall_radius, ..Options::default() };
+        spheres::render::shader::option_constants(&options)
+            .into_iter()
+            .find(|(name, _)| *name == "SHADOW_RAYS_TEST_WALLS")
+            .map(|(_, value)| value)
+    };
+    assert_eq!(constant(9000.0), Some(0.0));
+    assert_eq!(constant(999.0), Some(1.0), "below CURVED_WALL_RADIUS");
+    assert_eq!(constant(spheres::render::shader::CURVED_WALL_RADIUS), Some(0.0));
 }

@@ -21,7 +21,7 @@ const TOLERANCE: u8 = 2;
 /// 8-bit frame, the latter converted as a UNORM target stores it.
 fn render_counting_nans(options: &Options, size: (u32, u32), time: f64, mouse_x: f32) -> (image::RgbaImage, usize) {
     let gpu = gpu();
-    let renderer = OffscreenRenderer::with_format(&gpu, options, size, LINEAR_FORMAT).unwrap();
+    let mut renderer = OffscreenRenderer::with_format(&gpu, options, size, LINEAR_FORMAT).unwrap();
     let pixels = renderer.render_linear(&gpu, time, [mouse_x, 0.0, 0.0, 0.0]).unwrap();
     assert!(gpu.take_errors().is_empty(), "wgpu reported errors");
     let nans = pixels.iter().flatten().filter(|value| !value.is_finite()).count();

@@ -1,12 +1,15 @@
 //! Every WGSL file parses and validates with naga, and the Rust side agrees
-//! with naga's view of the shader: the uniform block's size and offsets, and
-//! the names of the pipeline constants, and which of them the adapter sets.
+//! with naga's view of the shader: the uniform block's size and offsets, the
+//! live options in it against the option table, the names of the pipeline
+//! constants and which of them the adapter sets, and the GPU interface's
+//! bindings and formats (`render::interface`).
 
 use std::path::Path;
 
-use spheres::config::Options;
+use spheres::config::{Options, Reach, OPTION_SPECS};
+use spheres::render::interface::{self, Binding};
 use spheres::render::shader;
-use spheres::render::FrameUniforms;
+use spheres::render::{FrameUniforms, LiveUniforms};
 
 fn parse_and_validate(source: &str, path: &str) -> (naga::Module, naga::valid::ModuleInfo) {
     let module = naga::front::wgsl::parse_str(source)
@@ -77,12 +80,88 @@ fn uniform_block_layout_matches_the_rust_struct() {
         ("mouse", std::mem::offset_of!(FrameUniforms, mouse)),
         ("jitter", std::mem::offset_of!(FrameUniforms, jitter)),
         ("padding_end", std::mem::offset_of!(FrameUniforms, padding_end)),
+        ("options", std::mem::offset_of!(FrameUniforms, options)),
     ];
     let shader_offsets: Vec<(String, usize)> =
         members.iter().map(|member| (member.name.clone().unwrap_or_default(), member.offset as usize)).collect();
     let rust_offsets: Vec<(String, usize)> =
         rust_offsets.iter().map(|(name, offset)| (name.to_string(), *offset)).collect();
     assert_eq!(shader_offsets, rust_offsets, "field names and offsets of FrameUniforms");
+}
+
+/// The members of the struct named `name`: their names and offsets, and the
+/// struct's size.
+fn struct_members(module: &naga::Module, name: &str) -> (Vec<(String, usize)>, usize) {
+    let (_, ty) = module.types.iter().find(|(_, ty)| ty.name.as_deref() == Some(name)).expect("the struct");
+    let naga::TypeInner::Struct { members, span } = &ty.inner else { panic!("{name} is not a struct") };
+    let members = members.iter().map(|member| (member.name.clone().unwrap_or_default(), member.offset as usize));
+    (members.collect(), *span as usize)
+}
+
+#[test]
+fn the_live_options_are_the_tables_uniform_keys_in_order() {
+    let (module, _) = parse_and_validate(shader::RAYTRACER_WGSL, shader::RAYTRACER_PATH);
+    let (members, span) = struct_members(&module, "LiveOptions");
+    assert_eq!(span, std::mem::size_of::<LiveUniforms>(), "size of LiveOptions");
+    let uniform_keys: Vec<String> =
+        OPTION_SPECS.iter().filter(|spec| spec.reach == Reach::Uniform).map(|spec| spec.key.to_lowercase()).collect();
+    let named: Vec<String> = members.iter().map(|(name, _)| name.clone()).filter(|name| name != "padding").collect();
+    assert_eq!(
+        named, uniform_keys,
+        "LiveOptions holds the keys that reach the shader as uniforms, in the table's order"
+    );
+    // Each key lands in its own field of LiveUniforms, at the offset the
+    // shader reads: set one key to a value no default has, and exactly that
+    // field holds it.
+    for (index, spec) in OPTION_SPECS.iter().filter(|spec| spec.reach == Reach::Uniform).enumerate() {
+        let spheres::config::ValueKind::Number { min, max } = spec.kind else { panic!("{} is no number", spec.key) };
+        let value = min + (max - min) * 0.37;
+        let mut builder = spheres::config::ConfigBuilder::new();
+        builder.apply_override(&format!("{}={value}", spec.key)).expect("an in-range value");
+        let options = builder.finish().expect("valid options");
+        let live = LiveUniforms::of(&options);
+        let floats: &[f32] = bytemuck::cast_slice(std::slice::from_ref(&live));
+        let offset = members.iter().find(|(name, _)| *name == spec.key.to_lowercase()).expect("a member").1;
+        assert_eq!(offset, index * 4, "{} at its place", spec.key);
+        assert_eq!(floats[index], value as f32, "{} reaches its field", spec.key);
+    }
+}
+
+#[test]
+fn the_interfaces_bindings_and_formats_are_the_shaders() {
+    let (module, _) = parse_and_validate(shader::RAYTRACER_WGSL, shader::RAYTRACER_PATH);
+    let mut declared: Vec<Binding> = module
+        .global_variables
+        .iter()
+        .filter_map(|(_, variable)| {
+            let binding = variable.binding.as_ref()?;
+            assert_eq!(binding.group, 0, "everything is in group 0");
+            let variable_name = variable.name.clone().expect("a named binding");
+            let known = interface::BINDINGS.iter().find(|known| known.variable == variable_name);
+            let known = known.unwrap_or_else(|| panic!("`{variable_name}` is not in render::interface::BINDINGS"));
+            Some(Binding { slot: binding.binding, variable: known.variable })
+        })
+        .collect();
+    declared.sort_by_key(|binding| binding.slot);
+    assert_eq!(declared, interface::BINDINGS.to_vec(), "slots and variables of render::interface");
+    // The storage textures' formats.
+    let format_of = |name: &str| {
+        let (_, variable) = module.global_variables.iter().find(|(_, v)| v.name.as_deref() == Some(name)).unwrap();
+        match module.types[variable.ty].inner {
+            naga::TypeInner::Image { class: naga::ImageClass::Storage { format, .. }, .. } => format,
+            ref other => panic!("{name} is no storage texture: {other:?}"),
+        }
+    };
+    assert_eq!(format_of(interface::COMPUTE_TARGET.variable), naga::StorageFormat::Rgba8Unorm);
+    assert_eq!(interface::COMPUTE_FORMAT, wgpu::TextureFormat::Rgba8Unorm);
+    for binding in [interface::PROBES, interface::PROBE_TARGET] {
+        assert_eq!(format_of(binding.variable), naga::StorageFormat::Rgba32Uint, "{}", binding.variable);
+    }
+    assert_eq!(interface::PROBE_FORMAT, wgpu::TextureFormat::Rgba32Uint);
+    // Every pass of the plans names an entry point of the shader.
+    for pass in interface::GRID_PASSES.iter().chain(&interface::ADAPTIVE_PASSES) {
+        assert!(module.entry_points.iter().any(|point| point.name == pass.entry), "{}", pass.entry);
+    }
 }
 
 #[test]

@@ -9,7 +9,7 @@ use spheres::render::{OffscreenRenderer, OFFSCREEN_FORMAT};
 use spheres::render::{ShadertoyHost, ORIGINAL_GLSL};
 
 /// Draws one frame of `host` at `time` and `mouse_x` into a golden-sized image.
-fn draw(host: &ShadertoyHost, time: f64, mouse_x: f32) -> image::RgbaImage {
+fn draw(host: &mut ShadertoyHost, time: f64, mouse_x: f32) -> image::RgbaImage {
     let gpu = gpu();
     let target = OffscreenRenderer::new(&gpu, &Default::default(), GOLDEN_SIZE).expect("a target");
     let inputs = FrameInputs::new(time, GOLDEN_SIZE, [mouse_x, 0.0, 0.0, 0.0]);
@@ -46,7 +46,7 @@ fn the_glsl_with_its_slip_mended_draws_the_ports_golden_frames() {
         ("t7.3_m250_aa_depth1", true, 1, 7.3, 250.0),
         ("t0_aa_depth3", true, 3, 0.0, 0.0),
     ] {
-        let frame = draw(&mended(antialiasing, depth), time, mouse_x);
+        let frame = draw(&mut mended(antialiasing, depth), time, mouse_x);
         let difference = compare_with_golden(golden, &format!("glsl_{golden}"), &frame, LAVAPIPE);
         eprintln!("mended GLSL against {golden}: {difference}");
     }
@@ -56,12 +56,12 @@ fn the_glsl_with_its_slip_mended_draws_the_ports_golden_frames() {
 fn the_originals_slip_shows_only_in_reflections() {
     // One ray per sample has no earlier bounce whose diffuse term could stay.
     assert_eq!(
-        draw(&original(true, 1), 7.3, 250.0),
-        draw(&mended(true, 1), 7.3, 250.0),
+        draw(&mut original(true, 1), 7.3, 250.0),
+        draw(&mut mended(true, 1), 7.3, 250.0),
         "at DEPTH 1 the slip cannot change a pixel"
     );
-    let slipped = draw(&original(true, 3), 1.0, 0.0);
-    let difference = compare::compare(&draw(&mended(true, 3), 1.0, 0.0), &slipped, 2);
+    let slipped = draw(&mut original(true, 3), 1.0, 0.0);
+    let difference = compare::compare(&draw(&mut mended(true, 3), 1.0, 0.0), &slipped, 2);
     eprintln!("the slip at DEPTH 3: {difference}");
     assert!(difference.differing_fraction > 0.01, "the GLSL keeps the original's slip: {difference}");
 }
@@ -69,9 +69,9 @@ fn the_originals_slip_shows_only_in_reflections() {
 #[test]
 fn options_change_the_glsl_frame() {
     // Guards the defines: if the host dropped them, these would be equal.
-    let seed = draw(&original(true, 3), 1.0, 0.0);
-    assert_ne!(seed, draw(&original(false, 3), 1.0, 0.0), "ANTIALIASING_ENABLED reaches the GLSL");
-    assert_ne!(seed, draw(&original(true, 1), 1.0, 0.0), "DEPTH reaches the GLSL");
+    let seed = draw(&mut original(true, 3), 1.0, 0.0);
+    assert_ne!(seed, draw(&mut original(false, 3), 1.0, 0.0), "ANTIALIASING_ENABLED reaches the GLSL");
+    assert_ne!(seed, draw(&mut original(true, 1), 1.0, 0.0), "DEPTH reaches the GLSL");
 }
 
 #[test]

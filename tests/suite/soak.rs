@@ -18,7 +18,7 @@ fn resident_kib() -> u64 {
 fn three_thousand_frames_with_flat_memory() {
     let gpu = crate::common::gpu();
     let options = Options { antialiasing_enabled: false, ..Options::default() };
-    let renderer = OffscreenRenderer::new(&gpu, &options, (32, 18)).unwrap();
+    let mut renderer = OffscreenRenderer::new(&gpu, &options, (32, 18)).unwrap();
     let mut checksum = 0u64;
     let mut render = |index: u32| {
         let image =

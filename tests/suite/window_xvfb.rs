@@ -398,6 +398,40 @@ fn a_config_edit_applies_live_and_a_broken_one_is_reported_and_survived() {
 }
 
 #[test]
+fn continuous_keys_apply_without_a_build_and_a_discrete_one_builds_once() {
+    let xvfb = Xvfb::start();
+    let dir = scratch("live-keys");
+    let config = dir.join("live.toml");
+    let contents =
+        |fov: f64, depth: u32| format!("ANTIALIASING_ENABLED = false\nSTART_FOV = {fov:.1}\nDEPTH = {depth}\n");
+    std::fs::write(&config, contents(90.0, 3)).unwrap();
+    let log = [("RUST_LOG", "spheres=info")];
+    let mut demo = Demo::launch(&xvfb, &["--size", "160x90", "--config", config.to_str().unwrap()], &dir, &log);
+    // Paused, the frame changes only where an option changes it.
+    demo.press(&xvfb, "space");
+    wait_for_title(&xvfb, &demo.window, "paused");
+    let before = window_area(&xvfb.screenshot(), 160, 90);
+    // Ten edits of START_FOV in six seconds, each seen by the watcher
+    // (which reads the file every 250 ms).
+    for edit in 0..10 {
+        std::fs::write(&config, contents(60.0 + 2.0 * f64::from(edit), 3)).unwrap();
+        std::thread::sleep(Duration::from_millis(600));
+    }
+    let after = window_area(&xvfb.screenshot(), 160, 90);
+    assert_ne!(before, after, "START_FOV changed the frame");
+    std::fs::write(&config, contents(78.0, 5)).unwrap();
+    wait_for_title(&xvfb, &demo.window, "DEPTH 5");
+    let stderr = demo.quit(&xvfb);
+    let lines = |text: &str| stderr.lines().filter(|line| line.contains(text)).collect::<Vec<_>>();
+    assert_eq!(lines("options changed: START_FOV").len(), 10, "every edit applied: {stderr}");
+    let builds = lines("built tracer");
+    assert_eq!(builds.len(), 2, "one build at start and one for DEPTH, none for START_FOV: {stderr}");
+    assert!(builds[0].contains("for the first frame"), "{}", builds[0]);
+    assert!(builds[1].contains("DEPTH 3 → 5") && builds[1].contains(" ms"), "{}", builds[1]);
+    std::fs::remove_dir_all(dir).ok();
+}
+
+#[test]
 fn a_shader_file_reloads_on_save_and_a_broken_one_keeps_the_last_good() {
     let xvfb = Xvfb::start();
     let dir = std::env::temp_dir().join(format!("spheres-window-shader-{}", std::process::id()));

@@ -5,10 +5,13 @@
 //! slower than compute). An adapter measured here is looked up in a table;
 //! any other is timed at start-up, a few small frames of each, side by side.
 
-use super::bench::{measure_side_by_side, Entry, MeasureError, NamedTracer};
+use super::compute::{ComputeTracer, COMPUTE_FORMAT};
+use super::fragment::FragmentTracer;
+use super::timing::{median, timing_target, FrameTimer, TimingError};
+use super::tracer::Tracer;
+use super::{FrameInputs, WgslSource};
 use crate::config::{Options, TracePass};
 use crate::gpu::Gpu;
-use crate::render::WgslSource;
 
 /// Adapters whose faster pass was measured side by side, by a part of their
 /// name, with where the measurement is written down.
@@ -26,7 +29,8 @@ const MEASURED: &[(&str, TracePass, &str)] = &[
 ];
 
 /// The size and number of the frames timed at start-up: enough for a GPU to
-/// tell the two apart, little enough to cost a fraction of a second.
+/// tell the two apart, little enough to cost a fraction of a second. One
+/// more frame of each goes first, untimed, to warm up.
 const PROBE_SIZE: (u32, u32) = (320, 180);
 const PROBE_FRAMES: usize = 4;
 
@@ -39,7 +43,7 @@ pub struct PassChoice {
 
 /// The pass `options` ask for on `gpu`'s adapter: as set, or, for "auto",
 /// from the table or a short timing of both.
-pub fn choose_pass(gpu: &Gpu, options: &Options, source: &WgslSource) -> Result<PassChoice, MeasureError> {
+pub fn choose_pass(gpu: &Gpu, options: &Options, source: &WgslSource) -> Result<PassChoice, TimingError> {
     if options.pass != TracePass::Auto {
         return Ok(PassChoice { pass: options.pass, reason: format!("PASS = \"{}\"", options.pass.name()) });
     }
@@ -47,10 +51,7 @@ pub fn choose_pass(gpu: &Gpu, options: &Options, source: &WgslSource) -> Result<
     if let Some((_, pass, reason)) = MEASURED.iter().find(|(name, _, _)| adapter.contains(name)) {
         return Ok(PassChoice { pass: *pass, reason: format!("PASS = \"auto\": {}, {reason}", pass.name()) });
     }
-    let tracers =
-        [Entry::Fragment, Entry::Compute].map(|entry| NamedTracer::entry(&gpu.device, entry, options, source));
-    let times = measure_side_by_side(gpu, PROBE_SIZE, PROBE_FRAMES, &tracers)?;
-    let (fragment, compute) = (times[0].median_ms, times[1].median_ms);
+    let (fragment, compute) = time_both_passes(gpu, options, source)?;
     let pass = if compute < fragment { TracePass::Compute } else { TracePass::Fragment };
     Ok(PassChoice {
         pass,
@@ -63,8 +64,35 @@ pub fn choose_pass(gpu: &Gpu, options: &Options, source: &WgslSource) -> Result<
     })
 }
 
+/// The median frame times in milliseconds of the fragment pass and the
+/// compute entry point at [`PROBE_SIZE`], frames taken in turn.
+fn time_both_passes(gpu: &Gpu, options: &Options, source: &WgslSource) -> Result<(f64, f64), TimingError> {
+    let device = &gpu.device;
+    let view = timing_target(device, PROBE_SIZE);
+    let mut tracers: [Box<dyn Tracer>; 2] = [
+        Box::new(FragmentTracer::new(device, COMPUTE_FORMAT, options, source)),
+        Box::new(ComputeTracer::new(device, options, source)),
+    ];
+    let timer = FrameTimer::new(gpu);
+    let mut times = [Vec::new(), Vec::new()];
+    for frame in 0..=PROBE_FRAMES {
+        let inputs = FrameInputs::new(1.0 + frame as f64 / 60.0, PROBE_SIZE, [0.0; 4]);
+        for (tracer, times) in tracers.iter_mut().zip(&mut times) {
+            let ms = timer.time_frame(gpu, tracer.as_mut(), &view, &inputs)?;
+            if frame > 0 {
+                times.push(ms);
+            }
+        }
+    }
+    let [fragment, compute] = times.map(|mut times| {
+        times.sort_by(f64::total_cmp);
+        median(&times)
+    });
+    Ok((fragment, compute))
+}
+
 /// `options` with "auto" replaced by the pass chosen for `gpu`.
-pub fn resolve_pass(gpu: &Gpu, options: &Options, source: &WgslSource) -> Result<(Options, PassChoice), MeasureError> {
+pub fn resolve_pass(gpu: &Gpu, options: &Options, source: &WgslSource) -> Result<(Options, PassChoice), TimingError> {
     let choice = choose_pass(gpu, options, source)?;
     Ok((Options { pass: choice.pass, ..*options }, choice))
 }

@@ -1,0 +1,120 @@
+//! Copying a traced frame onto a target of another format or size, through
+//! one full-screen pipeline over `shaders/copy.wgsl`: pixel for pixel where
+//! the sizes match (the compute pass's frame onto the window or a PNG's
+//! target), filtered where they differ (the window's `RENDER_SCALE`).
+
+use super::full_screen::{draw_full_screen, full_screen_pipeline};
+use super::shader::COPY_WGSL;
+
+/// The copy pipeline for targets of one format.
+pub struct CopyPass {
+    pipeline: wgpu::RenderPipeline,
+    layout: wgpu::BindGroupLayout,
+    sampler: wgpu::Sampler,
+    /// The target's size, written before each draw.
+    uniforms: wgpu::Buffer,
+}
+
+/// Bytes of `CopyUniforms` in the shader: the target's size and padding.
+const UNIFORM_BYTES: u64 = 16;
+
+impl CopyPass {
+    /// Copies onto targets of `target_format` from filterable float
+    /// textures (8-bit unorm ones: the compute pass's frame, the window's
+    /// frame traced at another scale).
+    pub fn new(device: &wgpu::Device, target_format: wgpu::TextureFormat) -> Self {
+        let visibility = wgpu::ShaderStages::FRAGMENT;
+        let layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
+            label: Some("copy of a traced frame"),
+            entries: &[
+                wgpu::BindGroupLayoutEntry {
+                    binding: 0,
+                    visibility,
+                    ty: wgpu::BindingType::Texture {
+                        sample_type: wgpu::TextureSampleType::Float { filterable: true },
+                        view_dimension: wgpu::TextureViewDimension::D2,
+                        multisampled: false,
+                    },
+                    count: None,
+                },
+                wgpu::BindGroupLayoutEntry {
+                    binding: 1,
+                    visibility,
+                    ty: wgpu::BindingType::Sampler(wgpu::SamplerBindingType::Filtering),
+                    count: None,
+                },
+                wgpu::BindGroupLayoutEntry {
+                    binding: 2,
+                    visibility,
+                    ty: wgpu::BindingType::Buffer {
+                        ty: wgpu::BufferBindingType::Uniform,
+                        has_dynamic_offset: false,
+                        min_binding_size: wgpu::BufferSize::new(UNIFORM_BYTES),
+                    },
+                    count: None,
+                },
+            ],
+        });
+        let module = device.create_shader_module(wgpu::ShaderModuleDescriptor {
+            label: Some("shaders/copy.wgsl"),
+            source: wgpu::ShaderSource::Wgsl(COPY_WGSL.into()),
+        });
+        let pipeline_layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
+            label: Some("copy of a traced frame"),
+            bind_group_layouts: &[Some(&layout)],
+            immediate_size: 0,
+        });
+        let pipeline = full_screen_pipeline(
+            device,
+            &pipeline_layout,
+            (&module, "vs_main"),
+            (&module, "fs_copy"),
+            &[],
+            target_format,
+        );
+        let sampler = device.create_sampler(&wgpu::SamplerDescriptor {
+            label: Some("copy of a traced frame"),
+            mag_filter: wgpu::FilterMode::Linear,
+            min_filter: wgpu::FilterMode::Linear,
+            ..Default::default()
+        });
+        let uniforms = device.create_buffer(&wgpu::BufferDescriptor {
+            label: Some("copy of a traced frame"),
+            size: UNIFORM_BYTES,
+            usage: wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
+            mapped_at_creation: false,
+        });
+        Self { pipeline, layout, sampler, uniforms }
+    }
+
+    /// The bind group that copies from `traced`, a view of a texture with
+    /// `TEXTURE_BINDING` usage.
+    pub fn bind(&self, device: &wgpu::Device, traced: &wgpu::TextureView) -> wgpu::BindGroup {
+        device.create_bind_group(&wgpu::BindGroupDescriptor {
+            label: Some("copy of a traced frame"),
+            layout: &self.layout,
+            entries: &[
+                wgpu::BindGroupEntry { binding: 0, resource: wgpu::BindingResource::TextureView(traced) },
+                wgpu::BindGroupEntry { binding: 1, resource: wgpu::BindingResource::Sampler(&self.sampler) },
+                wgpu::BindGroupEntry { binding: 2, resource: self.uniforms.as_entire_binding() },
+            ],
+        })
+    }
+
+    /// Copies the texture of `bind_group` onto `target`, of `target_size`.
+    /// The size is written through `queue`: submit `encoder` before the next
+    /// draw of this pass onto a target of another size.
+    pub fn draw(
+        &self,
+        queue: &wgpu::Queue,
+        encoder: &mut wgpu::CommandEncoder,
+        bind_group: &wgpu::BindGroup,
+        target: &wgpu::TextureView,
+        target_size: (u32, u32),
+        timestamp_writes: Option<wgpu::RenderPassTimestampWrites<'_>>,
+    ) {
+        let size = [target_size.0 as f32, target_size.1 as f32, 0.0, 0.0];
+        queue.write_buffer(&self.uniforms, 0, bytemuck::cast_slice(&size));
+        draw_full_screen(encoder, target, &self.pipeline, bind_group, timestamp_writes);
+    }
+}

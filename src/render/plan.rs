@@ -1,0 +1,155 @@
+//! The render plan: what the options and the adapter decide about the GPU
+//! work, resolved once per option set, with the reason for each choice.
+//!
+//! The plan names the tracer (one pass or adaptive antialiasing's three,
+//! fragment or compute), how adaptive antialiasing shares its full path,
+//! and the shader's pipeline constants. It holds only what the pipelines
+//! depend on: two option sets with the same plan draw through the same
+//! pipelines, and the continuous options ([`super::LiveUniforms`]) and the
+//! window's own keys are not in it. [`TracerKind::choose`] is the one place
+//! that decides the tracer; the window, `render`, `record`, `bench` and the
+//! browser page all ask it.
+
+use super::adaptive::{AdaptiveTracer, FullPathSharing};
+use super::adaptive_compute::AdaptiveComputeTracer;
+use super::compute::ComputeTracer;
+use super::compute_copy::ComputeCopyTracer;
+use super::fragment::FragmentTracer;
+use super::shader::{self, WgslSource};
+use super::tracer::Tracer;
+use crate::config::{AntialiasingMode, Options, TracePass};
+
+/// Which tracer draws the frames.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum TracerKind {
+    /// `fs_main` over one full-screen triangle.
+    Fragment,
+    /// Adaptive antialiasing's three full-screen passes.
+    Adaptive,
+    /// `cs_main`, then a copy onto the target.
+    Compute,
+    /// Adaptive antialiasing's three dispatches, then a copy onto the target.
+    AdaptiveCompute,
+}
+
+impl TracerKind {
+    /// The tracer for `options` (their `PASS` already resolved: "auto" is
+    /// taken as the fragment pass) drawing onto `target_format`. A float
+    /// target always gets a fragment pass: it exists to see the shader's
+    /// values before rounding, and the compute pass stores them in 8 bits.
+    pub fn choose(options: &Options, target_format: wgpu::TextureFormat) -> Self {
+        // RGBA or BGRA in 8 bits: 4 bytes a pixel; the float targets have more.
+        let finer_than_8_bits = target_format.block_copy_size(None).is_some_and(|bytes| bytes > 4);
+        let compute = options.pass == TracePass::Compute && !finer_than_8_bits;
+        match (adapts(options), compute) {
+            (true, true) => Self::AdaptiveCompute,
+            (true, false) => Self::Adaptive,
+            (false, true) => Self::Compute,
+            (false, false) => Self::Fragment,
+        }
+    }
+
+    /// Its name in the log and the browser page's settings.
+    pub fn name(self) -> &'static str {
+        match self {
+            Self::Fragment => "fragment",
+            Self::Adaptive => "adaptive",
+            Self::Compute => "compute",
+            Self::AdaptiveCompute => "adaptive-compute",
+        }
+    }
+
+    /// Whether it is adaptive antialiasing in either form.
+    pub fn is_adaptive(self) -> bool {
+        matches!(self, Self::Adaptive | Self::AdaptiveCompute)
+    }
+}
+
+/// Whether `options` ask for adaptive antialiasing: the seed's grid
+/// (antialiasing on, no `SAMPLE_GRID`) in adaptive mode.
+pub fn adapts(options: &Options) -> bool {
+    options.antialiasing_enabled && options.sample_grid == 0 && options.antialiasing_mode == AntialiasingMode::Adaptive
+}
+
+/// What the pipelines of a frame are built from.
+#[derive(Debug, Clone, PartialEq)]
+pub struct RenderPlan {
+    pub tracer: TracerKind,
+    /// How adaptive antialiasing shares the full path; `None` for the others.
+    pub sharing: Option<FullPathSharing>,
+    /// The shader's pipeline constants (see [`shader::pipeline_constants`]).
+    pub constants: Vec<(&'static str, f64)>,
+}
+
+impl RenderPlan {
+    /// The plan for `options` (their `PASS` resolved) onto `target_format`
+    /// on `device`.
+    pub fn new(device: &wgpu::Device, target_format: wgpu::TextureFormat, options: &Options) -> Self {
+        let tracer = TracerKind::choose(options, target_format);
+        let sharing = match tracer {
+            TracerKind::Adaptive => Some(FullPathSharing::for_device(device)),
+            // The compute form lists the full path's pixels instead.
+            TracerKind::AdaptiveCompute => Some(FullPathSharing::Quad),
+            TracerKind::Fragment | TracerKind::Compute => None,
+        };
+        Self { tracer, sharing, constants: shader::pipeline_constants(options, device) }
+    }
+
+    /// Builds the plan's tracer: `options` must be the ones it was made of,
+    /// up to what it leaves out (the live options set the tracer's first
+    /// uniforms).
+    pub fn build(
+        &self,
+        device: &wgpu::Device,
+        target_format: wgpu::TextureFormat,
+        options: &Options,
+        source: &WgslSource,
+    ) -> Box<dyn Tracer> {
+        match self.tracer {
+            TracerKind::Fragment => Box::new(FragmentTracer::new(device, target_format, options, source)),
+            TracerKind::Adaptive => {
+                let sharing = self.sharing.unwrap_or(FullPathSharing::Quad);
+                Box::new(AdaptiveTracer::with_sharing(device, target_format, options, source, sharing))
+            }
+            TracerKind::Compute => {
+                let tracer = Box::new(ComputeTracer::new(device, options, source));
+                Box::new(ComputeCopyTracer::new(device, target_format, tracer))
+            }
+            TracerKind::AdaptiveCompute => {
+                let tracer = Box::new(AdaptiveComputeTracer::new(device, options, source));
+                Box::new(ComputeCopyTracer::new(device, target_format, tracer))
+            }
+        }
+    }
+
+    /// The plan in words, for the log: the tracer, its sharing and why.
+    pub fn describe(&self) -> String {
+        let sharing = match self.sharing {
+            Some(FullPathSharing::Vector) => ", full path shared by SIMD vector",
+            Some(FullPathSharing::Quad) if self.tracer == TracerKind::Adaptive => ", full path shared by quad",
+            _ => "",
+        };
+        format!("{}{sharing}", self.tracer.name())
+    }
+
+    /// What differs from `earlier`, in words: the tracer and every pipeline
+    /// constant that changed (`DEPTH 3 → 4`).
+    pub fn changes_from(&self, earlier: &RenderPlan) -> String {
+        let mut changes = Vec::new();
+        if self.tracer != earlier.tracer || self.sharing != earlier.sharing {
+            changes.push(format!("tracer {} → {}", earlier.describe(), self.describe()));
+        }
+        for (name, value) in &self.constants {
+            let before = earlier.constants.iter().find(|(other, _)| other == name).map(|(_, value)| *value);
+            if before != Some(*value) {
+                let before = before.map_or_else(|| "unset".to_string(), |value| value.to_string());
+                changes.push(format!("{name} {before} → {value}"));
+            }
+        }
+        if changes.is_empty() {
+            "nothing the pipelines depend on".to_string()
+        } else {
+            changes.join(", ")
+        }
+    }
+}
