@@ -16,8 +16,8 @@
 //! | 4 | [`serve`] | the browser page's server |
 //! | 5 | [`commands`] | what each `spheres` command does |
 //!
-//! The shader itself is `shaders/raytracer.wgsl`, embedded by
-//! [`render::shader`]. Errors are typed (`thiserror`) everywhere except in
+//! The shader itself is the parts in `shaders/raytracer/`, embedded and
+//! concatenated by [`render::shader`]. Errors are typed (`thiserror`) everywhere except in
 //! the two modules that report to a person, [`window`] and [`commands`],
 //! which use `anyhow`.
 

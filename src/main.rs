@@ -58,6 +58,9 @@ enum Command {
     Serve(ServeArgs),
     /// Print the commented example config (all keys with their defaults and ranges).
     ExampleConfig(ExampleConfigArgs),
+    /// Print the built-in raytracer as one WGSL module: the parts of shaders/raytracer/ concatenated, as the
+    /// renderer and the browser page take it; a starting point for a --shader file.
+    Shader,
 }
 
 #[derive(Args)]
@@ -235,9 +238,9 @@ fn main() -> ExitCode {
         Some(Command::Record(args)) => run_record(&args),
         Some(Command::Serve(args)) => run_serve(&args),
         Some(Command::ExampleConfig(args)) => {
-            print!("{}", if args.markdown { config::markdown_table() } else { config::example_config() });
-            Ok(())
+            print_text(&if args.markdown { config::markdown_table() } else { config::example_config() })
         }
+        Some(Command::Shader) => print_text(spheres::render::shader::raytracer_wgsl()),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,
@@ -339,6 +342,20 @@ fn run_record(args: &RecordArgs) -> anyhow::Result<()> {
         }
     }
     Ok(())
+}
+
+/// Writes `text` to stdout. A reader that stops early (`| head`) closed the
+/// pipe on purpose: that ends the output quietly, as it does for other
+/// tools; any other failure is reported.
+fn print_text(text: &str) -> anyhow::Result<()> {
+    use std::io::Write as _;
+    let mut stdout = std::io::stdout().lock();
+    match stdout.write_all(text.as_bytes()).and_then(|()| stdout.flush()) {
+        Err(error) if error.kind() != std::io::ErrorKind::BrokenPipe => {
+            Err(anyhow::Error::new(error).context("cannot write to stdout"))
+        }
+        _ => Ok(()),
+    }
 }
 
 fn run_serve(args: &ServeArgs) -> anyhow::Result<()> {

@@ -1,17 +1,18 @@
 //! `spheres serve`: the browser page over HTTP on localhost.
 //!
-//! The page (`web/`) runs the very WGSL file the native app is built from
-//! (`shaders/raytracer.wgsl`), read from disk on every request so that an
-//! edit shows on reload. What the page must agree on with the native app is
-//! not restated in JavaScript: the page sends its URL's query to
+//! The page (`web/`) runs the very WGSL the native app is built from (the
+//! parts in `shaders/raytracer/`, read from disk and concatenated on every
+//! request of `/shaders/raytracer.wgsl`, so that an edit shows on reload).
+//! What the page must agree on with the native app is not restated in
+//! JavaScript: the page sends its URL's query to
 //! `/settings`, and this server answers with the pipeline constants and the
 //! live uniforms that `config` makes of it and the GPU interface
 //! (`render::interface`: the uniform block's layout, the formats, the
 //! passes and their bindings), or with the same error message `--set`
 //! would give.
 //!
-//! Only `web/` and `shaders/` are served, only files directly inside them,
-//! and only to 127.0.0.1.
+//! Only `web/` and `shaders/` are served (and the assembled shader), only
+//! files directly inside them, and only to 127.0.0.1.
 
 //!
 //! May import `config` and `render` (for the shader's path).
@@ -20,7 +21,7 @@ use std::path::{Path, PathBuf};
 
 use crate::config::{self, ConfigBuilder, ConfigError, FrameValueError, Options, TracePass};
 use crate::render::interface::page_interface;
-use crate::render::shader::option_constants;
+use crate::render::shader::{assemble, option_constants, RAYTRACER_PARTS};
 use crate::render::{LiveUniforms, TracerKind, OFFSCREEN_FORMAT};
 
 /// The folders the page may load files from, relative to the root.
@@ -37,7 +38,7 @@ const PRESENT_KEY: &str = "present";
 /// Why the server cannot start.
 #[derive(Debug, thiserror::Error)]
 pub enum ServeError {
-    #[error("{0} holds no web/index.html and shaders/raytracer.wgsl: run `spheres serve` from the repository, or name it with --root")]
+    #[error("{0} holds no web/index.html and shaders/raytracer/: run `spheres serve` from the repository, or name it with --root")]
     NoPage(String),
     #[error("cannot listen on 127.0.0.1:{port}: {message}; pick another --port (0 takes a free one)")]
     Listen { port: u16, message: String },
@@ -70,7 +71,7 @@ impl PageServer {
     /// Binds 127.0.0.1:`port` (0 picks a free port) and serves from `root`,
     /// which must hold `web/index.html`.
     pub fn bind(root: &Path, port: u16) -> Result<Self, ServeError> {
-        if !root.join("web/index.html").is_file() || !root.join(crate::render::shader::RAYTRACER_PATH).is_file() {
+        if !root.join("web/index.html").is_file() || !root.join(crate::render::shader::RAYTRACER_PATH).is_dir() {
             return Err(ServeError::NoPage(root.display().to_string()));
         }
         let server = tiny_http::Server::http(("127.0.0.1", port))
@@ -123,8 +124,29 @@ fn respond(root: &Path, method: &tiny_http::Method, url: &str) -> Response {
     }
 }
 
+/// The page's shader: the raytracer's parts read from `root` (so that an
+/// edit shows on reload), concatenated in the table's order.
+const ASSEMBLED_SHADER_PATH: &str = "/shaders/raytracer.wgsl";
+
+fn assembled_shader_response(root: &Path) -> Response {
+    let mut parts = Vec::new();
+    for part in RAYTRACER_PARTS {
+        match std::fs::read_to_string(root.join(part.path())) {
+            Ok(code) => parts.push(code),
+            Err(error) => return text(404, &format!("{}: {error}", part.path())),
+        }
+    }
+    with_type(
+        tiny_http::Response::from_data(assemble(parts.iter().map(String::as_str)).into_bytes()),
+        content_type("x.wgsl"),
+    )
+}
+
 /// `/web/NAME` or `/shaders/NAME`, NAME without any path separator.
 fn file_response(root: &Path, path: &str) -> Response {
+    if path == ASSEMBLED_SHADER_PATH {
+        return assembled_shader_response(root);
+    }
     let Some((folder, name)) = path.trim_start_matches('/').split_once('/') else {
         return text(404, "not found");
     };

@@ -1,8 +1,8 @@
 // Bouncing spheres in the browser: the native app's shader, unchanged,
 // through WebGPU.
 //
-// The page loads ../shaders/raytracer.wgsl (the file the native app is built
-// from), asks the server's /settings for the pipeline constants and live
+// The page loads ../shaders/raytracer.wgsl (the parts the native app is
+// built from, concatenated by the server), asks the server's /settings for the pipeline constants and live
 // options that its URL means (so the options are checked by the same code as
 // `--set`) and for the GPU interface (src/render/interface.rs: the uniform
 // block's layout, the passes, their targets, formats and bindings), and draws
@@ -22,6 +22,8 @@ const ANIMATION_PERIOD = 2 * Math.PI;
 const ROW_ALIGNMENT = 256;
 // Frame times shown as the median of this many frames.
 const TIMING_WINDOW = 60;
+
+import { ShadertoyMouse } from './mouse.js';
 
 const canvas = document.getElementById('frame');
 const status = document.getElementById('status');
@@ -57,60 +59,12 @@ function physicalSize() {
   ];
 }
 
-// Shadertoy's iMouse from pointer events, as src/window/mouse.rs builds it: xy the
-// drag position, z the click's x (negative once released), w the click's y
-// (positive only in the click's frame). In "continue" mode a new drag starts
-// where the last one left the camera instead of jumping to the cursor.
-class ShadertoyMouse {
-  constructor(mode, initial) {
-    this.mode = mode;
-    this.offsetX = 0;
-    this.drag = [initial[0], initial[1]];
-    this.click = [initial[2], initial[3]];
-    this.down = false;
-    this.clickFrame = false;
-  }
-
-  // Physical pixels with the origin bottom-left.
-  static position(event) {
-    const ratio = window.devicePixelRatio || 1;
-    const box = canvas.getBoundingClientRect();
-    return [(event.clientX - box.left) * ratio, (box.height - (event.clientY - box.top)) * ratio];
-  }
-
-  press(position) {
-    if (this.mode === 'continue') {
-      this.offsetX = this.drag[0] + this.offsetX - position[0];
-    }
-    this.down = true;
-    this.clickFrame = true;
-    this.click = position;
-    this.drag = position;
-  }
-
-  move(position) {
-    if (this.down) {
-      this.drag = position;
-    }
-  }
-
-  release() {
-    this.down = false;
-  }
-
-  uniform() {
-    const clickX = this.click[0] + this.offsetX;
-    return [
-      this.drag[0] + this.offsetX,
-      this.drag[1],
-      this.down ? Math.abs(clickX) : -Math.abs(clickX),
-      this.clickFrame ? Math.abs(this.click[1]) : -Math.abs(this.click[1]),
-    ];
-  }
-
-  frameDrawn() {
-    this.clickFrame = false;
-  }
+// A pointer event's position in physical pixels with the origin
+// bottom-left, as Shadertoy's iMouse has it.
+function pointerPosition(event) {
+  const ratio = window.devicePixelRatio || 1;
+  const box = canvas.getBoundingClientRect();
+  return [(event.clientX - box.left) * ratio, (box.height - (event.clientY - box.top)) * ratio];
 }
 
 // GPU time of a pass from two timestamps, read back without stalling: a
@@ -203,7 +157,7 @@ async function createDevice() {
     }
   });
   // A software adapter (SwiftShader) is a CPU's SIMD, for which the shader
-  // has faster code (CPU_ADAPTER in shaders/raytracer.wgsl), as the native
+  // has faster code (CPU_ADAPTER in shaders/raytracer/interface.wgsl), as the native
   // host picks for lavapipe.
   const info = adapter.info || {};
   const cpu = Boolean(info.isFallbackAdapter ?? adapter.isFallbackAdapter);
@@ -439,10 +393,10 @@ function animate(device, raytracer, format, settings) {
   canvas.addEventListener('pointerdown', (event) => {
     if (event.button === 0) {
       canvas.setPointerCapture(event.pointerId);
-      mouse.press(ShadertoyMouse.position(event));
+      mouse.press(pointerPosition(event));
     }
   });
-  canvas.addEventListener('pointermove', (event) => mouse.move(ShadertoyMouse.position(event)));
+  canvas.addEventListener('pointermove', (event) => mouse.move(pointerPosition(event)));
   canvas.addEventListener('pointerup', () => mouse.release());
   canvas.addEventListener('pointercancel', () => mouse.release());
 

@@ -62,7 +62,7 @@ impl FrameInputs {
     }
 }
 
-/// Mirrors `LiveOptions` in `shaders/raytracer.wgsl`: the options that
+/// Mirrors `LiveOptions` in `shaders/raytracer/interface.wgsl`: the options that
 /// `reaches: Uniform` in the option table, in its order, as the shader reads
 /// them from every frame's uniforms. Changing one costs no pipeline build.
 /// The tests check each field against the table and naga's reflection.
@@ -97,7 +97,7 @@ impl LiveUniforms {
     }
 }
 
-/// Mirrors `FrameUniforms` in `shaders/raytracer.wgsl`, field for field.
+/// Mirrors `FrameUniforms` in `shaders/raytracer/interface.wgsl`, field for field.
 #[repr(C)]
 #[derive(Debug, Clone, Copy, PartialEq, Pod, Zeroable)]
 pub struct FrameUniforms {

@@ -1,15 +1,92 @@
-//! Where the WGSL lives: one file, compiled into the binary, or a file the
-//! user names with `--shader`, checked by naga before anything builds it.
+//! Where the WGSL lives: the raytracer's parts, compiled into the binary
+//! and concatenated in the order of one table, or a file the user names
+//! with `--shader` (the assembled text, as `spheres shader` prints it, or a
+//! variant of it), checked by naga before anything builds it.
 //!
-//! The window, the offscreen path and the tests all take the shader from
-//! here, so there is exactly one copy of it. A [`WgslSource`] can only be
-//! made through a check, so every one the renderer gets has passed it.
+//! The window, the offscreen path, the browser page and the tests all take
+//! the shader from here, so there is exactly one copy of it. A
+//! [`WgslSource`] can only be made through a check, so every one the
+//! renderer gets has passed it. naga's diagnostics of the built-in shader
+//! name the part and the line in it.
 
-/// Path of the raytracer relative to the repository root, for messages.
-pub const RAYTRACER_PATH: &str = "shaders/raytracer.wgsl";
+use std::sync::OnceLock;
 
-/// The raytracer's source, embedded at build time.
-pub const RAYTRACER_WGSL: &str = include_str!("../../shaders/raytracer.wgsl");
+/// The folder of the raytracer's parts, relative to the repository root;
+/// also the name its diagnostics give the assembled shader.
+pub const RAYTRACER_PATH: &str = "shaders/raytracer";
+
+/// One part of the raytracer: a file in [`RAYTRACER_PATH`].
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct ShaderPart {
+    /// The file's name without `.wgsl`.
+    pub name: &'static str,
+    pub code: &'static str,
+}
+
+impl ShaderPart {
+    /// The part's path relative to the repository root.
+    pub fn path(&self) -> String {
+        format!("{RAYTRACER_PATH}/{}.wgsl", self.name)
+    }
+}
+
+macro_rules! raytracer_parts {
+    ($($name:literal),* $(,)?) => {
+        &[$(ShaderPart { name: $name, code: include_str!(concat!("../../shaders/raytracer/", $name, ".wgsl")) }),*]
+    };
+}
+
+/// The raytracer's parts in the order they are concatenated: its interface
+/// (options, uniforms), what the scene is made of, how a ray is traced, the
+/// grid's entry points, then adaptive antialiasing's probe, exchanges and
+/// passes. Each uses only what parts above it, or itself, declare.
+pub const RAYTRACER_PARTS: &[ShaderPart] = raytracer_parts![
+    "interface",
+    "trigonometry",
+    "scene",
+    "camera",
+    "intersection",
+    "shading",
+    "cone",
+    "entries",
+    "adaptive_probes",
+    "quad_exchange",
+    "adaptive_resolve",
+    "adaptive_compute",
+];
+
+/// The raytracer's parts, concatenated.
+pub fn raytracer_wgsl() -> &'static str {
+    static ASSEMBLED: OnceLock<String> = OnceLock::new();
+    ASSEMBLED.get_or_init(|| assemble(RAYTRACER_PARTS.iter().map(|part| part.code)))
+}
+
+/// Parts' texts as one module: each ends its last line, so they follow one
+/// another line for line.
+pub fn assemble<'a>(parts: impl IntoIterator<Item = &'a str>) -> String {
+    let mut assembled = String::new();
+    for code in parts {
+        assembled.push_str(code);
+        if !code.ends_with('\n') {
+            assembled.push('\n');
+        }
+    }
+    assembled
+}
+
+/// The part of the raytracer that line `line` (1-based) of
+/// [`raytracer_wgsl`] comes from, and the line's number in that part.
+pub fn part_of_line(line: u32) -> Option<(&'static ShaderPart, u32)> {
+    let mut first = 1;
+    for part in RAYTRACER_PARTS {
+        let lines = part.code.lines().count() as u32;
+        if line < first + lines {
+            return Some((part, line - first + 1));
+        }
+        first += lines;
+    }
+    None
+}
 
 /// Vertex and fragment entry points of the full-screen pass.
 pub const VERTEX_ENTRY: &str = "vs_main";
@@ -122,7 +199,7 @@ pub struct WgslSource {
 impl WgslSource {
     /// The shader compiled into the binary (the tests check it).
     pub fn embedded() -> Self {
-        Self { path: RAYTRACER_PATH.to_string(), code: RAYTRACER_WGSL.to_string() }
+        Self { path: RAYTRACER_PATH.to_string(), code: raytracer_wgsl().to_string() }
     }
 
     /// A shader read from `path` and checked.
@@ -140,7 +217,7 @@ impl WgslSource {
         Ok(source)
     }
 
-    /// The file's path, or [`RAYTRACER_PATH`] for the embedded shader.
+    /// The file's path, or [`RAYTRACER_PATH`] for the built-in shader.
     pub fn path(&self) -> &str {
         &self.path
     }
@@ -151,7 +228,7 @@ impl WgslSource {
 
     /// Whether this is the shader compiled into the binary.
     pub fn is_embedded(&self) -> bool {
-        self.path == RAYTRACER_PATH && self.code == RAYTRACER_WGSL
+        self.path == RAYTRACER_PATH && self.code == raytracer_wgsl()
     }
 
     /// The shader module for `device` (see [`create_trusted_module`]).
@@ -218,16 +295,40 @@ impl WgslSource {
 }
 
 /// `code` parsed and validated by naga, as wgpu will, or naga's diagnostic
-/// with file (`label`), line and column.
+/// with file (`label`), line and column; for the built-in shader (`label`
+/// [`RAYTRACER_PATH`]) with the part's file and its line instead.
 fn validated_module(code: &str, label: &str) -> Result<naga::Module, String> {
     // naga's diagnostics start with "error: ", which the callers add themselves.
-    let diagnostic = |text: String| text.trim_start_matches("error: ").to_string();
-    let module =
-        naga::front::wgsl::parse_str(code).map_err(|error| diagnostic(error.emit_to_string_with_path(code, label)))?;
+    let diagnostic = |text: String, location: Option<naga::SourceLocation>, message: String| match location
+        .filter(|_| label.starts_with(RAYTRACER_PATH))
+        .and_then(|at| in_part(code, at, &message))
+    {
+        Some(in_part) => in_part,
+        None => text.trim_start_matches("error: ").to_string(),
+    };
+    let module = naga::front::wgsl::parse_str(code).map_err(|error| {
+        diagnostic(error.emit_to_string_with_path(code, label), error.location(code), error.message().to_string())
+    })?;
     naga::valid::Validator::new(naga::valid::ValidationFlags::all(), naga::valid::Capabilities::all())
         .validate(&module)
-        .map_err(|error| diagnostic(error.emit_to_string_with_path(code, label)))?;
+        .map_err(|error| {
+            let message = error.as_inner().to_string();
+            diagnostic(error.emit_to_string_with_path(code, label), error.location(code), message)
+        })?;
     Ok(module)
+}
+
+/// A diagnostic at `at` in the assembled raytracer `code` as the part's
+/// own: `shaders/raytracer/camera.wgsl:12:5: message`, the line and a
+/// caret under the span. None where the line lies past the parts (the
+/// appended vector full path, whose own file the caller names).
+fn in_part(code: &str, at: naga::SourceLocation, message: &str) -> Option<String> {
+    let (part, line) = part_of_line(at.line_number)?;
+    let text = code.lines().nth(at.line_number as usize - 1)?;
+    let column = at.line_position as usize;
+    let width = (at.length as usize).clamp(1, text.len().saturating_sub(column.saturating_sub(1)).max(1));
+    let caret = format!("{}{}", " ".repeat(column.saturating_sub(1)), "^".repeat(width));
+    Some(format!("{}:{line}:{column}: {message}\n    {text}\n    {caret}", part.path()))
 }
 
 /// The shader module for `device` from `code`, without the counter naga

@@ -31,11 +31,11 @@ use winit::event_loop::{ActiveEventLoop, ControlFlow, EventLoop};
 use winit::window::WindowId;
 
 pub use keys::key_help;
+pub use mouse::ShadertoyMouse;
 
 use crate::config::watch::{ConfigChange, ConfigWatcher, FileWatcher, POLL_INTERVAL};
 use crate::config::Options;
 use crate::render::WgslSource;
-use mouse::ShadertoyMouse;
 use state::WindowState;
 
 /// The original page's canvas size.

@@ -312,7 +312,12 @@ fn record_writes_every_frame_at_a_fixed_step() {
 #[test]
 fn render_takes_a_shader_file_and_reports_its_errors_with_file_line_and_column() {
     let dir = scratch_dir("shader");
-    let shipped = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/shaders/raytracer.wgsl")).unwrap();
+    // `spheres shader` prints the built-in shader, the starting point of a
+    // --shader file.
+    let printed = spheres(&["shader"]);
+    assert!(printed.status.success(), "{}", stderr(&printed));
+    let shipped = String::from_utf8(printed.stdout).unwrap();
+    assert_eq!(shipped, spheres::render::shader::raytracer_wgsl());
     let background = "const BACKGROUND_COLOUR: vec3<f32> = vec3<f32>(0.2, 0.2, 0.2);";
     assert!(shipped.contains(background));
     // A variant whose rays all miss is the background colour alone.

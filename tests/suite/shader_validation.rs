@@ -44,7 +44,7 @@ fn every_wgsl_file_parses_and_validates() {
 #[test]
 fn a_shader_the_vector_full_path_does_not_fit_is_refused_with_the_reason() {
     // A variant whose function the vector form calls took another name.
-    let code = shader::RAYTRACER_WGSL.replace("others_total(", "others_sum(");
+    let code = shader::raytracer_wgsl().replace("others_total(", "others_sum(");
     match spheres::render::WgslSource::from_code("variant.wgsl", code) {
         Err(error @ shader::ShaderError::VectorFullPathMisfit { .. }) => {
             let message = error.to_string();
@@ -55,14 +55,55 @@ fn a_shader_the_vector_full_path_does_not_fit_is_refused_with_the_reason() {
 }
 
 #[test]
-fn the_embedded_shader_is_the_file_on_disk() {
-    let on_disk = std::fs::read_to_string(Path::new(env!("CARGO_MANIFEST_DIR")).join(shader::RAYTRACER_PATH)).unwrap();
-    assert_eq!(on_disk, shader::RAYTRACER_WGSL);
+fn the_embedded_shader_is_the_parts_on_disk_in_the_tables_order() {
+    let folder = Path::new(env!("CARGO_MANIFEST_DIR")).join(shader::RAYTRACER_PATH);
+    let mut on_disk: Vec<String> = std::fs::read_dir(&folder)
+        .expect("the parts' folder")
+        .map(|entry| entry.unwrap().file_name().to_string_lossy().trim_end_matches(".wgsl").to_string())
+        .collect();
+    on_disk.sort();
+    let mut listed: Vec<String> = shader::RAYTRACER_PARTS.iter().map(|part| part.name.to_string()).collect();
+    listed.sort();
+    assert_eq!(on_disk, listed, "every part on disk is in RAYTRACER_PARTS and the other way round");
+    let parts: Vec<String> = shader::RAYTRACER_PARTS
+        .iter()
+        .map(|part| std::fs::read_to_string(folder.join(format!("{}.wgsl", part.name))).unwrap())
+        .collect();
+    assert_eq!(shader::assemble(parts.iter().map(String::as_str)), shader::raytracer_wgsl());
+    for part in shader::RAYTRACER_PARTS {
+        let lines = part.code.lines().count();
+        assert!(lines <= 400, "{} has {lines} lines: split it", part.path());
+        assert!(part.code.starts_with("//! "), "{} opens with a //! header", part.path());
+    }
+}
+
+#[test]
+fn an_error_in_a_part_is_named_with_the_parts_file_and_line() {
+    // A typo in the camera part, as a developer editing it would make: the
+    // check names that part and the line in it, not the assembled text's.
+    let camera = shader::RAYTRACER_PARTS.iter().find(|part| part.name == "camera").unwrap();
+    let (line, text) = camera.code.lines().enumerate().find(|(_, text)| text.contains("let fov =")).unwrap();
+    let broken = camera.code.replace("let fov =", "let fov == ");
+    let code = shader::assemble(shader::RAYTRACER_PARTS.iter().map(|part| {
+        if part.name == "camera" {
+            broken.as_str()
+        } else {
+            part.code
+        }
+    }));
+    let error = spheres::render::WgslSource::from_code(shader::RAYTRACER_PATH, code).unwrap_err().to_string();
+    let expected = format!("shaders/raytracer/camera.wgsl:{}:", line + 1);
+    assert!(error.starts_with(&expected), "{error}");
+    assert!(error.contains(text.trim_start().split('=').next().unwrap()), "the line is quoted: {error}");
+    // A file of one's own keeps naga's own diagnostic with its own lines.
+    let own = shader::raytracer_wgsl().replace("let fov =", "let fov == ");
+    let error = spheres::render::WgslSource::from_code("variant.wgsl", own).unwrap_err().to_string();
+    assert!(error.contains("variant.wgsl:"), "{error}");
 }
 
 #[test]
 fn uniform_block_layout_matches_the_rust_struct() {
-    let (module, _) = parse_and_validate(shader::RAYTRACER_WGSL, shader::RAYTRACER_PATH);
+    let (module, _) = parse_and_validate(shader::raytracer_wgsl(), shader::RAYTRACER_PATH);
     let uniform = module
         .global_variables
         .iter()
@@ -100,7 +141,7 @@ fn struct_members(module: &naga::Module, name: &str) -> (Vec<(String, usize)>, u
 
 #[test]
 fn the_live_options_are_the_tables_uniform_keys_in_order() {
-    let (module, _) = parse_and_validate(shader::RAYTRACER_WGSL, shader::RAYTRACER_PATH);
+    let (module, _) = parse_and_validate(shader::raytracer_wgsl(), shader::RAYTRACER_PATH);
     let (members, span) = struct_members(&module, "LiveOptions");
     assert_eq!(span, std::mem::size_of::<LiveUniforms>(), "size of LiveOptions");
     let uniform_keys: Vec<String> =
@@ -129,7 +170,7 @@ fn the_live_options_are_the_tables_uniform_keys_in_order() {
 
 #[test]
 fn the_interfaces_bindings_and_formats_are_the_shaders() {
-    let (module, _) = parse_and_validate(shader::RAYTRACER_WGSL, shader::RAYTRACER_PATH);
+    let (module, _) = parse_and_validate(shader::raytracer_wgsl(), shader::RAYTRACER_PATH);
     let mut declared: Vec<Binding> = module
         .global_variables
         .iter()
@@ -166,7 +207,7 @@ fn the_interfaces_bindings_and_formats_are_the_shaders() {
 
 #[test]
 fn every_option_is_a_pipeline_constant_of_the_shader() {
-    let (module, _) = parse_and_validate(shader::RAYTRACER_WGSL, shader::RAYTRACER_PATH);
+    let (module, _) = parse_and_validate(shader::raytracer_wgsl(), shader::RAYTRACER_PATH);
     let mut overrides: Vec<String> = module.overrides.iter().filter_map(|(_, o)| o.name.clone()).collect();
     let gpu = crate::common::gpu();
     let mut constants: Vec<String> =

@@ -303,3 +303,98 @@ fn the_animated_page_moves_and_shows_its_frame_time() {
     let bottom = |frame: &image::RgbaImage| image::imageops::crop_imm(frame, 0, 120, 320, 60).to_image();
     assert_ne!(bottom(&first), bottom(&later), "the animation moves between frames");
 }
+
+/// One input the page's mouse (`web/mouse.js`) and the window's
+/// (`src/window/mouse.rs`) both take.
+#[derive(Debug, Clone, Copy)]
+enum MouseInput {
+    Move([f32; 2]),
+    Press,
+    Release,
+    FrameDrawn,
+}
+
+/// A fixed pseudo-random run of inputs: drags, hovering, clicks without
+/// moves, presses before any move, frames in between. Positions are whole
+/// or half pixels, exact in f32 and in JavaScript's doubles alike.
+fn mouse_inputs(count: usize, seed: u64) -> Vec<MouseInput> {
+    let mut state = seed;
+    let mut next = move || {
+        // A 64-bit linear congruential step (Knuth's MMIX constants).
+        state = state.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+        (state >> 33) as u32
+    };
+    let mut inputs = vec![MouseInput::Press];
+    for _ in 0..count {
+        inputs.push(match next() % 6 {
+            0 | 1 => MouseInput::Move([(next() % 2000) as f32 / 2.0, (next() % 1200) as f32 / 2.0]),
+            2 => MouseInput::Press,
+            3 => MouseInput::Release,
+            _ => MouseInput::FrameDrawn,
+        });
+    }
+    inputs
+}
+
+#[test]
+fn the_pages_mouse_gives_the_windows_imouse_on_the_same_inputs() {
+    let _one_browser = BROWSER_LOCK.lock().unwrap_or_else(|poisoned| poisoned.into_inner());
+    let mut browser = Chromium::launch();
+    // Any page of the site will do: the test imports the page's mouse module
+    // itself. A refused option ends the page's own start at once.
+    let url = format!("{}?DEPTH=99", page_url());
+    assert!(browser.open(&url).starts_with("error"));
+    for (mode, seed) in [(spheres::config::MouseMode::Continue, 7), (spheres::config::MouseMode::Original, 11)] {
+        let inputs = mouse_inputs(300, seed);
+        // The window's mouse: a press takes the position of the last move,
+        // as winit reports the cursor before the button.
+        let mut window = spheres::window::ShadertoyMouse::new(mode);
+        let expected: Vec<[f32; 4]> = inputs
+            .iter()
+            .map(|input| {
+                match *input {
+                    MouseInput::Move(position) => window.cursor_moved(position),
+                    MouseInput::Press => window.button_pressed(),
+                    MouseInput::Release => window.button_released(),
+                    MouseInput::FrameDrawn => window.frame_drawn(),
+                }
+                window.uniform()
+            })
+            .collect();
+        // The page's: a pointer press carries its position, the last move's
+        // here; before any move there is no pointer over the canvas to press.
+        let events: Vec<Value> = inputs
+            .iter()
+            .map(|input| match input {
+                MouseInput::Move(position) => json!(["move", position]),
+                MouseInput::Press => json!(["press"]),
+                MouseInput::Release => json!(["release"]),
+                MouseInput::FrameDrawn => json!(["frame"]),
+            })
+            .collect();
+        let script = format!(
+            "import('./mouse.js').then(({{ ShadertoyMouse }}) => {{
+                const mouse = new ShadertoyMouse('{}', [0, 0, 0, 0]);
+                let cursor = null;
+                return JSON.stringify({}.map(([kind, position]) => {{
+                    if (kind === 'move') {{ cursor = position; mouse.move(position); }}
+                    if (kind === 'press' && cursor) {{ mouse.press(cursor); }}
+                    if (kind === 'release') {{ mouse.release(); }}
+                    if (kind === 'frame') {{ mouse.frameDrawn(); }}
+                    return mouse.uniform();
+                }}));
+            }})",
+            mode.name(),
+            Value::from(events)
+        );
+        let evaluated = browser
+            .page("Runtime.evaluate", json!({ "expression": script, "awaitPromise": true, "returnByValue": true }));
+        let text = evaluated["result"]["value"].as_str().unwrap_or_else(|| panic!("the page's mouse ran: {evaluated}"));
+        let page: Vec<[f64; 4]> = serde_json::from_str(text).expect("iMouse values");
+        assert_eq!(page.len(), expected.len());
+        for (index, (page, window)) in page.iter().zip(&expected).enumerate() {
+            let window = window.map(f64::from);
+            assert_eq!(*page, window, "{mode:?}, after input {index} ({:?})", inputs[index]);
+        }
+    }
+}

@@ -437,8 +437,8 @@ fn a_shader_file_reloads_on_save_and_a_broken_one_keeps_the_last_good() {
     let dir = std::env::temp_dir().join(format!("spheres-window-shader-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
     let shader = dir.join("live.wgsl");
-    let shipped = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/shaders/raytracer.wgsl")).unwrap();
-    std::fs::write(&shader, &shipped).unwrap();
+    let shipped = spheres::render::shader::raytracer_wgsl();
+    std::fs::write(&shader, shipped).unwrap();
     let mut demo = Demo::launch(
         &xvfb,
         &["--size", "160x90", "--set", "ANTIALIASING_ENABLED=false", "--shader", shader.to_str().unwrap()],
