@@ -686,6 +686,66 @@ fn the_panel_changes_an_option_live_and_stays_out_of_screenshots() {
     std::fs::remove_dir_all(dir).ok();
 }
 
+/// The median frame time the title shows (`Bouncing spheres · 31.1 ms (32
+/// fps) · …`).
+fn title_frame_ms(xvfb: &Xvfb, window: &str) -> Option<f64> {
+    let title = xvfb.xdotool(&["getwindowname", window]);
+    let (ms, unit) = title.split(" · ").nth(1)?.split_once(' ')?;
+    unit.starts_with("ms").then(|| ms.parse().ok())?
+}
+
+/// The median of `values`.
+fn median_of(mut values: Vec<f64>) -> f64 {
+    values.sort_by(f64::total_cmp);
+    values[values.len() / 2]
+}
+
+#[test]
+fn dragging_a_continuous_slider_in_the_panel_keeps_the_frame_rate() {
+    let xvfb = Xvfb::start();
+    let dir = scratch("slider");
+    let (width, height) = (400, 300);
+    let log = [("RUST_LOG", "spheres=info")];
+    let mut demo = Demo::launch(&xvfb, &["--size", "400x300", "--set", "ANTIALIASING_ENABLED=false"], &dir, &log);
+    let window = demo.window.clone();
+    let without = window_area(&xvfb.screenshot(), width, height);
+    demo.press(&xvfb, "p");
+    wait_until(Duration::from_secs(20), "the panel to show", || {
+        window_area(&xvfb.screenshot(), width, height) != without
+    });
+    // START_FOV's slider handle is at this place of a 400×300 window
+    // (DejaVu Sans, egui 0.38), under the frame-time graph. Steady phases
+    // and drags alternate, so that a busy machine weighs on both alike.
+    let (handle_x, handle_y) = (246, 271);
+    let (mut steady, mut dragging) = (Vec::new(), Vec::new());
+    for _ in 0..3 {
+        for _ in 0..4 {
+            std::thread::sleep(Duration::from_millis(300));
+            steady.extend(title_frame_ms(&xvfb, &window));
+        }
+        xvfb.xdotool(&["mousemove", &handle_x.to_string(), &handle_y.to_string(), "mousedown", "1"]);
+        for step in 0..12 {
+            let x = handle_x - 24 + (step * 8) % 48;
+            xvfb.xdotool(&["mousemove", &x.to_string(), &handle_y.to_string()]);
+            std::thread::sleep(Duration::from_millis(100));
+            if step % 3 == 2 {
+                dragging.extend(title_frame_ms(&xvfb, &window));
+            }
+        }
+        xvfb.xdotool(&["mouseup", "1"]);
+    }
+    let stderr = demo.quit(&xvfb);
+    let fov_changes = stderr.lines().filter(|line| line.contains("options changed: START_FOV")).count();
+    assert!(fov_changes >= 12, "the drags moved START_FOV ({fov_changes} changes): {stderr}");
+    let builds = stderr.lines().filter(|line| line.contains("built tracer")).count();
+    assert_eq!(builds, 1, "only the first frame's build, none while dragging: {stderr}");
+    assert!(steady.len() >= 6 && dragging.len() >= 6, "titles read: {steady:?} {dragging:?}");
+    let (steady, dragging) = (median_of(steady), median_of(dragging));
+    eprintln!("median frame time: steady {steady:.1} ms, while dragging START_FOV {dragging:.1} ms");
+    assert!(dragging <= 1.3 * steady, "dragging {dragging:.1} ms against steady {steady:.1} ms");
+    std::fs::remove_dir_all(dir).ok();
+}
+
 #[test]
 fn each_present_mode_shows_frames_or_falls_back_with_a_note() {
     let xvfb = Xvfb::start();
