@@ -37,7 +37,7 @@ pub use fragment::FragmentTracer;
 pub use frame::{FrameInputs, FrameUniforms, LiveUniforms, ANIMATION_PERIOD};
 pub use full_screen::{draw_full_screen, full_screen_pipeline};
 pub use offscreen::{render_frame, OffscreenError, OffscreenRenderer, LINEAR_FORMAT, OFFSCREEN_FORMAT};
-pub use pass_choice::{choose_pass, resolve_pass, PassChoice};
+pub use pass_choice::{choose_pass, resolve_pass, PassChoice, PassInForce};
 pub use pixels::linear_to_rgba8;
 pub use plan::{adapts, RenderPlan, TracerKind};
 pub use renderer::Renderer;

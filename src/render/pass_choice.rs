@@ -96,3 +96,46 @@ pub fn resolve_pass(gpu: &Gpu, options: &Options, source: &WgslSource) -> Result
     let choice = choose_pass(gpu, options, source)?;
     Ok((Options { pass: choice.pass, ..*options }, choice))
 }
+
+/// The pass of a renderer that lives through changes of the options (the
+/// window's): PASS as last resolved, and what "auto" chose, kept while PASS
+/// stays "auto", so that editing another option does not time the passes
+/// again.
+#[derive(Debug, Clone, PartialEq)]
+pub struct PassInForce {
+    /// What "auto" chose; `None` while PASS names a pass itself.
+    auto: Option<TracePass>,
+    /// The pass in force, and why.
+    pub choice: PassChoice,
+}
+
+impl PassInForce {
+    /// The pass `options` ask for on `gpu` (see [`resolve_pass`]), with
+    /// them resolved.
+    pub fn new(gpu: &Gpu, options: &Options, source: &WgslSource) -> Result<(Self, Options), TimingError> {
+        let (resolved, choice) = resolve_pass(gpu, options, source)?;
+        let auto = (options.pass == TracePass::Auto).then_some(choice.pass);
+        Ok((Self { auto, choice }, resolved))
+    }
+
+    /// `options` with their pass resolved: "auto" keeps the pass it chose
+    /// while PASS stays "auto"; another PASS, or a new "auto", chooses again.
+    /// Where the timing fails, the fragment pass traces and the error says
+    /// why.
+    pub fn resolve(&mut self, gpu: &Gpu, options: &Options, source: &WgslSource) -> Result<Options, TimingError> {
+        if let Some(pass) = self.auto.filter(|_| options.pass == TracePass::Auto) {
+            return Ok(Options { pass, ..*options });
+        }
+        match Self::new(gpu, options, source) {
+            Ok((chosen, resolved)) => {
+                *self = chosen;
+                Ok(resolved)
+            }
+            Err(error) => {
+                self.auto = None;
+                self.choice = PassChoice { pass: TracePass::Fragment, reason: format!("timing failed: {error}") };
+                Err(error)
+            }
+        }
+    }
+}

@@ -16,11 +16,10 @@ use super::keys::{self, Action, FRAME_STEP};
 use super::mouse::ShadertoyMouse;
 use super::panel::{Panel, PanelRequest, PanelView};
 use super::scale::{traced_size, Scaler};
-use super::surface::{remembered_pass, GpuParts};
+use super::surface::GpuParts;
 use super::title::{Activity, TitleBar};
 use crate::config::{AntialiasingMode, Options, TracePass};
 use crate::output::{write_png, Provenance};
-use crate::render::resolve_pass;
 use crate::render::{FrameInputs, OffscreenRenderer, Tracer as _, WgslSource, OFFSCREEN_FORMAT};
 
 pub struct WindowState {
@@ -90,7 +89,7 @@ impl WindowState {
             last_present: None,
             asked: *options,
         };
-        state.title.show(state.parts.pass_choice.clone(), now);
+        state.title.show(state.parts.pass.choice.reason.clone(), now);
         if let Some(note) = state.parts.set_present_mode(options.present_mode) {
             state.title.show(note, now);
         }
@@ -186,16 +185,8 @@ impl WindowState {
         }
         let present_mode_changed = options.present_mode != self.options().present_mode;
         self.asked = *options;
-        let kept = self.parts.auto_pass.filter(|_| options.pass == TracePass::Auto);
-        let chosen = match kept {
-            Some(pass) => Ok(Options { pass, ..*options }),
-            None => resolve_pass(&self.parts.gpu, options, self.parts.renderer.source()).map(|(traced, choice)| {
-                self.parts.pass_choice = choice.reason;
-                self.parts.auto_pass = remembered_pass(options.pass, traced.pass);
-                traced
-            }),
-        };
-        let traced = match chosen {
+        let source = self.parts.renderer.source().clone();
+        let traced = match self.parts.pass.resolve(&self.parts.gpu, options, &source) {
             Ok(traced) => traced,
             Err(error) => {
                 let note = format!("PASS = \"auto\" could not time the passes ({error}); the fragment pass traces");

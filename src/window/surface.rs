@@ -8,10 +8,9 @@ use std::sync::Arc;
 use anyhow::{anyhow, Context as _};
 use winit::window::Window;
 
-use crate::config::{Options, PresentMode, TracePass};
+use crate::config::{Options, PresentMode};
 use crate::gpu::{self, Gpu};
-use crate::render::resolve_pass;
-use crate::render::{Renderer, WgslSource};
+use crate::render::{PassInForce, Renderer, WgslSource};
 
 pub struct GpuParts {
     pub surface: wgpu::Surface<'static>,
@@ -27,10 +26,7 @@ pub struct GpuParts {
     /// The present modes the surface offers.
     offered_present_modes: Vec<wgpu::PresentMode>,
     /// Which pass traces, and why (`PASS = "auto"` chooses by the adapter).
-    pub pass_choice: String,
-    /// The pass `PASS = "auto"` chose, kept while PASS stays "auto", so
-    /// that editing another option does not time the passes again.
-    pub auto_pass: Option<TracePass>,
+    pub pass: PassInForce,
 }
 
 impl GpuParts {
@@ -72,8 +68,7 @@ impl GpuParts {
                 .get_default_config(&gpu.adapter, physical.width.max(1), physical.height.max(1))
                 .ok_or_else(|| anyhow!("the adapter cannot present to this window"))?
         };
-        let asked_pass = options.pass;
-        let (options, choice) = resolve_pass(&gpu, options, shader)?;
+        let (pass, options) = PassInForce::new(&gpu, options, shader)?;
         let renderer = Renderer::new(&gpu.device, view_format, &options, shader);
         Ok(Self {
             surface,
@@ -84,8 +79,7 @@ impl GpuParts {
             device_lost,
             surface_accepts_copies,
             offered_present_modes,
-            pass_choice: choice.reason,
-            auto_pass: remembered_pass(asked_pass, choice.pass),
+            pass,
         })
     }
 
@@ -160,14 +154,6 @@ fn choose_formats(formats: &[wgpu::TextureFormat]) -> Option<(wgpu::TextureForma
         .copied()
         .find(|format| matches!(format, Bgra8UnormSrgb | Rgba8UnormSrgb))
         .map(|format| (format, format.remove_srgb_suffix()))
-}
-
-/// What the window remembers of a pass `chosen` for PASS = `asked`: the
-/// pass "auto" chose, kept while PASS stays "auto" so that the passes are
-/// not timed again at every change of the options; nothing for a pass asked
-/// for by name.
-pub fn remembered_pass(asked: TracePass, chosen: TracePass) -> Option<TracePass> {
-    (asked == TracePass::Auto).then_some(chosen)
 }
 
 #[cfg(test)]

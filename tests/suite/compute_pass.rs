@@ -4,7 +4,7 @@
 
 use crate::common::{check_golden, gpu, render, GOLDEN_SIZE, LAVAPIPE};
 use spheres::config::{Options, TracePass};
-use spheres::render::{FrameInputs, Renderer, WgslSource};
+use spheres::render::{FrameInputs, PassInForce, Renderer, WgslSource};
 use spheres::render::{OffscreenRenderer, OFFSCREEN_FORMAT};
 
 fn through(pass: TracePass, antialiasing_enabled: bool, depth: u32) -> Options {
@@ -60,4 +60,24 @@ fn the_compute_pass_draws_the_golden_frames() {
         let frame = render(&gpu, &options, GOLDEN_SIZE, time, 0.0);
         eprintln!("{name} through the compute pass: {}", check_golden(name, &frame, LAVAPIPE));
     }
+}
+
+#[test]
+fn auto_keeps_its_choice_while_pass_stays_auto_and_chooses_again_after() {
+    let gpu = gpu();
+    let source = WgslSource::embedded();
+    let auto = Options::default();
+    assert_eq!(auto.pass, TracePass::Auto);
+    let (mut pass, resolved) = PassInForce::new(&gpu, &auto, &source).expect("a choice");
+    assert_ne!(resolved.pass, TracePass::Auto, "resolved to a pass");
+    assert!(pass.choice.reason.starts_with("PASS = \"auto\""), "{}", pass.choice.reason);
+    let chosen = resolved.pass;
+    // Another option changes nothing about the pass.
+    let deeper = pass.resolve(&gpu, &Options { depth: 7, ..auto }, &source).unwrap();
+    assert_eq!((deeper.pass, deeper.depth), (chosen, 7));
+    // A pass named is that pass; "auto" again chooses anew, as before.
+    let named = if chosen == TracePass::Fragment { TracePass::Compute } else { TracePass::Fragment };
+    assert_eq!(pass.resolve(&gpu, &Options { pass: named, ..auto }, &source).unwrap().pass, named);
+    assert_eq!(pass.choice.reason, format!("PASS = \"{}\"", named.name()));
+    assert_eq!(pass.resolve(&gpu, &auto, &source).unwrap().pass, chosen);
 }
