@@ -8,7 +8,7 @@
 //! one module (`spheres shader` prints it); naga's diagnostics name the part
 //! and its line. Everything the host changes per frame arrives in `frame`
 //! (resolution, time, mouse), and so do the continuous options (field of
-//! view, camera, bounce, walls, threshold), so that dragging one rebuilds
+//! view, camera, bounce, threshold), so that dragging one rebuilds
 //! nothing; the discrete options (depth, sampling, modes) are pipeline
 //! constants (`override`), so the compiled shader holds only the branches
 //! and loops that the configuration needs. The expressions follow the
@@ -48,10 +48,16 @@ const INTERSECTION_ROBUST: u32 = 0u;
 /// its hardware does faster (an H100's grid: 5.99 ms at 3840×2160 against
 /// 8.04 with both; docs/speed.md).
 override CPU_ADAPTER: bool = false;
+/// Radius of the six spheres that form the room. Their surfaces stay where the
+/// seed puts them (y = 0 and 5, x = ±5, z = −5 and 15) at any radius: each
+/// centre lies WALL_RADIUS behind its surface. The one continuous option
+/// that stays a pipeline constant: every ray's wall tests fold it in, and as
+/// a uniform it cost lavapipe 4 % of the grid's instructions (docs/speed.md,
+/// "Live options").
+override WALL_RADIUS: f32 = 9000.0;
 /// Whether shadow rays also test the six room spheres. They cannot occlude
 /// the light (see `occluder_count`) once the walls are flat enough, so the
-/// host sets this only for a WALL_RADIUS below 1000 (`pipeline_constants` in
-/// src/render/shader.rs); the tests turn it on to prove the frame unchanged.
+/// host leaves this off; the tests turn it on to prove the frame unchanged.
 override SHADOW_RAYS_TEST_WALLS: bool = false;
 
 // ---------------------------------------------------------------------------
@@ -74,10 +80,6 @@ struct LiveOptions {
     radius_of_camera_orbit: f32,
     /// JUMP_HEIGHT: bounce amplitude of the four spheres (chapter 10).
     jump_height: f32,
-    /// WALL_RADIUS: radius of the six spheres that form the room. Their
-    /// surfaces stay where the seed puts them (y = 0 and 5, x = ±5, z = −5
-    /// and 15) at any radius: each centre lies WALL_RADIUS behind its surface.
-    wall_radius: f32,
     /// ANTIALIASING_THRESHOLD, adaptive: how many 8-bit levels the centre
     /// samples of a pixel's 3×3 neighbourhood may differ by, per channel, for
     /// it to take the centre sample with a curvature correction instead of
@@ -85,7 +87,7 @@ struct LiveOptions {
     /// `resolve_easy`).
     antialiasing_threshold: f32,
     /// Rounds the block up to a multiple of 16 bytes.
-    padding: f32,
+    padding: vec2<f32>,
 }
 
 struct FrameUniforms {

@@ -52,9 +52,8 @@ fn bouncing_sphere(centre: vec3<f32>, radius: f32, colour: vec3<f32>, ambient_st
 fn wall_sphere(anchor: vec3<f32>, facing: vec3<f32>, colour: vec3<f32>, reflectiveness: f32) -> Sphere {
     // With the seed's radius and anchors every coordinate is a whole number,
     // so the centre is exact (for example −5 − 9000 = −9005).
-    let radius = frame.options.wall_radius;
-    let centre = anchor - radius * facing;
-    return Sphere(centre, radius, anchor, facing, colour, 0.1, 0.8, 128.0, reflectiveness);
+    let centre = anchor - WALL_RADIUS * facing;
+    return Sphere(centre, WALL_RADIUS, anchor, facing, colour, 0.1, 0.8, 128.0, reflectiveness);
 }
 
 /// The heights of the four bouncing spheres' centres at time `time`, in

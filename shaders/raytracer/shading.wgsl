@@ -36,10 +36,9 @@ fn in_shadow(scene: Scene, point: vec3<f32>, light: Lighting) -> bool {
 /// and a shaded point lies on the room side of every plane or, on a curved
 /// wall, less than the wall's sagitta (at most 20² / (8 · WALL_RADIUS), 0.05
 /// at radius 1000) behind one, from where its ray to the light leaves the
-/// wall. Below radius 1000 the host has the walls tested after all
-/// (SHADOW_RAYS_TEST_WALLS).
+/// wall. Below radius 1000 the walls are tested after all.
 fn occluder_count() -> u32 {
-    return select(BOUNCING_SPHERE_COUNT, SPHERE_COUNT, SHADOW_RAYS_TEST_WALLS);
+    return select(BOUNCING_SPHERE_COUNT, SPHERE_COUNT, SHADOW_RAYS_TEST_WALLS || WALL_RADIUS < 1000.0);
 }
 
 /// The Phong model's directions at a hit (Formeln 15–18), and how far the

@@ -114,7 +114,7 @@ option_table! {
         WALL_RADIUS {
             field: wall_radius: f64 = 9000.0,
             kind: ValueKind::Number { min: 100.0, max: 1e8 },
-            reaches: Uniform,
+            reaches: Constant,
             help: "Radius of the six spheres that form the room; their surfaces stay where the seed puts them at any radius",
         }
         SAMPLE_GRID {

@@ -74,10 +74,9 @@ pub struct LiveUniforms {
     pub camera_height: f32,
     pub radius_of_camera_orbit: f32,
     pub jump_height: f32,
-    pub wall_radius: f32,
     pub antialiasing_threshold: f32,
     /// Rounds the block up to a multiple of 16 bytes.
-    pub padding: f32,
+    pub padding: [f32; 2],
 }
 
 impl LiveUniforms {
@@ -90,9 +89,8 @@ impl LiveUniforms {
             camera_height: options.camera_height as f32,
             radius_of_camera_orbit: options.radius_of_camera_orbit as f32,
             jump_height: options.jump_height as f32,
-            wall_radius: options.wall_radius as f32,
             antialiasing_threshold: options.antialiasing_threshold as f32,
-            padding: 0.0,
+            padding: [0.0; 2],
         }
     }
 }

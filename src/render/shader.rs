@@ -131,20 +131,7 @@ pub const COMPUTE_WORKGROUP_SIDE: u32 = 8;
 /// code than a GPU does (see `CPU_ADAPTER` in the shader).
 pub const CPU_ADAPTER: &str = "CPU_ADAPTER";
 
-/// The pipeline constant that makes shadow rays test the room spheres too.
-pub const SHADOW_RAYS_TEST_WALLS: &str = "SHADOW_RAYS_TEST_WALLS";
-
-/// Below this `WALL_RADIUS` the walls curve enough to shadow a point on
-/// another wall (a wall's sagitta over the 20-unit room, 20² / (8 · radius),
-/// passes 0.05 here; see `occluder_count` in the shader), so shadow rays
-/// test them.
-pub const CURVED_WALL_RADIUS: f64 = 1000.0;
-
-/// The pipeline constants of `options` on `device`: the options' own, with
-/// [`SHADOW_RAYS_TEST_WALLS`] also set where `WALL_RADIUS` is below
-/// [`CURVED_WALL_RADIUS`] (a decision the host makes from a continuous
-/// option, so that the shadow loop's length stays a constant: dragging
-/// WALL_RADIUS rebuilds only where it crosses that radius), and
+/// The pipeline constants of `options` on `device`: the options' own and
 /// [`CPU_ADAPTER`].
 pub fn pipeline_constants(options: &crate::config::Options, device: &wgpu::Device) -> Vec<(&'static str, f64)> {
     let mut constants = option_constants(options);
@@ -156,14 +143,7 @@ pub fn pipeline_constants(options: &crate::config::Options, device: &wgpu::Devic
 /// [`pipeline_constants`] but [`CPU_ADAPTER`], which the browser page sets
 /// by its own adapter.
 pub fn option_constants(options: &crate::config::Options) -> Vec<(&'static str, f64)> {
-    let curved = options.wall_radius < CURVED_WALL_RADIUS;
-    let mut constants = options.pipeline_constants();
-    for (name, value) in &mut constants {
-        if *name == SHADOW_RAYS_TEST_WALLS && curved {
-            *value = 1.0;
-        }
-    }
-    constants
+    options.pipeline_constants()
 }
 
 /// Why a shader cannot be used.

@@ -228,23 +228,8 @@ fn pipeline_constants_carry_every_discrete_value() {
             "CAMERA_HEIGHT",
             "RADIUS_OF_CAMERA_ORBIT",
             "JUMP_HEIGHT",
-            "WALL_RADIUS",
             "ANTIALIASING_THRESHOLD"
         ],
-        "the continuous keys are uniforms"
+        "the continuous keys but WALL_RADIUS are uniforms (docs/speed.md, \"Live options\")"
     );
-}
-
-#[test]
-fn walls_curved_enough_to_cast_shadows_have_shadow_rays_test_them() {
-    let constant = |wall_radius: f64| {
-        let options = Options { wall_radius, ..Options::default() };
-        spheres::render::shader::option_constants(&options)
-            .into_iter()
-            .find(|(name, _)| *name == "SHADOW_RAYS_TEST_WALLS")
-            .map(|(_, value)| value)
-    };
-    assert_eq!(constant(9000.0), Some(0.0));
-    assert_eq!(constant(999.0), Some(1.0), "below CURVED_WALL_RADIUS");
-    assert_eq!(constant(spheres::render::shader::CURVED_WALL_RADIUS), Some(0.0));
 }
