@@ -16,7 +16,8 @@
 # OUT_DIR/smi.txt (at rest) and OUT_DIR/clocks.csv (while it runs). The binary defaults to the release build, so the script
 # runs where cargo is missing. BEFORE_BINARY, an earlier build, is timed
 # first at each size for the before/after of a change. FRAMES sets the
-# frames per run (10).
+# frames per run (10); FRAMES_ONLY=1 skips the benchmarks and renders only
+# the frames.
 set -uo pipefail
 out=${1:?usage: scripts/gpu-bench.sh OUT_DIR [SPHERES_BINARY [ORIGINAL.glsl [BEFORE_BINARY]]]}
 spheres=${2:-target/release/spheres}
@@ -41,7 +42,9 @@ run() {
   timeout 300 "$@" 2>&1 | tee -a "$log"
 }
 
-for size in 1920x1080 3840x2160; do
+sizes="1920x1080 3840x2160"
+[ -n "${FRAMES_ONLY:-}" ] && sizes=""
+for size in $sizes; do
   [ -n "$before" ] && run "$before" bench --size "$size" --frames "$frames" --entry fragment --entry compute \
     --entry adaptive --entry adaptive-compute
   run "$spheres" bench --size "$size" --frames "$frames" --entry fragment --entry compute --entry adaptive \
