@@ -132,6 +132,11 @@ impl OffscreenRenderer {
         self.renderer.set_options(options);
     }
 
+    /// The renderer's tracer builds so far (see [`Renderer::builds`]).
+    pub fn builds(&self) -> usize {
+        self.renderer.builds()
+    }
+
     /// Lets another tracer (the Shadertoy host, the compute entry point)
     /// draw `inputs` into the 8-bit target, and reads the frame back.
     pub fn render_tracer(

@@ -34,6 +34,8 @@ pub struct Renderer {
     tracer: Box<dyn Tracer>,
     /// Tracers of earlier plans for the same shader, the most recent last.
     kept: Vec<(RenderPlan, Box<dyn Tracer>)>,
+    /// How many tracers were built so far, the first included.
+    builds: usize,
 }
 
 impl Renderer {
@@ -59,7 +61,14 @@ impl Renderer {
             plan,
             tracer,
             kept: Vec::new(),
+            builds: 1,
         }
+    }
+
+    /// How many tracers this renderer has built, the first one included: a
+    /// change of only the live options, or back to a kept plan, adds none.
+    pub fn builds(&self) -> usize {
+        self.builds
     }
 
     /// The options in force (the pass resolved).
@@ -90,6 +99,7 @@ impl Renderer {
         self.tracer = tracer;
         self.source = source.clone();
         self.kept.clear();
+        self.builds += 1;
         Ok(())
     }
 
@@ -105,7 +115,10 @@ impl Renderer {
                     log::info!("reused tracer {} kept from earlier ({why})", plan.describe());
                     self.kept.remove(index).1
                 }
-                None => build_logged(&self.device, self.target_format, &plan, options, &self.source, &why),
+                None => {
+                    self.builds += 1;
+                    build_logged(&self.device, self.target_format, &plan, options, &self.source, &why)
+                }
             };
             let earlier = std::mem::replace(&mut self.plan, plan);
             self.kept.push((earlier, std::mem::replace(&mut self.tracer, tracer)));

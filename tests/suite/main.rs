@@ -16,6 +16,7 @@ mod config_parsing;
 mod docs;
 mod golden_frames;
 mod gpu_frames;
+mod live_options;
 mod numerics;
 mod reference_match;
 mod shader_validation;
