@@ -122,7 +122,41 @@ impl RenderPlan {
         }
     }
 
-    /// The plan in words, for the log: the tracer, its sharing and why.
+    /// Why `options` (the ones it was made of) got this plan: a sentence
+    /// for the tracer and, with adaptive antialiasing, one for its sharing.
+    pub fn reasons(&self, options: &Options) -> Vec<String> {
+        let samples = if !options.antialiasing_enabled {
+            "one sample a pixel: ANTIALIASING_ENABLED = false".to_string()
+        } else if options.sample_grid > 0 {
+            format!("{0} × {0} samples a pixel: SAMPLE_GRID = {0}", options.sample_grid)
+        } else if adapts(options) {
+            "the seed's nine samples where they can change the pixel: ANTIALIASING_MODE = \"adaptive\"".to_string()
+        } else {
+            "the seed's nine samples in every pixel: ANTIALIASING_MODE = \"grid\"".to_string()
+        };
+        let pass = match self.tracer {
+            TracerKind::Compute | TracerKind::AdaptiveCompute => "through the compute entry points: PASS = \"compute\"",
+            TracerKind::Fragment | TracerKind::Adaptive if options.pass == TracePass::Compute => {
+                "through the fragment pass: a float target keeps the values that compute would round to 8 bits"
+            }
+            TracerKind::Fragment | TracerKind::Adaptive => "through the fragment pass",
+        };
+        let mut reasons = vec![format!("{samples}, {pass}")];
+        match (self.tracer, self.sharing) {
+            (TracerKind::Adaptive, Some(FullPathSharing::Vector)) => reasons
+                .push("the full path shared by SIMD vector: a CPU adapter with subgroups of eight lanes".to_string()),
+            (TracerKind::Adaptive, Some(FullPathSharing::Quad)) => {
+                reasons.push("the full path shared by quad of pixels: the form every adapter runs".to_string())
+            }
+            (TracerKind::AdaptiveCompute, _) => {
+                reasons.push("the full path over a list of the pixels that need it, dispatched indirectly".to_string())
+            }
+            _ => {}
+        }
+        reasons
+    }
+
+    /// The plan in words, for the log: the tracer and its sharing.
     pub fn describe(&self) -> String {
         let sharing = match self.sharing {
             Some(FullPathSharing::Vector) => ", full path shared by SIMD vector",

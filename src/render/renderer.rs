@@ -52,7 +52,8 @@ impl Renderer {
         source: &WgslSource,
     ) -> Self {
         let plan = RenderPlan::new(device, target_format, options);
-        let tracer = build_logged(device, target_format, &plan, options, source, "the first frame");
+        let why = format!("the first frame ({})", plan.reasons(options).join("; "));
+        let tracer = build_logged(device, target_format, &plan, options, source, &why);
         Self {
             device: device.clone(),
             target_format,

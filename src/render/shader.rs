@@ -39,7 +39,9 @@ macro_rules! raytracer_parts {
 /// The raytracer's parts in the order they are concatenated: its interface
 /// (options, uniforms), what the scene is made of, how a ray is traced, the
 /// grid's entry points, then adaptive antialiasing's probe, exchanges and
-/// passes. Each uses only what parts above it, or itself, declare.
+/// passes. WGSL resolves names across the whole module, so the order is the
+/// reader's: the tracing in `shading` calls the cone tests of `cone`, which
+/// follows it because only adaptive antialiasing asks for them.
 pub const RAYTRACER_PARTS: &[ShaderPart] = raytracer_parts![
     "interface",
     "trigonometry",

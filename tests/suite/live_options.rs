@@ -4,8 +4,8 @@
 //! before takes the tracer kept for it.
 
 use crate::common::{gpu, render};
-use spheres::config::{AntialiasingMode, Options};
-use spheres::render::OffscreenRenderer;
+use spheres::config::{AntialiasingMode, Options, TracePass};
+use spheres::render::{OffscreenRenderer, RenderPlan, TracerKind, OFFSCREEN_FORMAT};
 
 const SIZE: (u32, u32) = (96, 54);
 
@@ -58,4 +58,25 @@ fn a_discrete_key_builds_once_and_a_plan_in_force_before_is_taken_again() {
     });
     renderer.set_options(&Options { wall_radius: 5000.0, ..seed });
     assert_eq!(renderer.builds(), 4);
+}
+
+#[test]
+fn the_plan_says_why_it_chose_its_tracer() {
+    let gpu = gpu();
+    let plan_of = |options: Options| {
+        let plan = RenderPlan::new(&gpu.device, OFFSCREEN_FORMAT, &options);
+        (plan.tracer, plan.reasons(&options).join("; "))
+    };
+    let adaptive = Options { antialiasing_mode: AntialiasingMode::Adaptive, ..Options::default() };
+    let (tracer, why) = plan_of(adaptive);
+    assert_eq!(tracer, TracerKind::Adaptive);
+    assert!(why.contains("ANTIALIASING_MODE = \"adaptive\"") && why.contains("full path shared by"), "{why}");
+    // SAMPLE_GRID takes its own grid, which adaptive antialiasing does not adapt.
+    let (tracer, why) = plan_of(Options { sample_grid: 4, ..adaptive });
+    assert_eq!(tracer, TracerKind::Fragment);
+    assert!(why.contains("SAMPLE_GRID = 4"), "{why}");
+    let (tracer, why) =
+        plan_of(Options { pass: TracePass::Compute, antialiasing_enabled: false, ..Options::default() });
+    assert_eq!(tracer, TracerKind::Compute);
+    assert!(why.contains("ANTIALIASING_ENABLED = false") && why.contains("PASS = \"compute\""), "{why}");
 }
