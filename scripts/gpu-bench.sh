@@ -17,7 +17,9 @@
 # runs where cargo is missing. BEFORE_BINARY, an earlier build, is timed
 # first at each size for the before/after of a change. FRAMES sets the
 # frames per run (10); FRAMES_ONLY=1 skips the benchmarks and renders only
-# the frames.
+# the frames. CONSTANT_SHADER=FILE (from scripts/constant-options-shader.sh)
+# times the same entries with the live options as constants beside the
+# build's own uniforms, at each size.
 set -uo pipefail
 out=${1:?usage: scripts/gpu-bench.sh OUT_DIR [SPHERES_BINARY [ORIGINAL.glsl [BEFORE_BINARY]]]}
 spheres=${2:-target/release/spheres}
@@ -47,6 +49,8 @@ sizes="1920x1080 3840x2160"
 for size in $sizes; do
   [ -n "$before" ] && run "$before" bench --size "$size" --frames "$frames" --entry fragment --entry compute \
     --entry adaptive --entry adaptive-compute
+  [ -n "${CONSTANT_SHADER:-}" ] && run "$spheres" bench --size "$size" --frames "$frames" --entry fragment \
+    --entry compute --entry adaptive --entry adaptive-compute --shader "$CONSTANT_SHADER"
   run "$spheres" bench --size "$size" --frames "$frames" --entry fragment --entry compute --entry adaptive \
     --entry adaptive-compute --entry glsl "${glsl[@]}"
   run "$spheres" bench --size "$size" --frames "$frames" --entry fragment --entry compute "${glsl[@]}" \
