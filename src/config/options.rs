@@ -46,7 +46,7 @@ choice_enum! {
     /// functions and draw the same pixels.
     pub enum TracePass {
         /// Whichever of the two this adapter runs faster, measured (see
-        /// `measure::pass_choice`).
+        /// `render::pass_choice`).
         Auto = "auto",
         /// The full-screen fragment pass the product is defined by.
         Fragment = "fragment",
