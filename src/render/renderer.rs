@@ -7,7 +7,7 @@
 //! window's own keys do not reach the renderer's pipelines at all, and a
 //! change of the plan (a discrete option, the pass) switches to a tracer
 //! built for it, kept from earlier when the plan was in force before, else
-//! built now (0.3 to 0.7 s on lavapipe), which the log says with
+//! built now (0.1 to 0.7 s on lavapipe), which the log says with
 //! `RUST_LOG=spheres=info`.
 
 use std::time::Instant;
