@@ -75,7 +75,8 @@ struct ServeArgs {
     /// The port on 127.0.0.1; 0 takes a free one.
     #[arg(long, default_value_t = 8000)]
     port: u16,
-    /// The folder that holds web/ and shaders/ (default: the repository this binary was built from).
+    /// A checkout whose web/ and shaders/ are served, read on every request (default: the repository this
+    /// binary was built from while it exists, else the copies built into the binary).
     #[arg(long, value_name = "DIR")]
     root: Option<PathBuf>,
 }
@@ -359,16 +360,16 @@ fn print_text(text: &str) -> anyhow::Result<()> {
 }
 
 fn run_serve(args: &ServeArgs) -> anyhow::Result<()> {
-    let root = args.root.clone().unwrap_or_else(spheres::serve::default_root);
-    let server = spheres::serve::PageServer::bind(&root, args.port)?;
+    let files = args.root.clone().map_or_else(spheres::serve::default_files, spheres::serve::PageFiles::Checkout);
+    let from = files.describe();
+    let server = spheres::serve::PageServer::bind(files, args.port)?;
     // The first line is the address, for people and for scripts. A reader
     // that stops reading must not stop the server, so write errors are ignored.
     let mut out = std::io::stdout();
     let _ = writeln!(out, "serving {}", server.url());
     let _ = writeln!(
         out,
-        "from {}; Ctrl+C stops it. Options go in the URL, for example ?DEPTH=5&ANTIALIASING_ENABLED=false",
-        root.display()
+        "from {from}; Ctrl+C stops it. Options go in the URL, for example ?DEPTH=5&ANTIALIASING_ENABLED=false"
     );
     server.run();
     Ok(())

@@ -11,8 +11,12 @@
 //! passes and their bindings), or with the same error message `--set`
 //! would give.
 //!
-//! Only `web/` and `shaders/` are served (and the assembled shader), only
-//! files directly inside them, and only to 127.0.0.1.
+//! The files come from a checkout when there is one (`--root`, or the
+//! repository the binary was built from while it exists), so that an edit
+//! shows on reload, and else from copies embedded in the binary, so that an
+//! installed `spheres serve` works anywhere. From a checkout only `web/` and
+//! `shaders/` are served (and the assembled shader), only files directly
+//! inside them; and only to 127.0.0.1.
 
 //!
 //! May import `config` and `render` (for the shader's path).
@@ -21,7 +25,7 @@ use std::path::{Path, PathBuf};
 
 use crate::config::{self, ConfigBuilder, ConfigError, FrameValueError, Options, TracePass};
 use crate::render::interface::page_interface;
-use crate::render::shader::{assemble, option_constants, RAYTRACER_PARTS};
+use crate::render::shader::{assemble, option_constants, raytracer_wgsl, RAYTRACER_PARTS, RAYTRACER_PATH};
 use crate::render::{LiveUniforms, TracerKind, OFFSCREEN_FORMAT};
 
 /// The folders the page may load files from, relative to the root.
@@ -60,24 +64,54 @@ pub enum PageError {
     ComputePass,
 }
 
+/// Where the page's files come from.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub enum PageFiles {
+    /// A checkout's `web/` and `shaders/`, read on every request.
+    Checkout(PathBuf),
+    /// The copies built into the binary ([`EMBEDDED_PAGE`] and the
+    /// built-in shader).
+    Embedded,
+}
+
+impl PageFiles {
+    /// Where they come from, in words.
+    pub fn describe(&self) -> String {
+        match self {
+            PageFiles::Checkout(root) => root.display().to_string(),
+            PageFiles::Embedded => "the copies built into this binary".to_string(),
+        }
+    }
+}
+
+/// The page's files in `web/`, embedded at build time (a test keeps them
+/// the files on disk).
+pub const EMBEDDED_PAGE: [(&str, &str); 3] = [
+    ("index.html", include_str!("../web/index.html")),
+    ("spheres.js", include_str!("../web/spheres.js")),
+    ("mouse.js", include_str!("../web/mouse.js")),
+];
+
 /// A bound server; [`PageServer::run`] answers requests until the process ends.
 pub struct PageServer {
     server: tiny_http::Server,
-    root: PathBuf,
+    files: PageFiles,
     port: u16,
 }
 
 impl PageServer {
-    /// Binds 127.0.0.1:`port` (0 picks a free port) and serves from `root`,
-    /// which must hold `web/index.html`.
-    pub fn bind(root: &Path, port: u16) -> Result<Self, ServeError> {
-        if !root.join("web/index.html").is_file() || !root.join(crate::render::shader::RAYTRACER_PATH).is_dir() {
-            return Err(ServeError::NoPage(root.display().to_string()));
+    /// Binds 127.0.0.1:`port` (0 picks a free port) and serves `files`; a
+    /// checkout must hold `web/index.html` and `shaders/raytracer/`.
+    pub fn bind(files: PageFiles, port: u16) -> Result<Self, ServeError> {
+        if let PageFiles::Checkout(root) = &files {
+            if !root.join("web/index.html").is_file() || !root.join(RAYTRACER_PATH).is_dir() {
+                return Err(ServeError::NoPage(root.display().to_string()));
+            }
         }
         let server = tiny_http::Server::http(("127.0.0.1", port))
             .map_err(|error| ServeError::Listen { port, message: error.to_string() })?;
         let port = server.server_addr().to_ip().map(|address| address.port()).unwrap_or(port);
-        Ok(Self { server, root: root.to_path_buf(), port })
+        Ok(Self { server, files, port })
     }
 
     pub fn port(&self) -> u16 {
@@ -92,27 +126,27 @@ impl PageServer {
     /// Answers requests, one at a time, until the process ends.
     pub fn run(self) {
         for request in self.server.incoming_requests() {
-            let response = respond(&self.root, request.method(), request.url());
+            let response = respond(&self.files, request.method(), request.url());
             // A client that went away is no concern of the server's.
             let _ = request.respond(response);
         }
     }
 }
 
-/// The repository root this binary was built from, when it still exists:
-/// the default root of `spheres serve`.
-pub fn default_root() -> PathBuf {
+/// What `spheres serve` serves without `--root`: the repository this binary
+/// was built from while it still exists, else the embedded copies.
+pub fn default_files() -> PageFiles {
     let built_from = PathBuf::from(env!("CARGO_MANIFEST_DIR"));
-    if built_from.join("web/index.html").is_file() {
-        built_from
+    if built_from.join("web/index.html").is_file() && built_from.join(RAYTRACER_PATH).is_dir() {
+        PageFiles::Checkout(built_from)
     } else {
-        PathBuf::from(".")
+        PageFiles::Embedded
     }
 }
 
 type Response = tiny_http::Response<std::io::Cursor<Vec<u8>>>;
 
-fn respond(root: &Path, method: &tiny_http::Method, url: &str) -> Response {
+fn respond(files: &PageFiles, method: &tiny_http::Method, url: &str) -> Response {
     if *method != tiny_http::Method::Get {
         return text(405, "only GET is served");
     }
@@ -120,7 +154,7 @@ fn respond(root: &Path, method: &tiny_http::Method, url: &str) -> Response {
     match path {
         "/" => redirect(&format!("{PAGE_PATH}{}{query}", if query.is_empty() { "" } else { "?" })),
         "/settings" => settings_response(query),
-        _ => file_response(root, path),
+        _ => file_response(files, path),
     }
 }
 
@@ -143,7 +177,11 @@ fn assembled_shader_response(root: &Path) -> Response {
 }
 
 /// `/web/NAME` or `/shaders/NAME`, NAME without any path separator.
-fn file_response(root: &Path, path: &str) -> Response {
+fn file_response(files: &PageFiles, path: &str) -> Response {
+    let root = match files {
+        PageFiles::Checkout(root) => root,
+        PageFiles::Embedded => return embedded_response(path),
+    };
     if path == ASSEMBLED_SHADER_PATH {
         return assembled_shader_response(root);
     }
@@ -159,6 +197,18 @@ fn file_response(root: &Path, path: &str) -> Response {
     match std::fs::read(root.join(folder).join(name)) {
         Ok(bytes) => with_type(tiny_http::Response::from_data(bytes), content_type(name)),
         Err(_) => text(404, &format!("{folder}/{name} not found")),
+    }
+}
+
+/// The embedded page's file at `path`, or the built-in shader assembled.
+fn embedded_response(path: &str) -> Response {
+    if path == ASSEMBLED_SHADER_PATH {
+        return with_type(tiny_http::Response::from_data(raytracer_wgsl().as_bytes().to_vec()), content_type(path));
+    }
+    let found = path.strip_prefix("/web/").and_then(|name| EMBEDDED_PAGE.iter().find(|(file, _)| *file == name));
+    match found {
+        Some((name, text)) => with_type(tiny_http::Response::from_data(text.as_bytes().to_vec()), content_type(name)),
+        None => text(404, "not found"),
     }
 }
 
@@ -300,8 +350,29 @@ mod tests {
     }
 
     #[test]
+    fn the_embedded_page_is_the_files_on_disk() {
+        let web = Path::new(env!("CARGO_MANIFEST_DIR")).join("web");
+        let mut on_disk: Vec<String> =
+            std::fs::read_dir(&web).unwrap().map(|entry| entry.unwrap().file_name().to_string_lossy().into()).collect();
+        on_disk.sort();
+        let mut embedded: Vec<String> = EMBEDDED_PAGE.iter().map(|(name, _)| name.to_string()).collect();
+        embedded.sort();
+        assert_eq!(on_disk, embedded, "every file of web/ is embedded");
+        for (name, text) in EMBEDDED_PAGE {
+            assert_eq!(std::fs::read_to_string(web.join(name)).unwrap(), text, "{name}");
+        }
+        // Away from a checkout the embedded copies answer the same paths.
+        let get = |path: &str| respond(&PageFiles::Embedded, &tiny_http::Method::Get, path).status_code().0;
+        for served in ["/web/index.html", "/web/spheres.js", "/web/mouse.js", "/shaders/raytracer.wgsl"] {
+            assert_eq!(get(served), 200, "{served}");
+        }
+        assert_eq!(get("/web/../Cargo.toml"), 404);
+        assert_eq!(get("/settings?DEPTH=2"), 200);
+    }
+
+    #[test]
     fn only_plain_files_in_the_two_folders_are_served() {
-        let root = default_root();
+        let root = PageFiles::Checkout(PathBuf::from(env!("CARGO_MANIFEST_DIR")));
         let get = |path: &str| respond(&root, &tiny_http::Method::Get, path).status_code().0;
         assert_eq!(get("/web/index.html"), 200);
         assert_eq!(get("/shaders/raytracer.wgsl"), 200);

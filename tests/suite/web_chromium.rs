@@ -21,7 +21,7 @@ use std::time::{Duration, Instant};
 use crate::common::{compare_with_golden, GOLDEN_SIZE, LAVAPIPE};
 use base64::Engine as _;
 use serde_json::{json, Value};
-use spheres::serve::PageServer;
+use spheres::serve::{PageFiles, PageServer};
 
 /// How long one page may take to draw its frame on SwiftShader.
 const PAGE_TIMEOUT: Duration = Duration::from_secs(120);
@@ -220,11 +220,13 @@ impl Drop for Chromium {
 }
 
 /// The page server on a free port, answering from a thread for the rest of
-/// the test binary's life.
+/// the test binary's life. It serves the copies built into the binary, as an
+/// installed `spheres serve` does (a unit test of `serve` holds them to the
+/// files on disk).
 fn page_url() -> String {
     static URL: std::sync::OnceLock<String> = std::sync::OnceLock::new();
     URL.get_or_init(|| {
-        let server = PageServer::bind(&spheres::serve::default_root(), 0).expect("the page server binds");
+        let server = PageServer::bind(PageFiles::Embedded, 0).expect("the page server binds");
         let url = server.url();
         std::thread::spawn(move || server.run());
         url
