@@ -25,7 +25,7 @@ use std::path::{Path, PathBuf};
 
 use crate::config::{self, ConfigBuilder, ConfigError, FrameValueError, Options, TracePass};
 use crate::render::interface::page_interface;
-use crate::render::shader::{assemble, option_constants, raytracer_wgsl, RAYTRACER_PARTS, RAYTRACER_PATH};
+use crate::render::shader::{assemble, raytracer_wgsl, RAYTRACER_PARTS, RAYTRACER_PATH};
 use crate::render::{LiveUniforms, TracerKind, OFFSCREEN_FORMAT};
 
 /// The folders the page may load files from, relative to the root.
@@ -269,7 +269,9 @@ fn settings_response(query: &str) -> Response {
         Ok(settings) => {
             // The page draws the fragment passes into an 8-bit canvas.
             let adaptive = TracerKind::choose(&settings.options, OFFSCREEN_FORMAT).is_adaptive();
-            let constants: serde_json::Map<String, serde_json::Value> = option_constants(&settings.options)
+            let constants: serde_json::Map<String, serde_json::Value> = settings
+                .options
+                .pipeline_constants()
                 .into_iter()
                 .map(|(name, value)| (name.to_string(), serde_json::Value::from(value)))
                 .collect();

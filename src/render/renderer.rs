@@ -32,6 +32,9 @@ pub struct Renderer {
     source: WgslSource,
     plan: RenderPlan,
     tracer: Box<dyn Tracer>,
+    /// The continuous options in force, which every tracer taken into use
+    /// is given (they may have come by `set_live` after `options`).
+    live: LiveUniforms,
     /// Tracers of earlier plans for the same shader, the most recent last.
     kept: Vec<(RenderPlan, Box<dyn Tracer>)>,
     /// How many tracers were built so far, the first included.
@@ -61,6 +64,7 @@ impl Renderer {
             source: source.clone(),
             plan,
             tracer,
+            live: LiveUniforms::of(options),
             kept: Vec::new(),
             builds: 1,
         }
@@ -77,11 +81,6 @@ impl Renderer {
         &self.options
     }
 
-    /// The plan in force.
-    pub fn plan(&self) -> &RenderPlan {
-        &self.plan
-    }
-
     /// The shader in force.
     pub fn source(&self) -> &WgslSource {
         &self.source
@@ -93,7 +92,8 @@ impl Renderer {
     pub fn set_shader(&mut self, source: &WgslSource) -> Result<(), ShaderError> {
         let scope = self.device.push_error_scope(wgpu::ErrorFilter::Validation);
         let why = format!("the shader {}", source.path());
-        let tracer = build_logged(&self.device, self.target_format, &self.plan, &self.options, source, &why);
+        let mut tracer = build_logged(&self.device, self.target_format, &self.plan, &self.options, source, &why);
+        tracer.set_live(&self.live);
         if let Some(error) = pollster::block_on(scope.pop()) {
             return Err(ShaderError::Refused { path: source.path().to_string(), message: error.to_string() });
         }
@@ -127,7 +127,8 @@ impl Renderer {
                 self.kept.remove(0);
             }
         }
-        self.tracer.set_live(&LiveUniforms::of(options));
+        self.live = LiveUniforms::of(options);
+        self.tracer.set_live(&self.live);
         self.options = *options;
     }
 }
@@ -151,6 +152,7 @@ fn build_logged(
 
 impl Tracer for Renderer {
     fn set_live(&mut self, live: &LiveUniforms) {
+        self.live = *live;
         self.tracer.set_live(live);
     }
 

@@ -136,16 +136,10 @@ pub const CPU_ADAPTER: &str = "CPU_ADAPTER";
 /// The pipeline constants of `options` on `device`: the options' own and
 /// [`CPU_ADAPTER`].
 pub fn pipeline_constants(options: &crate::config::Options, device: &wgpu::Device) -> Vec<(&'static str, f64)> {
-    let mut constants = option_constants(options);
+    let mut constants = options.pipeline_constants();
     let cpu = device.adapter_info().device_type == wgpu::DeviceType::Cpu;
     constants.push((CPU_ADAPTER, f64::from(u8::from(cpu))));
     constants
-}
-
-/// [`pipeline_constants`] but [`CPU_ADAPTER`], which the browser page sets
-/// by its own adapter.
-pub fn option_constants(options: &crate::config::Options) -> Vec<(&'static str, f64)> {
-    options.pipeline_constants()
 }
 
 /// Why a shader cannot be used.

@@ -185,8 +185,7 @@ impl WindowState {
         }
         let present_mode_changed = options.present_mode != self.options().present_mode;
         self.asked = *options;
-        let source = self.parts.renderer.source().clone();
-        let traced = match self.parts.pass.resolve(&self.parts.gpu, options, &source) {
+        let traced = match self.parts.pass.resolve(&self.parts.gpu, options, self.parts.renderer.source()) {
             Ok(traced) => traced,
             Err(error) => {
                 let note = format!("PASS = \"auto\" could not time the passes ({error}); the fragment pass traces");
