@@ -1,22 +1,13 @@
-//! Timing frames side by side: each frame through
-//! [`FrameTimer`](crate::render::FrameTimer), GPU timestamps around a
-//! tracer's passes where the adapter has them, wall time from submit to
-//! completion otherwise.
-//!
-//! A measurement renders warm-up frames first (pipeline compilation, caches,
-//! clocks), then times each frame on its own and reports the median. The
-//! animation advances by 1/60 s per frame, as in the window, so the median is
-//! over a second or more of real motion rather than one still. Several
-//! tracers are timed side by side: each frame time is drawn by every tracer
-//! in turn before the clock moves on, so all of them see the same frames
-//! under the same conditions (a CPU device's load, a GPU's clocks).
+//! The benchmark: the tracers `spheres bench` names, timed side by side
+//! through [`time_side_by_side`] (warm-up frames, then each frame on its
+//! own, the animation advancing 1/60 s a frame, every tracer drawing each
+//! frame in turn), reported as medians with their spread.
 
 use crate::config::{AntialiasingMode, Options};
 use crate::gpu::Gpu;
 use crate::render::{
-    median, timing_target, AdaptiveComputeTracer, AdaptiveTracer, ComputeTracer, FragmentTracer, FrameInputs,
-    FrameTimer, GlslError, OffscreenError, Renderer, ShadertoyHost, TimingError, TimingSource, Tracer, TracerKind,
-    WgslSource, COMPUTE_FORMAT,
+    median, time_side_by_side, AdaptiveComputeTracer, AdaptiveTracer, ComputeTracer, FragmentTracer, GlslError,
+    OffscreenError, Renderer, ShadertoyHost, TimingError, TimingSource, Tracer, TracerKind, WgslSource, COMPUTE_FORMAT,
 };
 
 /// The built-in tracers `spheres bench --entry` names.
@@ -181,12 +172,7 @@ pub enum MeasureError {
     Chart { path: String, message: String },
 }
 
-/// Frames rendered and thrown away before timing starts.
-pub const WARM_UP_FRAMES: usize = 5;
-
-/// The time of the first measured frame, and the step between frames.
-const START_TIME: f64 = 1.0;
-const TIME_STEP: f64 = 1.0 / 60.0;
+pub use crate::render::WARM_UP_FRAMES;
 
 /// Times `frames` frames of `options` at `size` through the tracer they
 /// choose (see [`Entry::chosen_by`]).
@@ -214,28 +200,21 @@ pub fn measure_side_by_side(
     if size.0 == 0 || size.1 == 0 || size.0 > max || size.1 > max {
         return Err(MeasureError::BadSize { width: size.0, height: size.1, max });
     }
-    let view = timing_target(&gpu.device, size);
-    let timer = FrameTimer::new(gpu);
-    let mut times = vec![Vec::with_capacity(frames); tracers.len()];
-    for index in 0..WARM_UP_FRAMES + frames {
-        let inputs = FrameInputs::new(START_TIME + index as f64 * TIME_STEP, size, [0.0; 4]);
-        for (named, times) in tracers.iter_mut().zip(&mut times) {
-            let frame_ms = timer.time_frame(gpu, named.tracer.as_mut(), &view, &inputs)?;
-            if index >= WARM_UP_FRAMES {
-                times.push(frame_ms);
-            }
-        }
-    }
+    let mut tracers: Vec<&mut dyn Tracer> =
+        tracers.iter_mut().map(|named| -> &mut dyn Tracer { &mut *named.tracer }).collect();
+    let (times, source) = time_side_by_side(gpu, size, frames, &mut tracers)?;
     let errors = gpu.take_errors();
     if !errors.is_empty() {
         return Err(MeasureError::Validation(errors.join("; ")));
     }
-    let source = timer.source();
     Ok(times
         .into_iter()
-        .map(|mut times| {
-            times.sort_by(f64::total_cmp);
-            Measurement { median_ms: median(&times), min_ms: times[0], max_ms: times[times.len() - 1], frames, source }
+        .map(|times| Measurement {
+            median_ms: median(&times),
+            min_ms: times[0],
+            max_ms: times[times.len() - 1],
+            frames,
+            source,
         })
         .collect())
 }

@@ -7,9 +7,8 @@
 
 use super::compute::{ComputeTracer, COMPUTE_FORMAT};
 use super::fragment::FragmentTracer;
-use super::timing::{median, timing_target, FrameTimer, TimingError};
-use super::tracer::Tracer;
-use super::{FrameInputs, WgslSource};
+use super::timing::{median, time_side_by_side, TimingError};
+use super::WgslSource;
 use crate::config::{Options, TracePass};
 use crate::gpu::Gpu;
 
@@ -28,9 +27,9 @@ const MEASURED: &[(&str, TracePass, &str)] = &[
     ),
 ];
 
-/// The size and number of the frames timed at start-up: enough for a GPU to
-/// tell the two apart, little enough to cost a fraction of a second. One
-/// more frame of each goes first, untimed, to warm up.
+/// The size and number of the frames timed at start-up (after the warm-up
+/// ones): enough for a GPU to tell the two apart, little enough to cost a
+/// fraction of a second.
 const PROBE_SIZE: (u32, u32) = (320, 180);
 const PROBE_FRAMES: usize = 4;
 
@@ -65,30 +64,13 @@ pub fn choose_pass(gpu: &Gpu, options: &Options, source: &WgslSource) -> Result<
 }
 
 /// The median frame times in milliseconds of the fragment pass and the
-/// compute entry point at [`PROBE_SIZE`], frames taken in turn.
+/// compute entry point at [`PROBE_SIZE`], timed side by side.
 fn time_both_passes(gpu: &Gpu, options: &Options, source: &WgslSource) -> Result<(f64, f64), TimingError> {
     let device = &gpu.device;
-    let view = timing_target(device, PROBE_SIZE);
-    let mut tracers: [Box<dyn Tracer>; 2] = [
-        Box::new(FragmentTracer::new(device, COMPUTE_FORMAT, options, source)),
-        Box::new(ComputeTracer::new(device, options, source)),
-    ];
-    let timer = FrameTimer::new(gpu);
-    let mut times = [Vec::new(), Vec::new()];
-    for frame in 0..=PROBE_FRAMES {
-        let inputs = FrameInputs::new(1.0 + frame as f64 / 60.0, PROBE_SIZE, [0.0; 4]);
-        for (tracer, times) in tracers.iter_mut().zip(&mut times) {
-            let ms = timer.time_frame(gpu, tracer.as_mut(), &view, &inputs)?;
-            if frame > 0 {
-                times.push(ms);
-            }
-        }
-    }
-    let [fragment, compute] = times.map(|mut times| {
-        times.sort_by(f64::total_cmp);
-        median(&times)
-    });
-    Ok((fragment, compute))
+    let mut fragment = FragmentTracer::new(device, COMPUTE_FORMAT, options, source);
+    let mut compute = ComputeTracer::new(device, options, source);
+    let (times, _) = time_side_by_side(gpu, PROBE_SIZE, PROBE_FRAMES, &mut [&mut fragment, &mut compute])?;
+    Ok((median(&times[0]), median(&times[1])))
 }
 
 /// `options` with "auto" replaced by the pass chosen for `gpu`.

@@ -1,8 +1,8 @@
-//! Timing one frame of a tracer: GPU timestamps around its passes where the
-//! adapter has them and they can be trusted, wall time from submit to
-//! completion otherwise. The benchmark (`measure::bench`) and the choice of
-//! pass at start (`PASS = "auto"`, [`super::pass_choice`]) both time frames
-//! through it.
+//! Timing frames of tracers, one by one and side by side: GPU timestamps
+//! around a tracer's passes where the adapter has them and they can be
+//! trusted, wall time from submit to completion otherwise. The benchmark
+//! (`measure::bench`) and the choice of pass at start (`PASS = "auto"`,
+//! [`super::pass_choice`]) both time frames through it.
 
 use std::time::Instant;
 
@@ -95,10 +95,48 @@ impl FrameTimer {
     }
 }
 
+/// Frames rendered and thrown away before timing starts (pipeline
+/// compilation, caches, clocks).
+pub const WARM_UP_FRAMES: usize = 5;
+
+/// The time of the first frame, and the step between frames: 1/60 s, as in
+/// the window, so that a median is over real motion rather than one still.
+const START_TIME: f64 = 1.0;
+const TIME_STEP: f64 = 1.0 / 60.0;
+
+/// The sorted times in milliseconds of `frames` frames of each of
+/// `tracers` at `size`, after [`WARM_UP_FRAMES`], timed side by side: each
+/// frame time is drawn by every tracer in turn before the clock moves on,
+/// so that all of them see the same frames under the same conditions (a CPU
+/// device's load, a GPU's clocks). Returns how the times were taken too.
+pub fn time_side_by_side(
+    gpu: &Gpu,
+    size: (u32, u32),
+    frames: usize,
+    tracers: &mut [&mut dyn Tracer],
+) -> Result<(Vec<Vec<f64>>, TimingSource), TimingError> {
+    let view = timing_target(&gpu.device, size);
+    let timer = FrameTimer::new(gpu);
+    let mut times = vec![Vec::with_capacity(frames); tracers.len()];
+    for index in 0..WARM_UP_FRAMES + frames {
+        let inputs = FrameInputs::new(START_TIME + index as f64 * TIME_STEP, size, [0.0; 4]);
+        for (tracer, times) in tracers.iter_mut().zip(&mut times) {
+            let frame_ms = timer.time_frame(gpu, &mut **tracer, &view, &inputs)?;
+            if index >= WARM_UP_FRAMES {
+                times.push(frame_ms);
+            }
+        }
+    }
+    for times in &mut times {
+        times.sort_by(f64::total_cmp);
+    }
+    Ok((times, timer.source()))
+}
+
 /// A [`COMPUTE_FORMAT`] target of `size` that every tracer can draw into:
 /// the fragment passes as a render attachment, the compute entry points
 /// as a storage texture.
-pub fn timing_target(device: &wgpu::Device, size: (u32, u32)) -> wgpu::TextureView {
+fn timing_target(device: &wgpu::Device, size: (u32, u32)) -> wgpu::TextureView {
     let usage = wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::STORAGE_BINDING;
     create_frame_view(device, "timed frames", size, COMPUTE_FORMAT, usage)
 }
