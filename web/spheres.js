@@ -2,10 +2,11 @@
 // through WebGPU.
 //
 // The page loads ../shaders/raytracer.wgsl (the parts the native app is
-// built from, concatenated by the server), asks the server's /settings for the pipeline constants and live
-// options that its URL means (so the options are checked by the same code as
-// `--set`) and for the GPU interface (src/render/interface.rs: the uniform
-// block's layout, the passes, their targets, formats and bindings), and draws
+// built from, concatenated by the server), asks the server's /settings for
+// the pipeline constants and live options that its URL means (so the
+// options are checked by the same code as `--set`) and for the GPU
+// interface (src/render/interface.rs: the uniform block's layout, the
+// passes, their targets, formats and bindings), and draws
 // the shader's full-screen passes with Shadertoy's inputs fed as the native
 // host feeds them: resolution in physical pixels, time reduced modulo 2π,
 // iMouse with Shadertoy's signs.
@@ -157,8 +158,8 @@ async function createDevice() {
     }
   });
   // A software adapter (SwiftShader) is a CPU's SIMD, for which the shader
-  // has faster code (CPU_ADAPTER in shaders/raytracer/interface.wgsl), as the native
-  // host picks for lavapipe.
+  // has faster code (CPU_ADAPTER in shaders/raytracer/interface.wgsl), as
+  // the native host picks for lavapipe.
   const info = adapter.info || {};
   const cpu = Boolean(info.isFallbackAdapter ?? adapter.isFallbackAdapter);
   return { device, timestamps, cpu };
