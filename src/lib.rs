@@ -9,6 +9,7 @@
 //! | 1 | [`config`] | the options (one table), the TOML file, `--set`, live watching |
 //! | 1 | [`gpu`] | adapter and device, with errors a user can act on |
 //! | 1 | [`font`] | the system font the chart and the panel draw with |
+//! | 2 | [`budget`] | the frame budget: points of the trade, their errors, the controller |
 //! | 2 | [`render`] | the tracers, the renderer, offscreen frames, accumulation |
 //! | 3 | [`measure`] | the benchmark and its sweep, the f64 reference, frame comparison |
 //! | 3 | [`output`] | PNGs with their provenance |
@@ -21,6 +22,7 @@
 //! the two modules that report to a person, [`window`] and [`commands`],
 //! which use `anyhow`.
 
+pub mod budget;
 pub mod commands;
 pub mod config;
 pub mod font;

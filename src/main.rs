@@ -209,6 +209,15 @@ struct BenchArgs {
     /// The folder for the sweep's results.
     #[arg(long, value_name = "DIR")]
     out: Option<PathBuf>,
+    /// Measure the frame budget's error table into FILE: every configuration FRAME_BUDGET_MS chooses
+    /// from at render scales 0.25 to 2, FLIP against the converged reference at three instants, and
+    /// its time at --size (the shipped table is src/budget/error_table.csv, at 320x180).
+    #[arg(long, value_name = "FILE.csv", conflicts_with = "sweep")]
+    error_table: Option<PathBuf>,
+    /// Run the frame budget's controller at eight budgets over the error table's range, at the table's
+    /// size, and write DIR/budget.png (the chosen points against the table's front) and DIR/budget.md.
+    #[arg(long, value_name = "DIR", conflicts_with_all = ["sweep", "error_table"])]
+    budget_chart: Option<PathBuf>,
     /// Samples per pixel of the converged reference, as an N × N grid.
     #[arg(long, default_value_t = 12, value_name = "N", value_parser = clap::value_parser!(u32).range(2..=32))]
     reference_grid: u32,
@@ -290,6 +299,22 @@ fn run_bench(args: &BenchArgs) -> anyhow::Result<()> {
         );
         let out = args.out.as_deref().expect("clap requires --out with --sweep");
         return spheres::commands::bench::sweep(args.size, args.frames, args.reference_grid, out);
+    }
+    if let Some(path) = &args.error_table {
+        anyhow::ensure!(
+            args.options.shader.is_none() && args.options.set.is_empty() && args.options.config.is_none(),
+            "--error-table measures the built-in shader with the options it sets itself; leave out --shader, \
+             --set and --config"
+        );
+        return spheres::commands::bench::error_table(args.size, args.frames, args.reference_grid, path);
+    }
+    if let Some(dir) = &args.budget_chart {
+        anyhow::ensure!(
+            args.options.shader.is_none() && args.options.set.is_empty() && args.options.config.is_none(),
+            "--budget-chart starts every budget from the seed's options with the built-in shader; leave out \
+             --shader, --set and --config"
+        );
+        return spheres::commands::bench::budget_chart(args.frames, args.reference_grid, dir);
     }
     spheres::commands::bench::run(&BenchRequest {
         options: args.options.options()?,

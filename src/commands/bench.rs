@@ -10,7 +10,7 @@ use super::progress_bar;
 use crate::config::Options;
 use crate::gpu::Gpu;
 use crate::measure::bench::{self, Entry, NamedTracer};
-use crate::measure::sweep;
+use crate::measure::{budget_run, error_table, sweep};
 use crate::render::resolve_pass;
 use crate::render::WgslSource;
 
@@ -27,11 +27,19 @@ pub struct BenchRequest {
     pub glsl_files: Vec<PathBuf>,
 }
 
-/// Times the tracers and prints the report.
+/// Times the tracers and prints the report; with `FRAME_BUDGET_MS`, runs
+/// the budget's controller instead.
 pub fn run(request: &BenchRequest) -> anyhow::Result<()> {
     let gpu = Gpu::new()?;
     let (options, choice) = resolve_pass(&gpu, &request.options, &request.shader)?;
     let options = &options;
+    if options.frame_budget_ms > 0.0 {
+        anyhow::ensure!(
+            request.entries.is_empty() && request.glsl_files.is_empty(),
+            "FRAME_BUDGET_MS times the window's renderer at the points it chooses; leave out --entry and --glsl"
+        );
+        return run_budget(&gpu, options, request, &choice.reason);
+    }
     let chosen = request.entries.is_empty() && request.glsl_files.is_empty();
     let entries = if chosen { vec![Entry::chosen_by(options)] } else { request.entries.clone() };
     let mut tracers: Vec<NamedTracer> =
@@ -71,6 +79,47 @@ pub fn run(request: &BenchRequest) -> anyhow::Result<()> {
     Ok(())
 }
 
+/// `bench --set FRAME_BUDGET_MS=B`: the controller over the frames, its
+/// changes, the point it chose (as `--set` arguments for `spheres render`),
+/// that point's error from the error table and the median frame time.
+fn run_budget(gpu: &Gpu, options: &Options, request: &BenchRequest, pass: &str) -> anyhow::Result<()> {
+    let run = budget_run::run(gpu, options, &request.shader, request.size, request.frames as usize)?;
+    let table = crate::budget::ErrorTable::shipped();
+    println!("device: {}", gpu.adapter_description());
+    println!(
+        "size: {}x{}, FRAME_BUDGET_MS={}, {} frames after {} warm-up, timed by {}",
+        request.size.0,
+        request.size.1,
+        options.frame_budget_ms,
+        run.times_ms.len(),
+        bench::WARM_UP_FRAMES,
+        run.source.describe()
+    );
+    println!("pass: {pass}");
+    println!("start: {}", run.start.describe());
+    for change in &run.changes {
+        println!("after frame {:>3} ({:.2} ms): {}", change.frame, change.frame_ms, change.point.describe());
+    }
+    println!("chosen: {}", run.chosen.describe());
+    println!("chosen_set: {}", run.chosen.set_arguments().join(" "));
+    let (width, height) = table.size;
+    match run.error {
+        Some(error) => println!(
+            "error: FLIP mean {error:.4} (the error table's, measured at {width}x{height}: src/budget/error_table.csv)"
+        ),
+        None => println!("error: not in the error table (a start outside the budget's choices)"),
+    }
+    let timed = |count: usize| {
+        let tail = &run.times_ms[run.times_ms.len().saturating_sub(count)..];
+        let mut tail = tail.to_vec();
+        tail.sort_by(f64::total_cmp);
+        crate::render::median(&tail)
+    };
+    println!("last half median_ms: {:.3}", timed(run.times_ms.len() / 2));
+    println!("median_ms_per_frame: {:.3}", run.median_ms());
+    Ok(())
+}
+
 /// `bench --sweep`: the trade at `size`, written into `out`.
 pub fn sweep(size: (u32, u32), frames: u32, reference_grid: u32, out: &Path) -> anyhow::Result<()> {
     let gpu = Gpu::new()?;
@@ -94,6 +143,43 @@ pub fn sweep(size: (u32, u32), frames: u32, reference_grid: u32, out: &Path) -> 
     let device = gpu.adapter_description();
     let written = sweep::write_outputs(out, &rows, &device, reference_grid)?;
     print!("{}", sweep::markdown_table(&rows, &device, reference_grid));
+    for path in written {
+        eprintln!("wrote {}", path.display());
+    }
+    Ok(())
+}
+
+/// `bench --error-table FILE`: the frame budget's error table at `size`.
+pub fn error_table(size: (u32, u32), frames: u32, reference_grid: u32, path: &Path) -> anyhow::Result<()> {
+    let gpu = Gpu::new()?;
+    let steps = crate::budget::Config::choices().len() * error_table::SCALES.len() + error_table::INSTANTS.len();
+    let bar = progress_bar(steps as u64, "{msg}");
+    let rows = error_table::measure(&gpu, size, reference_grid, frames as usize, |step| {
+        bar.inc(1);
+        bar.set_message(step.to_string());
+    })?;
+    bar.finish_and_clear();
+    let shown = path.display().to_string();
+    let text = error_table::csv_text(&rows, &shown, size, reference_grid, frames as usize, &gpu.adapter_description());
+    std::fs::write(path, text).with_context(|| format!("cannot write {}", path.display()))?;
+    eprintln!("wrote {} ({} rows)", path.display(), rows.len());
+    Ok(())
+}
+
+/// `bench --budget-chart DIR`: the controller at eight budgets, its chosen
+/// points against the error table's front.
+pub fn budget_chart(frames: u32, reference_grid: u32, dir: &Path) -> anyhow::Result<()> {
+    let gpu = Gpu::new()?;
+    let budgets = budget_run::chart_budgets(crate::budget::ErrorTable::shipped(), 8);
+    let bar = progress_bar(budgets.len() as u64 + error_table::INSTANTS.len() as u64, "{msg}");
+    let runs = budget_run::chart_runs(&gpu, &budgets, frames as usize, reference_grid, |step| {
+        bar.inc(1);
+        bar.set_message(step.to_string());
+    })?;
+    bar.finish_and_clear();
+    let device = gpu.adapter_description();
+    let written = budget_run::write_chart(dir, &runs, &device)?;
+    print!("{}", budget_run::markdown_table(&runs, &device));
     for path in written {
         eprintln!("wrote {}", path.display());
     }

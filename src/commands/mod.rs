@@ -17,3 +17,15 @@ pub(crate) fn progress_bar(length: u64, message: &str) -> indicatif::ProgressBar
     .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar());
     indicatif::ProgressBar::new(length).with_style(style)
 }
+
+/// Says on stderr that `render` and `record` draw the options as set: the
+/// frame budget chooses points only in the window and `bench` (the point
+/// it chose is in the other keys of a screenshot's command).
+fn note_budget_not_applied(options: &crate::config::Options, command: &str) {
+    if options.frame_budget_ms > 0.0 {
+        eprintln!(
+            "note: FRAME_BUDGET_MS = {} applies to the window and bench; {command} draws the other keys as set",
+            options.frame_budget_ms
+        );
+    }
+}

@@ -117,6 +117,7 @@ pub enum Recorded {
 /// done or `stop` is set.
 pub fn run(request: &RecordRequest, stop: &AtomicBool) -> anyhow::Result<Recorded> {
     let (count, step) = request.frames()?;
+    super::note_budget_not_applied(&request.options, "record");
     let target = ClipTarget::from_out(&request.out)?;
     let settings = ClipSettings { size: request.size, fps: request.fps, crf: request.crf, comment: request.command() };
     let gpu = Gpu::new()?;

@@ -24,6 +24,7 @@ pub struct RenderRequest {
 
 /// Renders the frame, writes the PNG and says so on stderr.
 pub fn run(request: &RenderRequest) -> anyhow::Result<()> {
+    super::note_budget_not_applied(&request.options, "render");
     let gpu = Gpu::new()?;
     let RenderRequest { shader, inputs, .. } = request;
     let (options, _) = resolve_pass(&gpu, &request.options, shader)?;

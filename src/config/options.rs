@@ -157,7 +157,7 @@ option_table! {
             field: render_scale: f64 = 1.0,
             kind: ValueKind::Number { min: 0.25, max: 2.0 },
             reaches: Host,
-            help: "Window: trace at this fraction of the window's width and height and scale to the window (0.5 traces a quarter of the pixels, for slow adapters; above 1 traces more and filters down); render and record keep their --size",
+            help: "Trace at this fraction of the frame's width and height and filter onto the frame (0.5 traces a quarter of the pixels, for slow adapters; above 1 traces more and filters down); the window, render, record and bench keep their size",
         }
         PRESENT_MODE {
             field: present_mode: PresentMode = "vsync",
@@ -171,11 +171,17 @@ option_table! {
             reaches: Host,
             help: "Window: draw at most this many frames per second; 0 draws as fast as the present mode allows",
         }
+        FRAME_BUDGET_MS {
+            field: frame_budget_ms: f64 = 0.0,
+            kind: ValueKind::Number { min: 0.0, max: 10000.0 },
+            reaches: Host,
+            help: "Window and bench: keep each frame within this many milliseconds, choosing the samples per pixel, DEPTH and RENDER_SCALE with the lowest measured error that fits (docs/tradeoff.md); 0 draws exactly the configured frame",
+        }
         PASS {
             field: pass: TracePass = "auto",
             kind: TracePass::KIND,
             reaches: Host,
-            help: "How frames are traced: \"fragment\" is the product's full-screen fragment pass, \"compute\" the same shader functions from a compute entry point, then copied to the target (32 times faster on an H100, 1.1 to 1.3 times slower on lavapipe); \"auto\" takes the one this adapter runs faster, from a table of measured adapters or a short timing at start (the window's title and `spheres bench` say which)",
+            help: "How frames are traced: \"fragment\" is the product's full-screen fragment pass, \"compute\" the same shader functions from a compute entry point, written into the target where it is a storage texture, else copied onto it (32 times faster on an H100, 1.1 to 1.3 times slower on lavapipe); \"auto\" takes the one this adapter runs faster, from a table of measured adapters or a short timing at start (the window's title and `spheres bench` say which)",
         }
     }
     internal {

@@ -7,7 +7,8 @@ use crate::config::{AntialiasingMode, Options};
 use crate::gpu::Gpu;
 use crate::render::{
     median, time_side_by_side, AdaptiveComputeTracer, AdaptiveTracer, ComputeTracer, FragmentTracer, GlslError,
-    OffscreenError, Renderer, ShadertoyHost, TimingError, TimingSource, Tracer, TracerKind, WgslSource, COMPUTE_FORMAT,
+    OffscreenError, Renderer, ShadertoyHost, Target, TimingError, TimingSource, Tracer, TracerKind, WgslSource,
+    COMPUTE_FORMAT,
 };
 
 /// The built-in tracers `spheres bench --entry` names.
@@ -28,9 +29,10 @@ pub enum Entry {
     /// Adaptive antialiasing in compute form (`PASS = "compute"`): the
     /// probe, the listing and the full path over the list; all three timed.
     AdaptiveCompute,
-    /// What the window draws each frame: the tracer that the options and
-    /// `PASS` choose, onto an 8-bit target as onto the window's surface, the
-    /// compute pass's copy onto it included.
+    /// What the window draws each frame: the renderer with the tracer that
+    /// the options and `PASS` choose, `RENDER_SCALE` included, onto an 8-bit
+    /// storage-capable target as onto a surface that allows storage (the
+    /// compute pass writes it without a copy; docs/speed.md).
     Window,
     /// Not the port: the original's algorithm restated in GLSL
     /// (`shaders/original.glsl`) through the Shadertoy host.
@@ -76,7 +78,7 @@ impl Entry {
             Entry::Adaptive => Box::new(AdaptiveTracer::new(device, COMPUTE_FORMAT, &adaptive(options), source)),
             Entry::Compute => Box::new(ComputeTracer::new(device, options, source)),
             Entry::AdaptiveCompute => Box::new(AdaptiveComputeTracer::new(device, &adaptive(options), source)),
-            Entry::Window => Box::new(Renderer::new(device, COMPUTE_FORMAT, options, source)),
+            Entry::Window => Box::new(Renderer::onto(device, Target::storage(COMPUTE_FORMAT), options, source)),
             Entry::Glsl => Box::new(ShadertoyHost::original(device, COMPUTE_FORMAT, options)),
         }
     }

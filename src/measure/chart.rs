@@ -1,5 +1,6 @@
 //! A chart of time per frame against error, the Pareto front marked: the
-//! sweep's picture of the trade, drawn from plain points.
+//! sweep's picture of the trade, and the frame budget's chosen points
+//! against its error table's front, drawn from plain points.
 //!
 //! Drawn with plotters into a buffer, its text in DejaVu Sans (see
 //! [`crate::font`]), and written as a PNG by the `image` crate the rest of
@@ -18,8 +19,18 @@ pub struct ChartPoint {
     pub time_ms: f64,
     /// FLIP mean against the converged reference.
     pub error: f64,
-    /// On the Pareto front: drawn red and joined by the front's line.
-    pub on_front: bool,
+    pub marker: Marker,
+}
+
+/// How a point is drawn.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Marker {
+    /// On the Pareto front: red, joined by the front's line.
+    Front,
+    /// Off the front: blue.
+    Other,
+    /// Chosen by the frame budget: a larger green dot.
+    Chosen,
 }
 
 /// Why the chart could not be drawn.
@@ -96,7 +107,8 @@ fn draw_into(pixels: &mut [u8], points: &[(&ChartPoint, f64, f64)], title: &str)
         .label_style(("sans-serif", 14))
         .draw()?;
 
-    let mut front: Vec<(f64, f64)> = points.iter().filter(|p| p.0.on_front).map(|p| (p.1, p.2)).collect();
+    let mut front: Vec<(f64, f64)> =
+        points.iter().filter(|p| p.0.marker == Marker::Front).map(|p| (p.1, p.2)).collect();
     front.sort_by(|a, b| a.0.total_cmp(&b.0));
     chart
         .draw_series(LineSeries::new(front, ShapeStyle::from(&RED).stroke_width(2)))?
@@ -110,11 +122,15 @@ fn draw_into(pixels: &mut [u8], points: &[(&ChartPoint, f64, f64)], title: &str)
         })
         .collect();
     for ((point, time, error), label_y) in points.iter().zip(place_labels(&anchors)) {
-        let colour = if point.on_front { RED } else { BLUE };
+        let (colour, radius) = match point.marker {
+            Marker::Front => (RED, 5),
+            Marker::Other => (BLUE, 5),
+            Marker::Chosen => (RGBColor(0, 150, 60), 8),
+        };
         // A label moved up is tied to its dot by a thin line.
         let leader = if label_y < LABEL_BESIDE { vec![(0, 0), (6, label_y + LABEL_LINE / 2)] } else { vec![] };
         let marker = EmptyElement::at((*time, *error))
-            + Circle::new((0, 0), 5, colour.filled())
+            + Circle::new((0, 0), radius, colour.filled())
             + PathElement::new(leader, colour.mix(0.5).stroke_width(1))
             + Text::new(point.label.clone(), (8, label_y), ("sans-serif", 13).into_font().color(&BLACK));
         chart.draw_series(std::iter::once(marker))?;
@@ -155,6 +171,23 @@ fn place_labels(anchors: &[(i32, i32, i32)]) -> Vec<i32> {
             }
             placed.push((left, y + offset, left + width, y + offset + LABEL_LINE));
             offset
+        })
+        .collect()
+}
+
+/// Which of `points` (time, error) no other point beats on both: none is
+/// as fast or faster and as exact or more, and better in one.
+pub fn pareto_flags(points: &[(f64, f64)]) -> Vec<bool> {
+    points
+        .iter()
+        .enumerate()
+        .map(|(index, &(time, error))| {
+            !points.iter().enumerate().any(|(other, &(other_time, other_error))| {
+                other != index
+                    && other_time <= time
+                    && other_error <= error
+                    && (other_time < time || other_error < error)
+            })
         })
         .collect()
 }

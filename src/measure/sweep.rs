@@ -191,16 +191,14 @@ pub fn run(
 
 /// Marks the rows that no other row beats on both time and FLIP mean.
 pub fn mark_pareto_front(rows: &mut [SweepRow]) {
-    let points: Vec<(usize, f64, f32)> = rows
+    let measured: Vec<(usize, (f64, f64))> = rows
         .iter()
         .enumerate()
-        .filter_map(|(index, row)| row.error.map(|error| (index, row.timing.median_ms, error.flip_mean)))
+        .filter_map(|(index, row)| row.error.map(|error| (index, (row.timing.median_ms, f64::from(error.flip_mean)))))
         .collect();
-    for &(index, time, flip) in &points {
-        let dominated = points.iter().any(|&(other, other_time, other_flip)| {
-            other != index && other_time <= time && other_flip <= flip && (other_time < time || other_flip < flip)
-        });
-        rows[index].pareto = !dominated;
+    let points: Vec<(f64, f64)> = measured.iter().map(|(_, point)| *point).collect();
+    for ((index, _), on_front) in measured.iter().zip(chart::pareto_flags(&points)) {
+        rows[*index].pareto = on_front;
     }
 }
 
@@ -234,7 +232,7 @@ pub fn chart_points(rows: &[SweepRow]) -> Vec<ChartPoint> {
                 label: row.case.name.clone(),
                 time_ms: row.timing.median_ms,
                 error: f64::from(error.flip_mean),
-                on_front: row.pareto,
+                marker: if row.pareto { chart::Marker::Front } else { chart::Marker::Other },
             })
         })
         .collect()

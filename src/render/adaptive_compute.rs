@@ -84,9 +84,16 @@ fn list_entry(binding: u32, read_only: bool) -> wgpu::BindGroupLayoutEntry {
 }
 
 impl AdaptiveComputeTracer {
-    /// `options` must ask for adaptive antialiasing (see [`super::adapts`]).
+    /// `options` must ask for adaptive antialiasing (see [`super::adapts`]);
+    /// writes [`COMPUTE_FORMAT`] targets.
     pub fn new(device: &wgpu::Device, options: &Options, source: &WgslSource) -> Self {
-        let module = source.create_module(device);
+        Self::writing(device, options, source, COMPUTE_FORMAT)
+    }
+
+    /// Writes frames of `format`: [`COMPUTE_FORMAT`] or
+    /// [`super::interface::SCALED_FORMAT`].
+    pub fn writing(device: &wgpu::Device, options: &Options, source: &WgslSource, format: wgpu::TextureFormat) -> Self {
+        let module = source.create_module_writing(device, format);
         let constants = shader::pipeline_constants(options, device);
         let uniform_size = std::mem::size_of::<FrameUniforms>();
         let uniform = uniform_layout_entry(wgpu::ShaderStages::COMPUTE, uniform_size);
@@ -95,7 +102,7 @@ impl AdaptiveComputeTracer {
         };
         let probe_layout =
             layout("adaptive compute probe", &[uniform, storage_texture_entry(PROBE_TARGET.slot, PROBE_FORMAT)]);
-        let frame = storage_texture_entry(COMPUTE_TARGET.slot, COMPUTE_FORMAT);
+        let frame = storage_texture_entry(COMPUTE_TARGET.slot, format);
         let resolve_entries = [uniform, frame, probes_entry(), list_entry(FULL_PATH_LIST.slot, false)];
         let resolve_layout = layout("adaptive compute resolve", &resolve_entries);
         let full_entries = [uniform, frame, probes_entry(), list_entry(LISTED_PIXELS.slot, true)];

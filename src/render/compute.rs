@@ -30,8 +30,15 @@ pub struct ComputeTracer {
 }
 
 impl ComputeTracer {
+    /// Writes [`COMPUTE_FORMAT`] targets.
     pub fn new(device: &wgpu::Device, options: &Options, source: &WgslSource) -> Self {
-        let module = source.create_module(device);
+        Self::writing(device, options, source, COMPUTE_FORMAT)
+    }
+
+    /// Writes storage textures of `format`: [`COMPUTE_FORMAT`] or
+    /// [`super::interface::SCALED_FORMAT`].
+    pub fn writing(device: &wgpu::Device, options: &Options, source: &WgslSource, format: wgpu::TextureFormat) -> Self {
+        let module = source.create_module_writing(device, format);
         let layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
             label: Some("compute tracer layout"),
             entries: &[
@@ -40,7 +47,7 @@ impl ComputeTracer {
                     COMPUTE_TARGET.slot,
                     wgpu::ShaderStages::COMPUTE,
                     wgpu::StorageTextureAccess::WriteOnly,
-                    COMPUTE_FORMAT,
+                    format,
                 ),
             ],
         });

@@ -41,6 +41,25 @@ pub const BINDINGS: [Binding; 7] =
 /// The storage format the compute entry points write (WGSL `rgba8unorm`).
 pub const COMPUTE_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba8Unorm;
 
+/// What a frame traced at a `RENDER_SCALE` other than 1 is drawn into
+/// before it is filtered onto the target: unclamped half floats, so that
+/// the filter averages the shader's values as a pixel's own samples are
+/// averaged (a white wall's highlights above 1 included) and the frame is
+/// rounded to 8 bits once, on the target.
+pub const SCALED_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba16Float;
+
+/// The WGSL name of a storage format the compute entry points can write:
+/// [`COMPUTE_FORMAT`], as the shader declares `compute_target`, or
+/// [`SCALED_FORMAT`], which the module is built with instead where a
+/// scaled frame is traced by compute.
+pub fn compute_storage_name(format: wgpu::TextureFormat) -> Option<&'static str> {
+    match format {
+        COMPUTE_FORMAT => Some("rgba8unorm"),
+        SCALED_FORMAT => Some("rgba16float"),
+        _ => None,
+    }
+}
+
 /// What adaptive antialiasing's probe pass writes and its resolve reads:
 /// colour bits and the path word.
 pub const PROBE_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba32Uint;

@@ -21,6 +21,7 @@ mod pass_choice;
 mod pixels;
 mod plan;
 mod renderer;
+mod scale;
 pub mod shader;
 mod shadertoy;
 mod texture;
@@ -39,10 +40,13 @@ pub use full_screen::{draw_full_screen, full_screen_pipeline};
 pub use offscreen::{render_frame, OffscreenError, OffscreenRenderer, LINEAR_FORMAT, OFFSCREEN_FORMAT};
 pub use pass_choice::{resolve_pass, PassChoice, PassInForce};
 pub use pixels::linear_to_rgba8;
-pub use plan::{adapts, RenderPlan, TracerKind};
+pub use plan::{adapts, RenderPlan, Target, TracerKind};
 pub use renderer::Renderer;
+pub use scale::traced_size;
 pub use shader::{ShaderError, WgslSource};
 pub use shadertoy::{GlslError, ShadertoyHost, ORIGINAL_GLSL};
 pub use texture::create_frame_view;
-pub use timing::{median, time_side_by_side, FrameTimer, TimingError, TimingSource, WARM_UP_FRAMES};
+pub use timing::{
+    median, time_side_by_side, timed_frame_inputs, timing_target, FrameTimer, TimingError, TimingSource, WARM_UP_FRAMES,
+};
 pub use tracer::{PassTimestamps, Tracer};

@@ -6,7 +6,7 @@
 use super::shader::WgslSource;
 use super::texture::create_frame_texture;
 use super::tracer::Tracer;
-use super::{FrameInputs, Renderer};
+use super::{FrameInputs, Renderer, Target};
 use crate::config::Options;
 use crate::gpu::Gpu;
 
@@ -82,14 +82,14 @@ impl OffscreenRenderer {
         if width == 0 || height == 0 || width > max || height > max {
             return Err(OffscreenError::BadSize { width, height, max });
         }
-        let renderer = Renderer::new(&gpu.device, format, options, source);
-        let texture = create_frame_texture(
-            &gpu.device,
-            "offscreen frame",
-            (width, height),
-            format,
-            wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::COPY_SRC,
-        );
+        // The 8-bit target is the compute pass's format: it writes it directly.
+        let target = if format == OFFSCREEN_FORMAT { Target::storage(format) } else { Target::attachment(format) };
+        let renderer = Renderer::onto(&gpu.device, target, options, source);
+        let mut usage = wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::COPY_SRC;
+        if target.storage {
+            usage |= wgpu::TextureUsages::STORAGE_BINDING;
+        }
+        let texture = create_frame_texture(&gpu.device, "offscreen frame", (width, height), format, usage);
         let view = texture.create_view(&wgpu::TextureViewDescriptor::default());
         let pixel_bytes = format.block_copy_size(None).expect("a colour format");
         let padded_row_bytes = (width * pixel_bytes).div_ceil(ROW_ALIGNMENT) * ROW_ALIGNMENT;

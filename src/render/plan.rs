@@ -15,9 +15,38 @@ use super::adaptive_compute::AdaptiveComputeTracer;
 use super::compute::ComputeTracer;
 use super::compute_copy::ComputeCopyTracer;
 use super::fragment::FragmentTracer;
+use super::interface::{compute_storage_name, COMPUTE_FORMAT};
 use super::shader::{self, WgslSource};
 use super::tracer::Tracer;
 use crate::config::{AntialiasingMode, Options, TracePass};
+
+/// What a renderer draws onto: the format, and whether the target may be
+/// bound as a storage texture. The compute pass writes such a target of
+/// its own format directly; any other target gets its frame through the
+/// copy pass.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Target {
+    pub format: wgpu::TextureFormat,
+    pub storage: bool,
+}
+
+impl Target {
+    /// A target drawn into as a render attachment only (a window's surface).
+    pub fn attachment(format: wgpu::TextureFormat) -> Self {
+        Self { format, storage: false }
+    }
+
+    /// A target with `STORAGE_BINDING` usage as well.
+    pub fn storage(format: wgpu::TextureFormat) -> Self {
+        Self { format, storage: true }
+    }
+
+    /// Whether the compute entry points can write it as it is: a storage
+    /// texture of a format they write (see `compute_storage_name`).
+    pub fn takes_compute_writes(self) -> bool {
+        self.storage && compute_storage_name(self.format).is_some()
+    }
+}
 
 /// Which tracer draws the frames.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -34,13 +63,14 @@ pub enum TracerKind {
 
 impl TracerKind {
     /// The tracer for `options` (their `PASS` already resolved: "auto" is
-    /// taken as the fragment pass) drawing onto `target_format`. A float
-    /// target always gets a fragment pass: it exists to see the shader's
-    /// values before rounding, and the compute pass stores them in 8 bits.
+    /// taken as the fragment pass) drawing onto `target_format`. The
+    /// 32-bit float target always gets a fragment pass: it exists to see the
+    /// shader's values exactly, which no compute format holds; the half
+    /// floats of a scaled frame ([`super::interface::SCALED_FORMAT`]) the
+    /// compute pass writes.
     pub fn choose(options: &Options, target_format: wgpu::TextureFormat) -> Self {
-        // RGBA or BGRA in 8 bits: 4 bytes a pixel; the float targets have more.
-        let finer_than_8_bits = target_format.block_copy_size(None).is_some_and(|bytes| bytes > 4);
-        let compute = options.pass == TracePass::Compute && !finer_than_8_bits;
+        let full_floats = target_format.block_copy_size(None).is_some_and(|bytes| bytes > 8);
+        let compute = options.pass == TracePass::Compute && !full_floats;
         match (adapts(options), compute) {
             (true, true) => Self::AdaptiveCompute,
             (true, false) => Self::Adaptive,
@@ -79,45 +109,54 @@ pub struct RenderPlan {
     pub sharing: Option<FullPathSharing>,
     /// The shader's pipeline constants (see [`shader::pipeline_constants`]).
     pub constants: Vec<(&'static str, f64)>,
+    /// Whether a compute tracer writes the target itself (no copy pass).
+    pub direct: bool,
+    /// What the tracer draws onto: the caller's target, or at a render
+    /// scale other than 1 the renderer's scaled frame.
+    pub target: Target,
 }
 
 impl RenderPlan {
-    /// The plan for `options` (their `PASS` resolved) onto `target_format`
-    /// on `device`.
-    pub fn new(device: &wgpu::Device, target_format: wgpu::TextureFormat, options: &Options) -> Self {
-        let tracer = TracerKind::choose(options, target_format);
+    /// The plan for `options` (their `PASS` resolved) onto `target` on
+    /// `device`.
+    pub fn new(device: &wgpu::Device, target: Target, options: &Options) -> Self {
+        let tracer = TracerKind::choose(options, target.format);
         let sharing = match tracer {
             TracerKind::Adaptive => Some(FullPathSharing::for_device(device)),
             // The compute form lists the full path's pixels instead.
             TracerKind::AdaptiveCompute => Some(FullPathSharing::Quad),
             TracerKind::Fragment | TracerKind::Compute => None,
         };
-        Self { tracer, sharing, constants: shader::pipeline_constants(options, device) }
+        let compute = matches!(tracer, TracerKind::Compute | TracerKind::AdaptiveCompute);
+        let direct = compute && target.takes_compute_writes();
+        Self { tracer, sharing, constants: shader::pipeline_constants(options, device), direct, target }
     }
 
     /// Builds the plan's tracer: `options` must be the ones it was made of,
     /// up to what it leaves out (the live options set the tracer's first
     /// uniforms).
-    pub fn build(
-        &self,
-        device: &wgpu::Device,
-        target_format: wgpu::TextureFormat,
-        options: &Options,
-        source: &WgslSource,
-    ) -> Box<dyn Tracer> {
+    pub fn build(&self, device: &wgpu::Device, options: &Options, source: &WgslSource) -> Box<dyn Tracer> {
+        let target_format = self.target.format;
+        // The compute tracers write the target's format where they write it
+        // directly, else their own 8-bit texture, copied.
+        let writes = if self.direct { target_format } else { COMPUTE_FORMAT };
         match self.tracer {
             TracerKind::Fragment => Box::new(FragmentTracer::new(device, target_format, options, source)),
             TracerKind::Adaptive => {
                 let sharing = self.sharing.unwrap_or(FullPathSharing::Quad);
                 Box::new(AdaptiveTracer::with_sharing(device, target_format, options, source, sharing))
             }
-            TracerKind::Compute => {
-                let tracer = Box::new(ComputeTracer::new(device, options, source));
-                Box::new(ComputeCopyTracer::new(device, target_format, tracer))
-            }
-            TracerKind::AdaptiveCompute => {
-                let tracer = Box::new(AdaptiveComputeTracer::new(device, options, source));
-                Box::new(ComputeCopyTracer::new(device, target_format, tracer))
+            TracerKind::Compute | TracerKind::AdaptiveCompute => {
+                let tracer: Box<dyn Tracer> = if self.tracer == TracerKind::Compute {
+                    Box::new(ComputeTracer::writing(device, options, source, writes))
+                } else {
+                    Box::new(AdaptiveComputeTracer::writing(device, options, source, writes))
+                };
+                if self.direct {
+                    tracer
+                } else {
+                    Box::new(ComputeCopyTracer::new(device, target_format, tracer))
+                }
             }
         }
     }
@@ -153,6 +192,15 @@ impl RenderPlan {
             }
             _ => {}
         }
+        match self.tracer {
+            TracerKind::Compute | TracerKind::AdaptiveCompute if self.direct => reasons
+                .push("written straight into the target, a storage texture the compute pass can write".to_string()),
+            TracerKind::Compute | TracerKind::AdaptiveCompute => reasons.push(
+                "copied onto the target by a full-screen pass: it is no storage texture the compute pass can write"
+                    .to_string(),
+            ),
+            _ => {}
+        }
         reasons
     }
 
@@ -163,15 +211,23 @@ impl RenderPlan {
             Some(FullPathSharing::Quad) if self.tracer == TracerKind::Adaptive => ", full path shared by quad",
             _ => "",
         };
-        format!("{}{sharing}", self.tracer.name())
+        let copy = match self.tracer {
+            TracerKind::Compute | TracerKind::AdaptiveCompute if self.direct => ", written directly",
+            TracerKind::Compute | TracerKind::AdaptiveCompute => ", copied onto the target",
+            _ => "",
+        };
+        format!("{}{sharing}{copy}", self.tracer.name())
     }
 
     /// What differs from `earlier`, in words: the tracer and every pipeline
     /// constant that changed (`DEPTH 3 → 4`).
     pub fn changes_from(&self, earlier: &RenderPlan) -> String {
         let mut changes = Vec::new();
-        if self.tracer != earlier.tracer || self.sharing != earlier.sharing {
+        if self.tracer != earlier.tracer || self.sharing != earlier.sharing || self.direct != earlier.direct {
             changes.push(format!("tracer {} → {}", earlier.describe(), self.describe()));
+        }
+        if self.target != earlier.target {
+            changes.push(format!("target {:?} → {:?}", earlier.target.format, self.target.format));
         }
         for (name, value) in &self.constants {
             let before = earlier.constants.iter().find(|(other, _)| other == name).map(|(_, value)| *value);

@@ -12,7 +12,9 @@
 
 use std::time::Instant;
 
-use super::plan::RenderPlan;
+use super::interface::SCALED_FORMAT;
+use super::plan::{RenderPlan, Target};
+use super::scale::{traced_size, Scaler};
 use super::shader::{ShaderError, WgslSource};
 use super::tracer::{PassTimestamps, Tracer};
 use super::{FrameInputs, LiveUniforms};
@@ -27,7 +29,7 @@ const KEPT_TRACERS: usize = 3;
 /// one shader.
 pub struct Renderer {
     device: wgpu::Device,
-    target_format: wgpu::TextureFormat,
+    target: Target,
     options: Options,
     source: WgslSource,
     plan: RenderPlan,
@@ -39,6 +41,8 @@ pub struct Renderer {
     kept: Vec<(RenderPlan, Box<dyn Tracer>)>,
     /// How many tracers were built so far, the first included.
     builds: usize,
+    /// The frame traced at `RENDER_SCALE`, when that is not 1.
+    scaler: Scaler,
 }
 
 impl Renderer {
@@ -54,12 +58,18 @@ impl Renderer {
         options: &Options,
         source: &WgslSource,
     ) -> Self {
-        let plan = RenderPlan::new(device, target_format, options);
+        Self::onto(device, Target::attachment(target_format), options, source)
+    }
+
+    /// Like [`Self::new`], onto `target`: a storage-capable target of the
+    /// compute format is written by the compute pass without its copy.
+    pub fn onto(device: &wgpu::Device, target: Target, options: &Options, source: &WgslSource) -> Self {
+        let plan = RenderPlan::new(device, frame_target(target, options), options);
         let why = format!("the first frame ({})", plan.reasons(options).join("; "));
-        let tracer = build_logged(device, target_format, &plan, options, source, &why);
+        let tracer = build_logged(device, &plan, options, source, &why);
         Self {
             device: device.clone(),
-            target_format,
+            target,
             options: *options,
             source: source.clone(),
             plan,
@@ -67,6 +77,7 @@ impl Renderer {
             live: LiveUniforms::of(options),
             kept: Vec::new(),
             builds: 1,
+            scaler: Scaler::new(device, target.format),
         }
     }
 
@@ -92,7 +103,7 @@ impl Renderer {
     pub fn set_shader(&mut self, source: &WgslSource) -> Result<(), ShaderError> {
         let scope = self.device.push_error_scope(wgpu::ErrorFilter::Validation);
         let why = format!("the shader {}", source.path());
-        let mut tracer = build_logged(&self.device, self.target_format, &self.plan, &self.options, source, &why);
+        let mut tracer = build_logged(&self.device, &self.plan, &self.options, source, &why);
         tracer.set_live(&self.live);
         if let Some(error) = pollster::block_on(scope.pop()) {
             return Err(ShaderError::Refused { path: source.path().to_string(), message: error.to_string() });
@@ -108,7 +119,7 @@ impl Renderer {
     /// at once, and the tracer of their plan where that changed, kept from
     /// earlier or built now.
     pub fn set_options(&mut self, options: &Options) {
-        let plan = RenderPlan::new(&self.device, self.target_format, options);
+        let plan = RenderPlan::new(&self.device, frame_target(self.target, options), options);
         if plan != self.plan {
             let why = plan.changes_from(&self.plan);
             let tracer = match self.kept.iter().position(|(kept, _)| *kept == plan) {
@@ -118,7 +129,7 @@ impl Renderer {
                 }
                 None => {
                     self.builds += 1;
-                    build_logged(&self.device, self.target_format, &plan, options, &self.source, &why)
+                    build_logged(&self.device, &plan, options, &self.source, &why)
                 }
             };
             let earlier = std::mem::replace(&mut self.plan, plan);
@@ -133,20 +144,29 @@ impl Renderer {
     }
 }
 
+/// What the tracer draws onto for `options`: the renderer's target, or at
+/// a `RENDER_SCALE` other than 1 the scaled frame ([`SCALED_FORMAT`]).
+fn frame_target(target: Target, options: &Options) -> Target {
+    if options.render_scale == 1.0 {
+        target
+    } else {
+        Target::storage(SCALED_FORMAT)
+    }
+}
+
 /// Builds `plan`'s tracer and logs one line that says what, why and how
 /// long it took.
 fn build_logged(
     device: &wgpu::Device,
-    target_format: wgpu::TextureFormat,
     plan: &RenderPlan,
     options: &Options,
     source: &WgslSource,
     why: &str,
 ) -> Box<dyn Tracer> {
     let started = Instant::now();
-    let tracer = plan.build(device, target_format, options, source);
+    let tracer = plan.build(device, options, source);
     let ms = started.elapsed().as_secs_f64() * 1000.0;
-    log::info!("built tracer {} onto {target_format:?} for {why} in {ms:.0} ms", plan.describe());
+    log::info!("built tracer {} onto {:?} for {why} in {ms:.0} ms", plan.describe(), plan.target.format);
     tracer
 }
 
@@ -156,7 +176,9 @@ impl Tracer for Renderer {
         self.tracer.set_live(live);
     }
 
-    /// Whichever tracer the plan chose.
+    /// Whichever tracer the plan chose, into `target` or, at a
+    /// `RENDER_SCALE` other than 1, into a texture of the scaled size that
+    /// is then filtered onto `target` (the timestamps bracket the tracer).
     fn encode(
         &mut self,
         queue: &wgpu::Queue,
@@ -165,6 +187,13 @@ impl Tracer for Renderer {
         inputs: &FrameInputs,
         timestamps: Option<PassTimestamps<'_>>,
     ) {
-        self.tracer.encode(queue, encoder, target, inputs, timestamps);
+        let traced = traced_size(inputs.size, self.options.render_scale);
+        if traced == inputs.size {
+            self.tracer.encode(queue, encoder, target, inputs, timestamps);
+        } else {
+            let scaled = FrameInputs { size: traced, ..*inputs };
+            self.tracer.encode(queue, encoder, self.scaler.target(traced), &scaled, timestamps);
+            self.scaler.draw(queue, encoder, target, inputs.size);
+        }
     }
 }

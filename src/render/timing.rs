@@ -119,7 +119,7 @@ pub fn time_side_by_side(
     let timer = FrameTimer::new(gpu);
     let mut times = vec![Vec::with_capacity(frames); tracers.len()];
     for index in 0..WARM_UP_FRAMES + frames {
-        let inputs = FrameInputs::new(START_TIME + index as f64 * TIME_STEP, size, [0.0; 4]);
+        let inputs = timed_frame_inputs(index, size);
         for (tracer, times) in tracers.iter_mut().zip(&mut times) {
             let frame_ms = timer.time_frame(gpu, &mut **tracer, &view, &inputs)?;
             if index >= WARM_UP_FRAMES {
@@ -133,10 +133,15 @@ pub fn time_side_by_side(
     Ok((times, timer.source()))
 }
 
+/// The inputs of the timed frame `index` (warm-up included) at `size`.
+pub fn timed_frame_inputs(index: usize, size: (u32, u32)) -> FrameInputs {
+    FrameInputs::new(START_TIME + index as f64 * TIME_STEP, size, [0.0; 4])
+}
+
 /// A [`COMPUTE_FORMAT`] target of `size` that every tracer can draw into:
 /// the fragment passes as a render attachment, the compute entry points
 /// as a storage texture.
-fn timing_target(device: &wgpu::Device, size: (u32, u32)) -> wgpu::TextureView {
+pub fn timing_target(device: &wgpu::Device, size: (u32, u32)) -> wgpu::TextureView {
     let usage = wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::STORAGE_BINDING;
     create_frame_view(device, "timed frames", size, COMPUTE_FORMAT, usage)
 }

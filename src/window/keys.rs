@@ -33,6 +33,8 @@ pub enum Action {
     ToggleAntialiasingDebug,
     DepthUp,
     DepthDown,
+    /// `FRAME_BUDGET_MS`: off, or back to the last budget (else 60 fps's).
+    ToggleBudget,
     Screenshot,
     ToggleFullscreen,
     Quit,
@@ -155,6 +157,13 @@ const BINDINGS: &[Binding] = &[
         help: Some("D show where it traces all nine"),
     },
     Binding {
+        keys: &[KeyName::Character("t")],
+        shift: None,
+        action: Action::ToggleBudget,
+        repeats: false,
+        help: Some("T frame budget on/off"),
+    },
+    Binding {
         keys: &[KeyName::Named(NamedKey::ArrowUp), KeyName::Character("+"), KeyName::Character("=")],
         shift: None,
         action: Action::DepthUp,
@@ -273,7 +282,7 @@ mod tests {
             "Space pause, Left/Right seek 1 s (with Shift 0.1 s), comma/period step a frame back/forward (paused), \
              [ ] speed ÷2 ×2, B reverse, \
              C converge (while paused), R restart, A antialiasing, M adaptive antialiasing, \
-             D show where it traces all nine, Up/Down depth, S screenshot, P options panel, H help, F fullscreen, Esc quit"
+             D show where it traces all nine, T frame budget on/off, Up/Down depth, S screenshot, P options panel, H help, F fullscreen, Esc quit"
         );
     }
 }

@@ -16,7 +16,6 @@ mod converge;
 mod keys;
 mod mouse;
 mod panel;
-mod scale;
 mod state;
 mod surface;
 mod title;

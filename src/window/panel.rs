@@ -36,6 +36,8 @@ pub struct PanelView<'a> {
     pub paused: bool,
     /// The config file being watched, whose next save replaces the options.
     pub watched: Option<&'a Path>,
+    /// The frame budget and the point it chose, while one is in force.
+    pub budget: Option<&'a str>,
 }
 
 pub struct Panel {
@@ -201,6 +203,20 @@ impl Panel {
             if let Some(path) = view.watched {
                 ui.label(format!("Saving {} replaces these settings with the file's.", path.display()));
             }
+            // Below the keys, so that their places stay put.
+            ui.separator();
+            ui.horizontal_wrapped(|ui| {
+                let on = view.budget.is_some();
+                if ui.button(if on { "budget off" } else { "budget on" }).clicked() {
+                    requests.push(PanelRequest::Act(Action::ToggleBudget));
+                }
+                match view.budget {
+                    Some(budget) => {
+                        ui.label(format!("{budget} (it sets ANTIALIASING_*, SAMPLE_GRID, DEPTH and RENDER_SCALE)"))
+                    }
+                    None => ui.label("FRAME_BUDGET_MS = 0: the frame as set"),
+                };
+            });
         });
     }
 

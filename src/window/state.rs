@@ -15,10 +15,10 @@ use super::converge::{Converging, CONVERGE_FRAMES};
 use super::keys::{self, Action, FRAME_STEP};
 use super::mouse::ShadertoyMouse;
 use super::panel::{Panel, PanelRequest, PanelView};
-use super::scale::{traced_size, Scaler};
 use super::surface::GpuParts;
 use super::title::{Activity, TitleBar};
-use crate::config::{AntialiasingMode, Options, TracePass};
+use crate::budget::{BudgetController, ErrorTable, Point};
+use crate::config::{AntialiasingMode, Options, PresentMode, TracePass};
 use crate::output::{write_png, Provenance};
 use crate::render::{FrameInputs, OffscreenRenderer, Tracer as _, WgslSource, OFFSCREEN_FORMAT};
 
@@ -39,8 +39,6 @@ pub struct WindowState {
     converging: Option<Converging>,
     /// The options panel and the help overlay; None without a font.
     panel: Option<Panel>,
-    /// Traces at RENDER_SCALE and filters onto the window.
-    scaler: Scaler,
     /// The keyboard's modifiers, for Shift+arrows.
     pub modifiers: winit::keyboard::ModifiersState,
     /// The config file whose next save replaces the options, for the panel.
@@ -48,9 +46,17 @@ pub struct WindowState {
     /// When the last frame was presented, for MAX_FPS and the panel's graph.
     last_present: Option<Instant>,
     /// The options as the user set them, `PASS = "auto"` included; the
-    /// renderer holds them with the pass it chose.
+    /// renderer holds them with the pass it chose and, under a frame
+    /// budget, the point the budget chose.
     asked: Options,
+    /// The frame budget's controller, while `FRAME_BUDGET_MS` is above 0.
+    budget: Option<BudgetController>,
+    /// The budget the T key switches back on: the last one in force.
+    budget_to_restore: f64,
 }
+
+/// The budget T switches on when none was set: a 60 Hz display's frame.
+const DEFAULT_BUDGET_MS: f64 = 1000.0 / 60.0;
 
 impl WindowState {
     pub fn new(
@@ -71,7 +77,6 @@ impl WindowState {
         let panel = Panel::new(&window, &parts.gpu.device, parts.view_format)
             .map_err(|error| title.show(format!("no options panel: {error}"), now))
             .ok();
-        let scaler = Scaler::new(&parts.gpu.device, parts.view_format);
         let mut state = Self {
             window,
             parts,
@@ -83,22 +88,33 @@ impl WindowState {
             last_inputs: None,
             converging: None,
             panel,
-            scaler,
             modifiers: winit::keyboard::ModifiersState::empty(),
             watched,
             last_present: None,
             asked: *options,
+            budget: None,
+            budget_to_restore: DEFAULT_BUDGET_MS,
         };
         state.title.show(state.parts.pass.choice.reason.clone(), now);
         if let Some(note) = state.parts.set_present_mode(options.present_mode) {
             state.title.show(note, now);
         }
         state.resize(physical.width, physical.height);
+        state.set_options(options);
         Ok(state)
     }
 
     fn options(&self) -> Options {
         self.asked
+    }
+
+    /// The options the frames are drawn with: the user's, at the point the
+    /// frame budget chose while there is one.
+    fn drawn(&self) -> Options {
+        match &self.budget {
+            Some(budget) => budget.point().apply(&self.asked),
+            None => self.asked,
+        }
     }
 
     fn shader(&self) -> &WgslSource {
@@ -120,7 +136,6 @@ impl WindowState {
             panel.help_open = help_open;
             panel
         });
-        self.scaler = Scaler::new(&self.parts.gpu.device, self.parts.view_format);
         self.resize(width, height);
         self.title.show("the GPU device was lost; recovered with a new one".to_string(), Instant::now());
         Ok(())
@@ -184,16 +199,10 @@ impl WindowState {
             log::info!("options changed: {}", changes.join(", "));
         }
         let present_mode_changed = options.present_mode != self.options().present_mode;
+        let point_changed = Point::of(options) != Point::of(&self.asked);
         self.asked = *options;
-        let traced = match self.parts.pass.resolve(&self.parts.gpu, options, self.parts.renderer.source()) {
-            Ok(traced) => traced,
-            Err(error) => {
-                let note = format!("PASS = \"auto\" could not time the passes ({error}); the fragment pass traces");
-                self.title.show(note, Instant::now());
-                Options { pass: TracePass::Fragment, ..*options }
-            }
-        };
-        self.parts.renderer.set_options(&traced);
+        self.update_budget(point_changed);
+        self.apply_drawn_options();
         self.mouse.set_mode(options.mouse_mode);
         if present_mode_changed {
             if let Some(note) = self.parts.set_present_mode(options.present_mode) {
@@ -202,6 +211,69 @@ impl WindowState {
             let (width, height) = self.parts.size();
             self.resize(width, height);
         }
+    }
+
+    /// Starts, retunes or ends the budget's controller for `FRAME_BUDGET_MS`.
+    /// A point the user set while it runs (DEPTH, antialiasing, the scale)
+    /// is where it starts again from.
+    fn update_budget(&mut self, point_changed: bool) {
+        let budget_ms = self.asked.frame_budget_ms;
+        if budget_ms <= 0.0 {
+            self.budget = None;
+            return;
+        }
+        self.budget_to_restore = budget_ms;
+        match self.budget.as_mut() {
+            Some(budget) if !point_changed => budget.set_budget(budget_ms),
+            _ => {
+                let start = Point::of(&self.asked);
+                self.budget = Some(BudgetController::new(budget_ms, ErrorTable::shipped(), start, self.parts.size()));
+                if let Some(note) = self.budget_note(budget_ms) {
+                    self.title.show(note, Instant::now());
+                }
+            }
+        }
+    }
+
+    /// Why the frame interval cannot show a budget's cost, if it cannot:
+    /// under vsync (or MAX_FPS) frames come no faster than the display (or
+    /// the cap) lets them.
+    fn budget_note(&self, budget_ms: f64) -> Option<String> {
+        let refresh_ms = (self.asked.present_mode == PresentMode::Vsync)
+            .then(|| self.window.current_monitor()?.refresh_rate_millihertz())
+            .flatten()
+            .map(|millihertz| 1.0e6 / f64::from(millihertz));
+        let cap_ms = (self.asked.max_fps > 0.0).then(|| 1000.0 / self.asked.max_fps);
+        let floor_ms = refresh_ms.into_iter().chain(cap_ms).fold(0.0, f64::max);
+        (budget_ms < 0.95 * floor_ms).then(|| {
+            format!(
+                "FRAME_BUDGET_MS = {budget_ms} is below the {floor_ms:.1} ms that vsync or MAX_FPS hold each frame to, \
+                 so the frame times cannot show what a frame costs: set PRESENT_MODE = \"immediate\" and MAX_FPS = 0, \
+                 or a budget of at least {floor_ms:.1}"
+            )
+        })
+    }
+
+    /// Hands the drawn options to the renderer, `PASS = "auto"` resolved:
+    /// it builds only where their render plan changed.
+    fn apply_drawn_options(&mut self) {
+        let drawn = self.drawn();
+        let traced = match self.parts.pass.resolve(&self.parts.gpu, &drawn, self.parts.renderer.source()) {
+            Ok(traced) => traced,
+            Err(error) => {
+                let note = format!("PASS = \"auto\" could not time the passes ({error}); the fragment pass traces");
+                self.title.show(note, Instant::now());
+                Options { pass: TracePass::Fragment, ..drawn }
+            }
+        };
+        self.parts.renderer.set_options(&traced);
+    }
+
+    /// The budget in force in words, for the title and the panel.
+    fn budget_text(&self) -> Option<String> {
+        let budget = self.budget.as_ref()?;
+        let error = budget.error().map_or_else(|| "error unknown".to_string(), |error| format!("FLIP {error:.4}"));
+        Some(format!("budget {} ms: {}, {error}", budget.budget_ms(), budget.point().describe()))
     }
 
     /// Whether the panel or the help overlay wants this event for itself.
@@ -280,6 +352,9 @@ impl WindowState {
             Action::ToggleAntialiasingDebug => options.antialiasing_debug = !options.antialiasing_debug,
             Action::DepthUp => options.depth = (options.depth + 1).min(16),
             Action::DepthDown => options.depth = options.depth.saturating_sub(1).max(1),
+            Action::ToggleBudget => {
+                options.frame_budget_ms = if options.frame_budget_ms > 0.0 { 0.0 } else { self.budget_to_restore }
+            }
             Action::Screenshot => self.save_screenshot(),
             Action::ToggleConverging => self.toggle_converging(),
             Action::ToggleFullscreen => self.toggle_fullscreen(),
@@ -298,13 +373,13 @@ impl WindowState {
         }
         let message = if !self.clock.is_paused() {
             "converging works on a still frame: pause with Space first".to_string()
-        } else if self.options().render_scale != 1.0 {
+        } else if self.drawn().render_scale != 1.0 {
             "converging shows the frame at the window's own size: set RENDER_SCALE to 1".to_string()
         } else if !self.parts.surface_accepts_copies {
             "this window's surface cannot show the converging frame".to_string()
         } else if let Some(inputs) = self.last_inputs {
             // The shader on screen, which may be a reloaded --shader file.
-            match Converging::start(&self.parts.gpu, &self.options(), inputs, self.shader()) {
+            match Converging::start(&self.parts.gpu, &self.drawn(), inputs, self.shader()) {
                 Ok(converging) => {
                     self.converging = Some(converging);
                     return;
@@ -333,7 +408,7 @@ impl WindowState {
         let millis =
             std::time::SystemTime::now().duration_since(std::time::UNIX_EPOCH).map_or(0, |since| since.as_millis());
         let path = std::path::PathBuf::from(format!("spheres-{millis}.png"));
-        let options = self.options();
+        let options = self.drawn();
         let gpu = &self.parts.gpu;
         let result = OffscreenRenderer::with_shader(gpu, &options, inputs.size, OFFSCREEN_FORMAT, self.shader())
             .and_then(|mut renderer| renderer.render(gpu, inputs.time, inputs.mouse))
@@ -406,29 +481,24 @@ impl WindowState {
         let now = Instant::now();
         let window_size = self.parts.size();
         let options = self.options();
-        let traced = traced_size(window_size, options.render_scale);
-        let inputs = FrameInputs::new(self.clock.time(now), traced, self.mouse.uniform());
+        let inputs = FrameInputs::new(self.clock.time(now), window_size, self.mouse.uniform());
         let mut encoder = self
             .parts
             .gpu
             .device
             .create_command_encoder(&wgpu::CommandEncoderDescriptor { label: Some("window frame") });
         if !self.show_converging(&frame, &inputs) {
-            let queue = &self.parts.gpu.queue;
-            if traced == window_size {
-                self.parts.renderer.encode(queue, &mut encoder, &view, &inputs, None);
-            } else {
-                let target = self.scaler.target(traced);
-                self.parts.renderer.encode(queue, &mut encoder, target, &inputs, None);
-                self.scaler.draw(queue, &mut encoder, &view, window_size);
-            }
+            self.parts.renderer.encode(&self.parts.gpu.queue, &mut encoder, &view, &inputs, None);
         }
         if let Some(last) = self.last_present {
+            let frame_ms = (now - last).as_secs_f64() * 1000.0;
             if let Some(panel) = self.panel.as_mut() {
-                panel.record_frame_time((now - last).as_secs_f64() * 1000.0);
+                panel.record_frame_time(frame_ms);
             }
+            self.budget_frame(frame_ms, window_size);
         }
         let mut requests = Vec::new();
+        let budget_text = self.budget_text();
         if let Some(panel) = self.panel.as_mut().filter(|panel| panel.shown()) {
             let panel_view = PanelView {
                 options: &options,
@@ -436,6 +506,7 @@ impl WindowState {
                 speed: self.clock.speed(),
                 paused: self.clock.is_paused(),
                 watched: self.watched.as_deref(),
+                budget: budget_text.as_deref(),
             };
             let gpu = &self.parts.gpu;
             requests = panel.draw(&self.window, &gpu.device, &gpu.queue, &mut encoder, &view, window_size, &panel_view);
@@ -465,12 +536,28 @@ impl WindowState {
             None if self.clock.is_paused() => Activity::Paused,
             None => Activity::Running,
         };
-        let options = self.options();
+        let options = self.drawn();
+        self.title.budget = self.budget_text();
         let clock = (inputs.time, self.clock.speed());
         if let Some(title) =
             self.title.frame_presented(Instant::now(), window_size, clock, &options, activity, &keys::key_help())
         {
             self.window.set_title(&title);
+        }
+    }
+
+    /// Hands the interval since the last frame to the budget's controller
+    /// (not while converging, whose frames are no traced frames), and
+    /// draws at the point it moves to.
+    fn budget_frame(&mut self, frame_ms: f64, window_size: (u32, u32)) {
+        if self.converging.is_some() {
+            return;
+        }
+        let Some(budget) = self.budget.as_mut() else { return };
+        budget.set_size(window_size);
+        if let Some(point) = budget.frame(frame_ms) {
+            log::info!("frame budget {} ms: {}", budget.budget_ms(), point.describe());
+            self.apply_drawn_options();
         }
     }
 

@@ -10,7 +10,7 @@ use winit::window::Window;
 
 use crate::config::{Options, PresentMode};
 use crate::gpu::{self, Gpu};
-use crate::render::{PassInForce, Renderer, WgslSource};
+use crate::render::{PassInForce, Renderer, Target, WgslSource, COMPUTE_FORMAT};
 
 pub struct GpuParts {
     pub surface: wgpu::Surface<'static>,
@@ -42,17 +42,28 @@ impl GpuParts {
             flag.store(true, Ordering::SeqCst);
         });
         let capabilities = surface.get_capabilities(&gpu.adapter);
-        let (format, view_format) = choose_formats(&capabilities.formats).ok_or_else(|| {
+        // A surface that may be a storage texture is taken in the compute
+        // pass's format where it offers that, so that the compute pass
+        // writes it without the copy.
+        let storage_usage = capabilities.usages.contains(wgpu::TextureUsages::STORAGE_BINDING);
+        let (format, view_format) = choose_formats(&capabilities.formats, storage_usage).ok_or_else(|| {
             anyhow!("the window's surface offers no 8-bit RGBA or BGRA format: {:?}", capabilities.formats)
         })?;
+        let target = if storage_usage && format == COMPUTE_FORMAT {
+            Target::storage(format)
+        } else {
+            Target::attachment(view_format)
+        };
         let physical = window.inner_size();
         // Copies into the surface show the converging average.
         let surface_accepts_copies = capabilities.usages.contains(wgpu::TextureUsages::COPY_DST);
-        let usage = if surface_accepts_copies {
-            wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::COPY_DST
-        } else {
-            wgpu::TextureUsages::RENDER_ATTACHMENT
-        };
+        let mut usage = wgpu::TextureUsages::RENDER_ATTACHMENT;
+        if surface_accepts_copies {
+            usage |= wgpu::TextureUsages::COPY_DST;
+        }
+        if target.storage {
+            usage |= wgpu::TextureUsages::STORAGE_BINDING;
+        }
         let offered_present_modes = capabilities.present_modes.clone();
         let (present_mode, _) = choose_present_mode(options.present_mode, &offered_present_modes);
         let surface_config = wgpu::SurfaceConfiguration {
@@ -69,7 +80,7 @@ impl GpuParts {
                 .ok_or_else(|| anyhow!("the adapter cannot present to this window"))?
         };
         let (pass, options) = PassInForce::new(&gpu, options, shader)?;
-        let renderer = Renderer::new(&gpu.device, view_format, &options, shader);
+        let renderer = Renderer::onto(&gpu.device, target, &options, shader);
         Ok(Self {
             surface,
             surface_config,
@@ -142,9 +153,17 @@ fn choose_present_mode(wanted: PresentMode, offered: &[wgpu::PresentMode]) -> (w
 
 /// The surface format and the view format to render through. The original's
 /// colours need a non-sRGB view; when the surface offers only sRGB formats,
-/// the non-sRGB view of the same texture is used instead.
-fn choose_formats(formats: &[wgpu::TextureFormat]) -> Option<(wgpu::TextureFormat, wgpu::TextureFormat)> {
+/// the non-sRGB view of the same texture is used instead. A surface that
+/// may be a storage texture (`storage_usage`) is taken in the compute
+/// pass's format where it offers it.
+fn choose_formats(
+    formats: &[wgpu::TextureFormat],
+    storage_usage: bool,
+) -> Option<(wgpu::TextureFormat, wgpu::TextureFormat)> {
     use wgpu::TextureFormat::{Bgra8Unorm, Bgra8UnormSrgb, Rgba8Unorm, Rgba8UnormSrgb};
+    if storage_usage && formats.contains(&COMPUTE_FORMAT) {
+        return Some((COMPUTE_FORMAT, COMPUTE_FORMAT));
+    }
     let linear = formats.iter().copied().find(|format| matches!(format, Bgra8Unorm | Rgba8Unorm));
     if let Some(format) = linear {
         return Some((format, format));
@@ -174,13 +193,21 @@ mod tests {
     #[test]
     fn prefers_a_linear_surface_format() {
         use wgpu::TextureFormat::{Bgra8Unorm, Bgra8UnormSrgb};
-        assert_eq!(choose_formats(&[Bgra8UnormSrgb, Bgra8Unorm]), Some((Bgra8Unorm, Bgra8Unorm)));
+        assert_eq!(choose_formats(&[Bgra8UnormSrgb, Bgra8Unorm], false), Some((Bgra8Unorm, Bgra8Unorm)));
+    }
+
+    #[test]
+    fn a_storage_capable_surface_is_taken_in_the_compute_format_where_offered() {
+        use wgpu::TextureFormat::{Bgra8Unorm, Rgba8Unorm};
+        assert_eq!(choose_formats(&[Bgra8Unorm, Rgba8Unorm], true), Some((Rgba8Unorm, Rgba8Unorm)));
+        assert_eq!(choose_formats(&[Bgra8Unorm, Rgba8Unorm], false), Some((Bgra8Unorm, Bgra8Unorm)));
+        assert_eq!(choose_formats(&[Bgra8Unorm], true), Some((Bgra8Unorm, Bgra8Unorm)), "BGRA: the copy");
     }
 
     #[test]
     fn renders_through_a_linear_view_of_an_srgb_surface() {
         use wgpu::TextureFormat::{Bgra8Unorm, Bgra8UnormSrgb, Rgba16Float};
-        assert_eq!(choose_formats(&[Rgba16Float, Bgra8UnormSrgb]), Some((Bgra8UnormSrgb, Bgra8Unorm)));
-        assert_eq!(choose_formats(&[Rgba16Float]), None);
+        assert_eq!(choose_formats(&[Rgba16Float, Bgra8UnormSrgb], false), Some((Bgra8UnormSrgb, Bgra8Unorm)));
+        assert_eq!(choose_formats(&[Rgba16Float], true), None);
     }
 }

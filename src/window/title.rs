@@ -22,6 +22,8 @@ pub struct TitleBar {
     pub config_error: Option<String>,
     /// Why the shader file's last edit was refused, until it is fixed.
     pub shader_error: Option<String>,
+    /// The frame budget and the point it chose, while one is in force.
+    pub budget: Option<String>,
 }
 
 /// What the window is doing, for the status part of the title.
@@ -41,6 +43,7 @@ impl TitleBar {
             message: None,
             config_error: None,
             shader_error: None,
+            budget: None,
         }
     }
 
@@ -98,8 +101,9 @@ impl TitleBar {
         let (time, speed) = clock;
         let scale =
             if options.render_scale == 1.0 { String::new() } else { format!(" at scale {}", options.render_scale) };
+        let budget = self.budget.as_ref().map_or_else(String::new, |budget| format!(" · {budget}"));
         Some(format!(
-            "Bouncing spheres · {median:.1} ms ({:.0} fps) · {}×{}{scale} · t {time:.2} s ×{speed} · AA {} · DEPTH {} · {status}",
+            "Bouncing spheres · {median:.1} ms ({:.0} fps) · {}×{}{scale} · t {time:.2} s ×{speed} · AA {} · DEPTH {}{budget} · {status}",
             1000.0 / median,
             size.0,
             size.1,

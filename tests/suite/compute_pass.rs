@@ -1,6 +1,7 @@
-//! `PASS = "compute"`: the compute entry point and the copy onto the target
-//! draw the fragment pass's pixels, at sizes that are not whole 8 × 8 tiles,
-//! after the frame size changes, and against the golden frames.
+//! `PASS = "compute"`: the compute entry point, written into the target
+//! directly or copied onto it, draws the fragment pass's pixels, at sizes
+//! that are not whole 8 × 8 tiles, after the frame size changes, and
+//! against the golden frames.
 
 use crate::common::{check_golden, gpu, render, GOLDEN_SIZE, LAVAPIPE};
 use spheres::config::{Options, TracePass};
@@ -47,6 +48,33 @@ fn one_compute_renderer_follows_the_frame_size() {
         assert!(errors.is_empty(), "wgpu reported errors: {errors:?}");
         let difference = largest_difference(&fragment, &drawn);
         assert!(difference <= 1, "{size:?}: the compute pass differs by {difference} levels");
+    }
+}
+
+/// The offscreen target takes storage writes, so `render` gets the frame
+/// without the copy; through the copy onto a render attachment it is the
+/// same to the bit, at a render scale too.
+#[test]
+fn the_direct_write_and_the_copy_draw_the_same_bytes() {
+    let gpu = gpu();
+    for (options, size) in [
+        (through(TracePass::Compute, true, 3), (99, 61)),
+        (Options { render_scale: 0.5, ..through(TracePass::Compute, false, 4) }, (120, 70)),
+        (
+            Options {
+                antialiasing_mode: spheres::config::AntialiasingMode::Adaptive,
+                ..through(TracePass::Compute, true, 3)
+            },
+            (64, 40),
+        ),
+    ] {
+        let mut direct = OffscreenRenderer::new(&gpu, &options, size).expect("an offscreen target");
+        let written = direct.render(&gpu, 1.0, [0.0; 4]).expect("a frame");
+        let mut copied = Renderer::new(&gpu.device, OFFSCREEN_FORMAT, &options, &WgslSource::embedded());
+        let inputs = FrameInputs::new(1.0, size, [0.0; 4]);
+        let through_copy = direct.render_tracer(&gpu, &mut copied, &inputs).expect("a frame");
+        assert!(gpu.take_errors().is_empty());
+        assert_eq!(largest_difference(&written, &through_copy), 0, "{size:?}");
     }
 }
 

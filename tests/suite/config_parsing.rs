@@ -53,7 +53,7 @@ fn the_file_sets_every_key() {
          CAMERA_HEIGHT = 1.5\nRADIUS_OF_CAMERA_ORBIT = 3\nJUMP_HEIGHT = 0.5\n\
          WALL_RADIUS = 1e6\nSAMPLE_GRID = 4\nANTIALIASING_MODE = \"adaptive\"\nANTIALIASING_THRESHOLD = 2.5\n\
          ANTIALIASING_DEBUG = true\nINTERSECTION = \"textbook\"\nMOUSE_MODE = \"original\"\nRENDER_SCALE = 0.5\n\
-         PRESENT_MODE = \"mailbox\"\nMAX_FPS = 30\nPASS = \"compute\"\n",
+         PRESENT_MODE = \"mailbox\"\nMAX_FPS = 30\nFRAME_BUDGET_MS = 40\nPASS = \"compute\"\n",
     )
     .unwrap();
     assert_eq!(
@@ -77,6 +77,7 @@ fn the_file_sets_every_key() {
             render_scale: 0.5,
             present_mode: config::PresentMode::Mailbox,
             max_fps: 30.0,
+            frame_budget_ms: 40.0,
             pass: config::TracePass::Compute,
         }
     );

@@ -5,7 +5,7 @@
 
 use crate::common::{gpu, render};
 use spheres::config::{AntialiasingMode, Options, TracePass};
-use spheres::render::{OffscreenRenderer, RenderPlan, TracerKind, OFFSCREEN_FORMAT};
+use spheres::render::{OffscreenRenderer, RenderPlan, Target, TracerKind, OFFSCREEN_FORMAT};
 
 const SIZE: (u32, u32) = (96, 54);
 
@@ -64,7 +64,7 @@ fn a_discrete_key_builds_once_and_a_plan_in_force_before_is_taken_again() {
 fn the_plan_says_why_it_chose_its_tracer() {
     let gpu = gpu();
     let plan_of = |options: Options| {
-        let plan = RenderPlan::new(&gpu.device, OFFSCREEN_FORMAT, &options);
+        let plan = RenderPlan::new(&gpu.device, Target::attachment(OFFSCREEN_FORMAT), &options);
         (plan.tracer, plan.reasons(&options).join("; "))
     };
     let adaptive = Options { antialiasing_mode: AntialiasingMode::Adaptive, ..Options::default() };
@@ -79,4 +79,10 @@ fn the_plan_says_why_it_chose_its_tracer() {
         plan_of(Options { pass: TracePass::Compute, antialiasing_enabled: false, ..Options::default() });
     assert_eq!(tracer, TracerKind::Compute);
     assert!(why.contains("ANTIALIASING_ENABLED = false") && why.contains("PASS = \"compute\""), "{why}");
+    assert!(why.contains("copied onto the target"), "a render attachment gets the copy: {why}");
+    let compute = Options { pass: TracePass::Compute, ..Options::default() };
+    let plan = RenderPlan::new(&gpu.device, Target::storage(OFFSCREEN_FORMAT), &compute);
+    assert!(plan.direct && plan.reasons(&compute).join("; ").contains("written straight into the target"));
+    let plan = RenderPlan::new(&gpu.device, Target::storage(wgpu::TextureFormat::Bgra8Unorm), &compute);
+    assert!(!plan.direct, "a BGRA storage texture is not the compute pass's format");
 }

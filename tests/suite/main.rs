@@ -14,6 +14,7 @@ mod compute_pass;
 mod config_fuzz;
 mod config_parsing;
 mod docs;
+mod frame_budget;
 mod golden_frames;
 mod gpu_frames;
 mod live_options;

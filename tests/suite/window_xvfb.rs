@@ -642,12 +642,14 @@ fn a_render_scale_traces_fewer_pixels_and_the_window_still_fills() {
     let corner = window_area(&screen, width, height);
     let bottom_right: Vec<u8> = (0..8).flat_map(|i| corner.get_pixel(width - 1 - i, height - 1).0).collect();
     assert!(bottom_right.iter().any(|&value| value > 20), "the bottom-right corner is black: {bottom_right:?}");
-    // The frame traced is a quarter of the pixels: what S saves.
+    // S saves the frame as the window shows it, traced at half the size
+    // and filtered up, and `render` with the same RENDER_SCALE draws it.
     demo.press(&xvfb, "space");
     wait_for_title(&xvfb, &window, "paused");
     demo.press(&xvfb, "s");
     let (screenshot, chunks) = saved_screenshot(&dir);
-    assert_eq!(image::open(&screenshot).unwrap().to_rgb8().dimensions(), (160, 90));
+    assert!(chunks.iter().any(|(k, v)| k == "spheres.RENDER_SCALE" && v == "0.5"), "{chunks:?}");
+    assert_eq!(image::open(&screenshot).unwrap().to_rgb8().dimensions(), (width, height));
     assert_reproduces(&dir, &screenshot, &chunks);
     demo.quit(&xvfb);
     std::fs::remove_dir_all(dir).ok();
@@ -743,6 +745,41 @@ fn dragging_a_continuous_slider_in_the_panel_keeps_the_frame_rate() {
     let (steady, dragging) = (median_of(steady), median_of(dragging));
     eprintln!("median frame time: steady {steady:.1} ms, while dragging START_FOV {dragging:.1} ms");
     assert!(dragging <= 1.3 * steady, "dragging {dragging:.1} ms against steady {steady:.1} ms");
+    std::fs::remove_dir_all(dir).ok();
+}
+
+/// At 1000×563 under a 20 ms budget (where lavapipe's front is a
+/// continuum: one sample a pixel at scales below 1) the title's median after
+/// ten seconds of settling lies within −20 % and +15 % of it; T switches the
+/// budget off (the seed's frame again) and on. (At 60 ms the most exact
+/// point that fits takes about 40 ms here, and the window holds that:
+/// docs/tradeoff.md.)
+#[test]
+fn the_window_holds_a_frame_budget_and_t_switches_it() {
+    let xvfb = Xvfb::start();
+    let dir = scratch("budget");
+    let log = [("RUST_LOG", "spheres=info")];
+    let mut demo = Demo::launch(&xvfb, &["--size", "1000x563", "--set", "FRAME_BUDGET_MS=20"], &dir, &log);
+    let window = demo.window.clone();
+    wait_for_title(&xvfb, &window, "budget 20 ms: ");
+    std::thread::sleep(Duration::from_secs(10));
+    let mut titles = Vec::new();
+    for _ in 0..12 {
+        std::thread::sleep(Duration::from_millis(500));
+        titles.extend(title_frame_ms(&xvfb, &window));
+    }
+    let held = median_of(titles.clone());
+    eprintln!("under a 20 ms budget the title's median: {held:.1} ms ({titles:?})");
+    assert!((16.0..=23.0).contains(&held), "{held:.1} ms against a 20 ms budget: {titles:?}");
+    demo.press(&xvfb, "t");
+    wait_until(Duration::from_secs(20), "the budget to go", || {
+        !xvfb.xdotool(&["getwindowname", &window]).contains("budget 20 ms")
+    });
+    assert!(xvfb.xdotool(&["getwindowname", &window]).contains("AA on · DEPTH 3 ·"), "the seed's frame again");
+    demo.press(&xvfb, "t");
+    wait_for_title(&xvfb, &window, "budget 20 ms: ");
+    let stderr = demo.quit(&xvfb);
+    assert!(stderr.contains("frame budget 20 ms: "), "the controller's moves are logged: {stderr}");
     std::fs::remove_dir_all(dir).ok();
 }
 

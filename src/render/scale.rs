@@ -1,10 +1,14 @@
 //! `RENDER_SCALE`: the frame traced at a fraction (or a multiple) of the
-//! window's pixels into a texture of its own, then filtered onto the window
-//! by the copy pass (`render::CopyPass`, `fs_copy` in `shaders/copy.wgsl`).
+//! target's pixels into a half-float texture of its own ([`SCALED_FORMAT`]),
+//! then filtered onto the target by the copy pass ([`CopyPass`], `fs_copy`
+//! in `shaders/copy.wgsl`). The [`super::Renderer`] does it, so the window,
+//! `render`, `record` and `bench` all draw a scaled frame the same way.
 
-use crate::render::{create_frame_view, CopyPass};
+use super::copy_pass::CopyPass;
+use super::interface::SCALED_FORMAT;
+use super::texture::create_frame_view;
 
-/// The traced size for a window of `size` at `scale`: each side rounded,
+/// The traced size for a target of `size` at `scale`: each side rounded,
 /// at least one pixel.
 pub fn traced_size(size: (u32, u32), scale: f64) -> (u32, u32) {
     let side = |length: u32| ((f64::from(length) * scale).round() as u32).max(1);
@@ -13,7 +17,6 @@ pub fn traced_size(size: (u32, u32), scale: f64) -> (u32, u32) {
 
 pub struct Scaler {
     device: wgpu::Device,
-    format: wgpu::TextureFormat,
     copy: CopyPass,
     traced: Option<Traced>,
 }
@@ -26,39 +29,36 @@ struct Traced {
 }
 
 impl Scaler {
-    /// Traced frames of `format` (the window's view format), filtered onto
-    /// targets of the same format.
-    pub fn new(device: &wgpu::Device, format: wgpu::TextureFormat) -> Self {
-        Self { device: device.clone(), format, copy: CopyPass::new(device, format), traced: None }
+    /// Traced frames filtered onto targets of `target_format`.
+    pub fn new(device: &wgpu::Device, target_format: wgpu::TextureFormat) -> Self {
+        Self { device: device.clone(), copy: CopyPass::new(device, target_format), traced: None }
     }
 
     /// The texture to trace a frame of `size` into (made again when the size
     /// changes).
     pub fn target(&mut self, size: (u32, u32)) -> &wgpu::TextureView {
         if self.traced.as_ref().is_none_or(|traced| traced.size != size) {
-            let view = create_frame_view(
-                &self.device,
-                "traced at render scale",
-                size,
-                self.format,
-                wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::TEXTURE_BINDING,
-            );
+            // Drawn by the fragment pass or written by the compute pass.
+            let usage = wgpu::TextureUsages::RENDER_ATTACHMENT
+                | wgpu::TextureUsages::STORAGE_BINDING
+                | wgpu::TextureUsages::TEXTURE_BINDING;
+            let view = create_frame_view(&self.device, "traced at render scale", size, SCALED_FORMAT, usage);
             let bind_group = self.copy.bind(&self.device, &view);
             self.traced = Some(Traced { size, view, bind_group });
         }
         &self.traced.as_ref().expect("made above").view
     }
 
-    /// Filters the traced frame onto `window`, a target of `window_size`.
+    /// Filters the traced frame onto `target`, a view of `target_size`.
     pub fn draw(
         &self,
         queue: &wgpu::Queue,
         encoder: &mut wgpu::CommandEncoder,
-        window: &wgpu::TextureView,
-        window_size: (u32, u32),
+        target: &wgpu::TextureView,
+        target_size: (u32, u32),
     ) {
         let Some(traced) = &self.traced else { return };
-        self.copy.draw(queue, encoder, &traced.bind_group, window, window_size, None);
+        self.copy.draw(queue, encoder, &traced.bind_group, target, target_size, None);
     }
 }
 

@@ -1,0 +1,501 @@
+//! The controller behind `FRAME_BUDGET_MS`: every few frames it takes the
+//! median of the frame times it was given, learns what a traced pixel costs
+//! now, and moves to the point with the lowest error (from the
+//! [`ErrorTable`]) that it predicts to fit the budget.
+//!
+//! Steady by construction, as the dynamic-resolution controllers of game
+//! engines are: a dead band around the budget in which nothing changes,
+//! decreases at once but increases of the scale amortised over several
+//! evaluations, and a change of configuration (which may build a pipeline)
+//! only when the better one has been proposed twice in a row, promises
+//! clearly less error than the one in force, and the last such change is a
+//! while ago. Costs are learned, not assumed: one number follows what the
+//! configuration in force costs per traced pixel (so a costlier scene or a
+//! busier machine moves it), and the first measurement of each other
+//! configuration corrects its cost relative to the rest, which the table's
+//! times only seed. A frame's fixed cost (on a CPU adapter the submission
+//! and the wait take milliseconds whatever the pixels) is learned from two
+//! scales of one configuration and kept out of the cost per pixel.
+
+use std::collections::{BTreeMap, BTreeSet};
+
+use super::errors::ErrorTable;
+use super::point::{Config, Point, SCALE_LIMITS};
+
+/// Frames whose median makes one evaluation.
+pub const EVALUATION_FRAMES: usize = 4;
+/// Frames not counted after a change (a new texture size, a new pipeline).
+const SETTLE_FRAMES: usize = 1;
+/// The share of the budget a new point aims at: head room for noise.
+const AIM: f64 = 0.92;
+/// Above this share of the budget the scale comes down at once.
+const OVER: f64 = 1.05;
+/// Below this share it goes up, amortised.
+const UNDER: f64 = 0.85;
+/// The most the traced pixels grow in one evaluation.
+const MAX_GROWTH: f64 = 1.3;
+/// A new configuration must promise at most this share of the error of
+/// the one in force at its own best scale.
+const SWITCH_GAIN: f64 = 0.9;
+/// Evaluations in a row that must propose the same new configuration.
+const SWITCH_PROPOSALS: u32 = 2;
+/// Frames between two changes of configuration, at least.
+const SWITCH_COOLDOWN: usize = 12;
+/// A smaller scale is taken for its error only below this share of the
+/// error at the scale in force.
+const SCALE_GAIN: f64 = 0.98;
+/// After a median over the budget, the scale stays under the one that
+/// caused it for this many evaluations (then it may try again, in case the
+/// machine got faster).
+const CEILING_EVALUATIONS: u32 = 30;
+/// Two evaluations whose traced pixels differ by at least this factor
+/// tell the frame's fixed cost.
+const FIXED_COST_PIXEL_RATIO: f64 = 1.5;
+/// Scale changes smaller than this fraction are not made.
+const SCALE_DEAD_BAND: f64 = 0.02;
+
+/// Holds frames to a budget by choosing points of the trade.
+#[derive(Debug, Clone)]
+pub struct BudgetController {
+    budget_ms: f64,
+    table: ErrorTable,
+    point: Point,
+    /// The frame's size before `RENDER_SCALE`, in pixels.
+    size: (u32, u32),
+    times: Vec<f64>,
+    settle: usize,
+    /// What a traced pixel of relative cost 1 costs now, in ms.
+    unit: Option<f64>,
+    /// Cost per traced pixel of each configuration, relative to the others.
+    relative: BTreeMap<Config, f64>,
+    /// The configurations whose relative cost was measured here.
+    measured: BTreeSet<Config>,
+    /// `unit` before a change to an unmeasured configuration, whose first
+    /// evaluation then corrects its relative cost.
+    unit_before_switch: Option<f64>,
+    proposal: Option<(Config, u32)>,
+    frames_since_switch: usize,
+    changes: usize,
+    /// A scale of the configuration in force whose frames took more than
+    /// the budget, and for how many more evaluations it caps increases.
+    ceiling: Option<(f64, u32)>,
+    /// What a frame costs whatever its pixels (submission, waiting, the
+    /// copy onto the target), learned; 0 until two scales were measured.
+    fixed_ms: f64,
+    fixed_estimates: u32,
+    /// The last evaluation: configuration, traced pixels, median ms.
+    last_sample: Option<(Config, f64, f64)>,
+}
+
+impl BudgetController {
+    /// A controller for `budget_ms` a frame, starting at `start` for frames
+    /// of `size`.
+    pub fn new(budget_ms: f64, table: &ErrorTable, start: Point, size: (u32, u32)) -> Self {
+        let relative = table.configs().map(|config| (config, table.relative_cost(config))).collect();
+        let start = Point { scale: start.scale.clamp(SCALE_LIMITS.0, SCALE_LIMITS.1), ..start };
+        Self {
+            budget_ms,
+            table: table.clone(),
+            point: start,
+            size,
+            times: Vec::new(),
+            settle: SETTLE_FRAMES,
+            unit: None,
+            relative,
+            measured: BTreeSet::new(),
+            unit_before_switch: None,
+            proposal: None,
+            frames_since_switch: SWITCH_COOLDOWN,
+            changes: 0,
+            ceiling: None,
+            fixed_ms: 0.0,
+            fixed_estimates: 0,
+            last_sample: None,
+        }
+    }
+
+    pub fn budget_ms(&self) -> f64 {
+        self.budget_ms
+    }
+
+    /// The point in force.
+    pub fn point(&self) -> Point {
+        self.point
+    }
+
+    /// The table's error of the point in force (`None` for a configuration
+    /// it lacks, such as a start outside its choices).
+    pub fn error(&self) -> Option<f64> {
+        self.table.error(self.point.config, self.point.scale)
+    }
+
+    /// How many times the point changed.
+    pub fn changes(&self) -> usize {
+        self.changes
+    }
+
+    /// A new size of the frame (a resized window): the times so far belong
+    /// to the old one.
+    pub fn set_size(&mut self, size: (u32, u32)) {
+        if size != self.size {
+            self.size = size;
+            self.restart_evaluation();
+        }
+    }
+
+    /// A new budget; the learned costs stay.
+    pub fn set_budget(&mut self, budget_ms: f64) {
+        self.budget_ms = budget_ms;
+        self.proposal = None;
+    }
+
+    /// Takes the time of the frame just drawn at [`Self::point`]; returns
+    /// the point to draw from now on when it changes.
+    pub fn frame(&mut self, frame_ms: f64) -> Option<Point> {
+        self.frames_since_switch += 1;
+        if self.settle > 0 {
+            self.settle -= 1;
+            return None;
+        }
+        if !frame_ms.is_finite() || frame_ms <= 0.0 {
+            return None;
+        }
+        self.times.push(frame_ms);
+        if self.times.len() < EVALUATION_FRAMES {
+            return None;
+        }
+        self.times.sort_by(f64::total_cmp);
+        let median = self.times[self.times.len() / 2];
+        self.times.clear();
+        let next = self.evaluate(median)?;
+        self.point = next;
+        self.changes += 1;
+        self.restart_evaluation();
+        Some(next)
+    }
+
+    fn restart_evaluation(&mut self) {
+        self.times.clear();
+        self.settle = SETTLE_FRAMES;
+    }
+
+    fn relative_cost(&self, config: Config) -> f64 {
+        self.relative.get(&config).copied().unwrap_or(1.0)
+    }
+
+    /// Traced pixels of the frame at `scale`.
+    fn pixels(&self, scale: f64) -> f64 {
+        f64::from(self.size.0) * f64::from(self.size.1) * scale * scale
+    }
+
+    /// The largest scale at which `config` is predicted to take `AIM` of the
+    /// budget, within the limits, and whether it fits the budget there.
+    fn affordable_scale(&self, unit: f64, config: Config) -> (f64, bool) {
+        let per_scale_squared = unit * self.relative_cost(config) * self.pixels(1.0);
+        let left = (AIM * self.budget_ms - self.fixed_ms).max(0.0);
+        let scale = (left / per_scale_squared).sqrt();
+        let scale = ((scale.clamp(SCALE_LIMITS.0, SCALE_LIMITS.1) * 100.0).floor() / 100.0).max(SCALE_LIMITS.0);
+        (scale, self.fixed_ms + per_scale_squared * scale * scale <= OVER * self.budget_ms)
+    }
+
+    /// Learns the frame's fixed cost from two evaluations of one
+    /// configuration at different scales: the time the line through them
+    /// gives for no pixels, within what the two allow.
+    fn learn_fixed_cost(&mut self, median_ms: f64) {
+        let sample = (self.point.config, self.pixels(self.point.scale), median_ms);
+        if let Some((config, pixels, ms)) = self.last_sample.replace(sample) {
+            let (now_pixels, now_ms) = (sample.1, sample.2);
+            // More pixels must have taken longer, else the two differ by
+            // noise more than by pixels and tell nothing.
+            let apart = (now_pixels / pixels).max(pixels / now_pixels) >= FIXED_COST_PIXEL_RATIO;
+            let consistent = (now_ms - ms) * (now_pixels - pixels) > 0.0;
+            if config == sample.0 && apart && consistent {
+                let estimate = (ms * now_pixels - now_ms * pixels) / (now_pixels - pixels);
+                let estimate = estimate.clamp(0.0, 0.7 * ms.min(now_ms));
+                // The first estimate as it is, later ones averaged in.
+                let weight = if self.fixed_estimates == 0 { 1.0 } else { 0.5 };
+                self.fixed_ms += weight * (estimate - self.fixed_ms);
+                self.fixed_estimates += 1;
+            }
+        }
+    }
+
+    /// The most exact scale of `config` that is predicted to fit: the
+    /// affordable one or a measured one below it (the error need not fall
+    /// with the scale: above 1 a second rounding to 8 bits costs more than
+    /// the extra samples buy, docs/tradeoff.md). With whether it fits and
+    /// its error.
+    fn best_scale(&self, unit: f64, config: Config) -> (f64, bool, f64) {
+        let (affordable, fits) = self.affordable_scale(unit, config);
+        let error = |scale: f64| self.table.error(config, scale).unwrap_or(f64::INFINITY);
+        let best = self
+            .table
+            .scales(config)
+            .filter(|&scale| scale < affordable)
+            .chain([affordable])
+            // Of two as exact, the larger: the table claims no more for it,
+            // and more traced pixels are never less exact below 1.
+            .min_by(|&a, &b| error(a).total_cmp(&error(b)).then(b.total_cmp(&a)))
+            .unwrap_or(affordable);
+        (best, fits, error(best))
+    }
+
+    /// The point to move to after a median frame time of `median_ms`.
+    fn evaluate(&mut self, median_ms: f64) -> Option<Point> {
+        let current = self.point.config;
+        self.learn_fixed_cost(median_ms);
+        let traced_ms = (median_ms - self.fixed_ms).max(0.1 * median_ms);
+        let observed = traced_ms / (self.pixels(self.point.scale) * self.relative_cost(current));
+        let unit = match (self.unit, self.unit_before_switch.take()) {
+            // The first frames of a configuration not measured before: what
+            // differs from the prediction is its relative cost.
+            // The same sampling at other depths is likely off by as much:
+            // it is corrected alike until drawn itself.
+            (Some(unit), Some(before)) if !self.measured.contains(&current) => {
+                let factor = observed / before;
+                for (config, cost) in self.relative.iter_mut() {
+                    if *config == current || (config.samples == current.samples && !self.measured.contains(config)) {
+                        *cost *= factor;
+                    }
+                }
+                unit
+            }
+            _ => observed,
+        };
+        self.unit = Some(unit);
+        self.measured.insert(current);
+
+        // The best point within the budget, over every configuration.
+        let candidates: Vec<(Config, (f64, bool, f64))> =
+            self.table.configs().map(|config| (config, self.best_scale(unit, config))).collect();
+        let (best, (best_scale, best_fits, best_error)) = candidates
+            .iter()
+            .filter(|(_, (_, fits, _))| *fits)
+            .min_by(|a, b| a.1 .2.total_cmp(&b.1 .2))
+            .or_else(|| {
+                // Nothing fits: the cheapest configuration at the smallest scale.
+                candidates.iter().min_by(|a, b| self.relative_cost(a.0).total_cmp(&self.relative_cost(b.0)))
+            })
+            .copied()?;
+        let (own_scale, own_fits, own_error) = self.best_scale(unit, current);
+
+        let over = median_ms > OVER * self.budget_ms;
+        if over {
+            self.ceiling = Some((self.point.scale, CEILING_EVALUATIONS));
+        } else if let Some((scale, left)) = self.ceiling {
+            self.ceiling = (left > 1).then_some((scale, left - 1));
+        }
+        let cheaper = self.relative_cost(best) < self.relative_cost(current);
+        let clearly_better = best_error < SWITCH_GAIN * own_error || (!own_fits && (best_fits || cheaper));
+        // Over the budget, a configuration that fits and is clearly more
+        // exact than the one in force at its smaller scale is a correction,
+        // taken at once; an upgrade waits to be proposed again and for the
+        // cooldown.
+        let correction = over && best_fits && best_error < SWITCH_GAIN * own_error;
+        if best != current && (clearly_better || correction) {
+            let count = match self.proposal {
+                Some((proposed, count)) if proposed == best => count + 1,
+                _ => 1,
+            };
+            self.proposal = Some((best, count));
+            if correction || (count >= SWITCH_PROPOSALS && self.frames_since_switch >= SWITCH_COOLDOWN) {
+                self.proposal = None;
+                self.frames_since_switch = 0;
+                self.unit_before_switch = Some(unit);
+                self.ceiling = None;
+                return Some(Point { config: best, scale: best_scale });
+            }
+        } else {
+            self.proposal = None;
+        }
+
+        // Within the configuration: the scale. Down at once when over the
+        // budget or when a smaller scale is more exact; up, amortised, only
+        // when well under the budget, straight to the best scale where the
+        // scales on the way are less exact.
+        let scale = self.point.scale;
+        let error = |scale: f64| self.table.error(current, scale).unwrap_or(f64::INFINITY);
+        let cap = self.ceiling.map_or(SCALE_LIMITS.1, |(ceiling, _)| ceiling * (1.0 - 2.0 * SCALE_DEAD_BAND));
+        let wanted = if over {
+            own_scale.min(scale)
+        } else if own_scale < scale && own_error < SCALE_GAIN * error(scale) {
+            own_scale
+        } else if median_ms < UNDER * self.budget_ms && own_scale.min(cap) > scale {
+            let step = own_scale.min(cap).min(scale * MAX_GROWTH.sqrt());
+            if error(step) <= error(scale) {
+                step
+            } else {
+                own_scale.min(cap)
+            }
+        } else {
+            scale
+        };
+        let wanted = ((wanted * 100.0).round() / 100.0).clamp(SCALE_LIMITS.0, SCALE_LIMITS.1);
+        ((wanted - scale).abs() > SCALE_DEAD_BAND * scale).then_some(Point { config: current, scale: wanted })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::super::point::Samples;
+    use super::*;
+
+    /// A table over three configurations whose error halves with each
+    /// doubling of the scale, the costlier configurations more exact.
+    fn table() -> ErrorTable {
+        let mut text = String::from("# size: 100x100\nsamples,depth,scale,flip_mean,median_ms\n");
+        for (samples, depth, error, ms) in [("1", 1, 0.4, 1.0), ("1", 8, 0.2, 2.0), ("grid", 8, 0.05, 12.0)] {
+            for scale in [0.25, 0.5, 1.0, 2.0] {
+                let line = format!("{samples},{depth},{scale},{},{}\n", error / scale, ms * scale * scale);
+                text.push_str(&line);
+            }
+        }
+        ErrorTable::parse(&text).unwrap()
+    }
+
+    fn config(samples: Samples, depth: u32) -> Config {
+        Config { samples, depth }
+    }
+
+    /// A synthetic machine: `load` ms per traced pixel of relative cost 1
+    /// (true costs 1, 3 and 10: not the table's 1, 2 and 12).
+    fn frame_ms(point: Point, load: f64) -> f64 {
+        let cost = match point.config {
+            c if c == config(Samples::One, 1) => 1.0,
+            c if c == config(Samples::One, 8) => 3.0,
+            _ => 10.0,
+        };
+        load * cost * 100.0 * 100.0 * point.scale * point.scale
+    }
+
+    /// Runs `frames` frames on the synthetic machine; the points drawn.
+    fn run(controller: &mut BudgetController, frames: usize, load: f64) -> Vec<Point> {
+        (0..frames)
+            .map(|_| {
+                let point = controller.point();
+                controller.frame(frame_ms(point, load));
+                point
+            })
+            .collect()
+    }
+
+    #[test]
+    fn it_settles_within_the_budget_and_then_stays() {
+        let start = Point { config: config(Samples::One, 1), scale: 1.0 };
+        let mut controller = BudgetController::new(10.0, &table(), start, (100, 100));
+        run(&mut controller, 120, 0.001);
+        let settled = controller.changes();
+        let tail = run(&mut controller, 200, 0.001);
+        assert_eq!(controller.changes(), settled, "no change once settled: {:?}", controller.point());
+        let ms = frame_ms(tail[0], 0.001);
+        assert!((8.0..=10.5).contains(&ms), "settled at {ms} ms for a 10 ms budget: {:?}", tail[0]);
+        assert!(settled <= 12, "{settled} changes to settle");
+    }
+
+    #[test]
+    fn a_busier_machine_steps_down_and_a_quieter_one_back_up() {
+        let start = Point { config: config(Samples::One, 8), scale: 1.0 };
+        let mut controller = BudgetController::new(10.0, &table(), start, (100, 100));
+        run(&mut controller, 150, 0.001);
+        let calm = controller.point();
+        let busy = run(&mut controller, 150, 0.004);
+        let last = *busy.last().unwrap();
+        assert!(frame_ms(last, 0.004) <= 10.5, "held under load: {last:?}");
+        assert!(frame_ms(last, 0.001) < frame_ms(calm, 0.001) / 2.0, "stepped down: {calm:?} → {last:?}");
+        run(&mut controller, 300, 0.001);
+        let back = controller.point();
+        assert!(frame_ms(back, 0.001) >= 0.8 * frame_ms(calm, 0.001), "stepped up again: {back:?} after {calm:?}");
+    }
+
+    #[test]
+    fn a_large_budget_buys_the_most_exact_point_and_a_tiny_one_the_cheapest() {
+        let start = Point { config: config(Samples::One, 1), scale: 1.0 };
+        let mut rich = BudgetController::new(1.0e6, &table(), start, (100, 100));
+        run(&mut rich, 200, 0.001);
+        assert_eq!(rich.point(), Point { config: config(Samples::Grid, 8), scale: SCALE_LIMITS.1 });
+        let mut poor =
+            BudgetController::new(1.0e-6, &table(), Point { config: config(Samples::Grid, 8), ..start }, (100, 100));
+        run(&mut poor, 200, 0.001);
+        assert_eq!(poor.point(), Point { config: config(Samples::One, 1), scale: SCALE_LIMITS.0 });
+    }
+
+    #[test]
+    fn noisy_frames_inside_the_dead_band_change_nothing() {
+        let start = Point { config: config(Samples::One, 8), scale: 1.0 };
+        let mut controller = BudgetController::new(3.2, &table(), start, (100, 100));
+        run(&mut controller, 200, 0.0001);
+        let (settled, point) = (controller.changes(), controller.point());
+        // ±8 % around the settled time stays inside the band.
+        for index in 0..400 {
+            let noise = [0.92, 1.08, 1.0, 0.95, 1.05][index % 5];
+            controller.frame(frame_ms(controller.point(), 0.0001) * noise);
+        }
+        assert_eq!(controller.changes(), settled, "{point:?} → {:?}", controller.point());
+    }
+
+    /// The grid costs more than its prior says (300 ms at scale 1 here,
+    /// predicted 180): the controller tries it at the scale the prior
+    /// affords, finds it over the budget, corrects its cost and settles
+    /// within the budget without going back and forth.
+    #[test]
+    fn a_configuration_dearer_than_the_table_says_is_corrected_at_once() {
+        let dear = |point: Point| {
+            let ms = frame_ms(point, 0.001);
+            if point.config.samples == Samples::Grid {
+                ms * 3.0
+            } else {
+                ms
+            }
+        };
+        let start = Point { config: config(Samples::One, 8), scale: 1.0 };
+        let mut controller = BudgetController::new(250.0, &table(), start, (100, 100));
+        let mut configs = Vec::new();
+        for _ in 0..400 {
+            let point = controller.point();
+            if configs.last() != Some(&point.config) {
+                configs.push(point.config);
+            }
+            controller.frame(dear(point));
+        }
+        assert!(configs.contains(&config(Samples::Grid, 8)), "the prior makes the grid worth a try: {configs:?}");
+        assert!(configs.len() <= 3, "no back and forth: {configs:?}");
+        assert!(dear(controller.point()) <= 250.0 * 1.05, "settled within the budget: {:?}", controller.point());
+    }
+
+    /// Frames that cost 2.5 ms whatever their pixels (lavapipe's submission
+    /// and wait) on top of the pixels' cost: the controller learns the
+    /// fixed part, settles within a budget of 6 ms and stays.
+    #[test]
+    fn a_fixed_cost_per_frame_is_learned_and_the_budget_still_held() {
+        let with_fixed = |point: Point| 2.5 + frame_ms(point, 0.0002);
+        let start = Point { config: config(Samples::Grid, 8), scale: 1.0 };
+        let mut controller = BudgetController::new(6.0, &table(), start, (100, 100));
+        for _ in 0..300 {
+            let point = controller.point();
+            controller.frame(with_fixed(point));
+        }
+        let settled = controller.changes();
+        let mut times = Vec::new();
+        for _ in 0..200 {
+            let point = controller.point();
+            times.push(with_fixed(point));
+            controller.frame(with_fixed(point));
+        }
+        assert_eq!(controller.changes(), settled, "steady: {:?}", controller.point());
+        let ms = times[0];
+        assert!((4.8..=6.3).contains(&ms), "{ms} ms for a 6 ms budget at {:?}", controller.point());
+        assert!((controller.fixed_ms - 2.5).abs() < 0.3, "learned {} ms of fixed cost", controller.fixed_ms);
+    }
+
+    #[test]
+    fn every_point_stays_within_the_limits() {
+        for budget in [0.01, 0.5, 3.0, 20.0, 1.0e4] {
+            let start = Point { config: config(Samples::Grid, 8), scale: 2.0 };
+            let mut controller = BudgetController::new(budget, &table(), start, (100, 100));
+            for point in run(&mut controller, 200, 0.001) {
+                assert!((SCALE_LIMITS.0..=SCALE_LIMITS.1).contains(&point.scale), "{point:?}");
+                assert!(table().error(point.config, 1.0).is_some(), "a configuration of the table: {point:?}");
+            }
+        }
+    }
+}

@@ -1,0 +1,234 @@
+//! `spheres bench --set FRAME_BUDGET_MS=B`: the window's budget controller
+//! over the benchmark's frames. Each frame is drawn by the renderer at the
+//! point in force (the window's path, `RENDER_SCALE`'s filter included),
+//! timed as the benchmark times frames, and handed to the controller, which
+//! moves the point as it does in the window.
+
+use super::bench::{measure_side_by_side, Entry, MeasureError, NamedTracer};
+use crate::budget::{BudgetController, ErrorTable, Point};
+use crate::config::Options;
+use crate::gpu::Gpu;
+use crate::render::{
+    median, timed_frame_inputs, timing_target, FrameTimer, Renderer, Target, TimingSource, WgslSource, COMPUTE_FORMAT,
+    WARM_UP_FRAMES,
+};
+
+/// A change of point during the run.
+#[derive(Debug, Clone)]
+pub struct PointChange {
+    /// The timed frame after which it happened (0 is the first).
+    pub frame: usize,
+    /// The median frame time the controller saw last, in ms.
+    pub frame_ms: f64,
+    pub point: Point,
+}
+
+/// What the run measured.
+#[derive(Debug, Clone)]
+pub struct BudgetRun {
+    pub start: Point,
+    pub changes: Vec<PointChange>,
+    /// The point in force at the end.
+    pub chosen: Point,
+    /// The table's error of the chosen point.
+    pub error: Option<f64>,
+    /// Every timed frame's time, in order.
+    pub times_ms: Vec<f64>,
+    pub source: TimingSource,
+}
+
+impl BudgetRun {
+    /// The median over all timed frames, settling included.
+    pub fn median_ms(&self) -> f64 {
+        let mut sorted = self.times_ms.clone();
+        sorted.sort_by(f64::total_cmp);
+        median(&sorted)
+    }
+}
+
+/// Runs `frames` frames at `size` under `options.frame_budget_ms`, after
+/// the benchmark's warm-up frames at the starting point.
+pub fn run(
+    gpu: &Gpu,
+    options: &Options,
+    source: &WgslSource,
+    size: (u32, u32),
+    frames: usize,
+) -> Result<BudgetRun, MeasureError> {
+    if frames == 0 {
+        return Err(MeasureError::NoFrames);
+    }
+    let max = gpu.max_texture_size();
+    if size.0 == 0 || size.1 == 0 || size.0 > max || size.1 > max {
+        return Err(MeasureError::BadSize { width: size.0, height: size.1, max });
+    }
+    let table = ErrorTable::shipped();
+    let start = Point::of(options);
+    let mut controller = BudgetController::new(options.frame_budget_ms, table, start, size);
+    let target = Target::storage(COMPUTE_FORMAT);
+    let mut renderer = Renderer::onto(&gpu.device, target, &controller.point().apply(options), source);
+    let view = timing_target(&gpu.device, size);
+    let timer = FrameTimer::new(gpu);
+    let mut times_ms = Vec::with_capacity(frames);
+    let mut changes = Vec::new();
+    let mut recent = Vec::new();
+    for index in 0..WARM_UP_FRAMES + frames {
+        let inputs = timed_frame_inputs(index, size);
+        let frame_ms = timer.time_frame(gpu, &mut renderer, &view, &inputs)?;
+        if index < WARM_UP_FRAMES {
+            continue;
+        }
+        times_ms.push(frame_ms);
+        recent.push(frame_ms);
+        if let Some(point) = controller.frame(frame_ms) {
+            recent.sort_by(f64::total_cmp);
+            changes.push(PointChange { frame: index - WARM_UP_FRAMES, frame_ms: median(&recent), point });
+            recent.clear();
+            renderer.set_options(&point.apply(options));
+        }
+    }
+    let errors = gpu.take_errors();
+    if !errors.is_empty() {
+        return Err(MeasureError::Validation(errors.join("; ")));
+    }
+    Ok(BudgetRun {
+        start,
+        changes,
+        chosen: controller.point(),
+        error: controller.error(),
+        times_ms,
+        source: timer.source(),
+    })
+}
+
+/// One budget of `bench --budget-chart`: its run and the error of the
+/// point it chose, measured as the table measures its rows.
+#[derive(Debug, Clone)]
+pub struct ChartRun {
+    pub budget_ms: f64,
+    pub run: BudgetRun,
+    pub measured_error: f64,
+    /// The chosen point's own median time, timed after the run (the run's
+    /// median holds the frames before it settled too).
+    pub chosen_ms: f64,
+}
+
+/// Budgets spread evenly on a log scale over the table's times: from a
+/// little over its cheapest point to a little over its dearest, so the
+/// chart shows the controller at both ends of the trade.
+pub fn chart_budgets(table: &ErrorTable, count: usize) -> Vec<f64> {
+    let times: Vec<f64> = table.rows().map(|row| row.median_ms).filter(|ms| *ms > 0.0).collect();
+    // Well above the cheapest point: the smallest frames are mostly the
+    // fixed cost of a submission (2 to 3 ms on lavapipe), which no point
+    // avoids and the controller's cost per traced pixel does not model.
+    let low = times.iter().copied().fold(f64::INFINITY, f64::min) * 5.0;
+    let high = times.iter().copied().fold(0.0, f64::max) * 1.2;
+    (0..count)
+        .map(|index| {
+            let budget = low * (high / low).powf(index as f64 / (count - 1).max(1) as f64);
+            (budget * 10.0).round() / 10.0
+        })
+        .collect()
+}
+
+/// Runs the controller at each of `budgets` at the table's size, from the
+/// seed's options, and measures the chosen point's error.
+pub fn chart_runs(
+    gpu: &Gpu,
+    budgets: &[f64],
+    frames: usize,
+    reference_grid: u32,
+    mut progress: impl FnMut(&str),
+) -> Result<Vec<ChartRun>, MeasureError> {
+    let size = ErrorTable::shipped().size;
+    let references = super::error_table::references(size, reference_grid, &mut progress);
+    budgets
+        .iter()
+        .map(|&budget_ms| {
+            progress(&format!("FRAME_BUDGET_MS = {budget_ms}"));
+            let options = Options { frame_budget_ms: budget_ms, ..Options::default() };
+            let run = run(gpu, &options, &WgslSource::embedded(), size, frames)?;
+            let chosen = run.chosen.apply(&options);
+            let mut renderer = crate::render::OffscreenRenderer::new(gpu, &chosen, size)?;
+            let measured_error = super::error_table::error_of(gpu, &mut renderer, &references)?;
+            let tracer = NamedTracer::entry(&gpu.device, Entry::Window, &chosen, &WgslSource::embedded());
+            let chosen_ms = measure_side_by_side(gpu, size, frames.min(10), &mut [tracer])?.remove(0).median_ms;
+            Ok(ChartRun { budget_ms, run, measured_error, chosen_ms })
+        })
+        .collect()
+}
+
+/// The chart of the chosen points (green, at their median time and
+/// measured error) against the error table's front (red), and the same as
+/// a Markdown table.
+pub fn write_chart(
+    dir: &std::path::Path,
+    runs: &[ChartRun],
+    device: &str,
+) -> Result<Vec<std::path::PathBuf>, MeasureError> {
+    use super::chart::{self, ChartPoint, Marker};
+    let table = ErrorTable::shipped();
+    let rows: Vec<_> = table.rows().collect();
+    let on_front = chart::pareto_flags(&rows.iter().map(|row| (row.median_ms, row.flip_mean)).collect::<Vec<_>>());
+    let mut points: Vec<ChartPoint> = rows
+        .iter()
+        .zip(on_front)
+        .filter(|(_, front)| *front)
+        .map(|(row, _)| ChartPoint {
+            label: Point { config: row.config, scale: row.scale }.describe(),
+            time_ms: row.median_ms,
+            error: row.flip_mean,
+            marker: Marker::Front,
+        })
+        .collect();
+    points.extend(runs.iter().map(|chart_run| ChartPoint {
+        label: format!("budget {} ms", chart_run.budget_ms),
+        time_ms: chart_run.chosen_ms,
+        error: chart_run.measured_error,
+        marker: Marker::Chosen,
+    }));
+    let failed = |path: &std::path::Path| {
+        let path = path.display().to_string();
+        move |reason| MeasureError::Write { path, reason }
+    };
+    std::fs::create_dir_all(dir).map_err(failed(dir))?;
+    let png = dir.join("budget.png");
+    let (width, height) = table.size;
+    let title = format!("Frame budget: chosen points (green) on the error table's front (red), {width}×{height}");
+    chart::draw(&png, &points, &title)
+        .map_err(|error| MeasureError::Chart { path: png.display().to_string(), message: error.to_string() })?;
+    let markdown = dir.join("budget.md");
+    std::fs::write(&markdown, markdown_table(runs, device)).map_err(failed(&markdown))?;
+    Ok(vec![png, markdown])
+}
+
+/// The runs as a Markdown table: budget, chosen point, median time, the
+/// table's error of the point and the measured one.
+pub fn markdown_table(runs: &[ChartRun], device: &str) -> String {
+    let size = ErrorTable::shipped().size;
+    let frames = runs.first().map_or(0, |chart_run| chart_run.run.times_ms.len());
+    let mut text = format!(
+        "Device: {device}. {}x{}, {frames} frames after {WARM_UP_FRAMES} warm-up from the seed's options; errors \
+         are FLIP means over the error table's instants against the f64 reference.\n\n\
+         | FRAME_BUDGET_MS | chosen point | changes | run's median ms | last half's | chosen point's ms | table's FLIP | measured FLIP |\n\
+         | --- | --- | --- | --- | --- | --- | --- | --- |\n",
+        size.0, size.1
+    );
+    for chart_run in runs {
+        let run = &chart_run.run;
+        let mut tail: Vec<f64> = run.times_ms[run.times_ms.len() / 2..].to_vec();
+        tail.sort_by(f64::total_cmp);
+        let predicted = run.error.map_or_else(|| "—".to_string(), |error| format!("{error:.4}"));
+        text.push_str(&format!(
+            "| {} | {} | {} | {:.2} | {:.2} | {:.2} | {predicted} | {:.4} |\n",
+            chart_run.budget_ms,
+            run.chosen.describe(),
+            run.changes.len(),
+            run.median_ms(),
+            median(&tail),
+            chart_run.chosen_ms,
+            chart_run.measured_error
+        ));
+    }
+    text
+}

@@ -1,0 +1,109 @@
+//! `spheres bench --error-table FILE`: measures the frame budget's error
+//! table (`src/budget/error_table.csv`, format in `budget::errors`): every
+//! configuration the budget chooses from at every render scale, its 8-bit
+//! frame (as the window shows it, `RENDER_SCALE`'s filter included) against
+//! the converged f64 reference at several instants, and its median time
+//! through the same renderer.
+
+use super::bench::{measure_side_by_side, Entry, MeasureError, NamedTracer};
+use super::compare;
+use super::reference::Frame;
+use crate::budget::{csv_row, Config, Point, TableRow, HEADER};
+use crate::config::Options;
+use crate::gpu::Gpu;
+use crate::render::{OffscreenRenderer, WgslSource};
+
+/// The instants the errors are averaged over: the golden frames' (the
+/// spheres low and high, near and far from the camera).
+pub const INSTANTS: [f64; 3] = [1.0, 3.9, 7.3];
+
+/// The render scales measured; the controller interpolates between them.
+pub const SCALES: [f64; 12] = [0.25, 0.35, 0.5, 0.7, 0.85, 0.95, 1.0, 1.15, 1.3, 1.5, 1.75, 2.0];
+
+/// The converged references at [`INSTANTS`]: `grid` × `grid` samples per
+/// pixel, `DEPTH` 16, in f64; `progress` hears each one.
+pub fn references(size: (u32, u32), grid: u32, mut progress: impl FnMut(&str)) -> Vec<image::RgbaImage> {
+    let options = Options { sample_grid: grid, depth: 16, antialiasing_enabled: false, ..Options::default() };
+    INSTANTS
+        .iter()
+        .map(|&time| {
+            progress(&format!("converged reference at iTime {time} ({grid}² samples per pixel, f64)"));
+            Frame::new(&options, time, 0.0, size).render_rgba8()
+        })
+        .collect()
+}
+
+/// The FLIP mean of the frames `renderer` draws at [`INSTANTS`] against
+/// `references`, averaged: the table's error of the point it draws.
+pub fn error_of(
+    gpu: &Gpu,
+    renderer: &mut OffscreenRenderer,
+    references: &[image::RgbaImage],
+) -> Result<f64, MeasureError> {
+    let mut sum = 0.0;
+    for (&time, reference) in INSTANTS.iter().zip(references) {
+        let frame = renderer.render(gpu, time, [0.0; 4])?;
+        sum += f64::from(compare::compare(reference, &frame, 0).flip_mean);
+    }
+    Ok(sum / INSTANTS.len() as f64)
+}
+
+/// Measures every row; `progress` hears what is being measured.
+pub fn measure(
+    gpu: &Gpu,
+    size: (u32, u32),
+    reference_grid: u32,
+    frames: usize,
+    mut progress: impl FnMut(&str),
+) -> Result<Vec<TableRow>, MeasureError> {
+    let references = references(size, reference_grid, &mut progress);
+    let mut rows = Vec::new();
+    for config in Config::choices() {
+        let start = Point { config, scale: 1.0 }.apply(&Options::default());
+        let mut renderer = OffscreenRenderer::new(gpu, &start, size)?;
+        for scale in SCALES {
+            let point = Point { config, scale };
+            progress(&point.describe());
+            let options = point.apply(&Options::default());
+            renderer.set_options(&options);
+            let flip_mean = error_of(gpu, &mut renderer, &references)?;
+            let tracer = NamedTracer::entry(&gpu.device, Entry::Window, &options, &WgslSource::embedded());
+            let timing = measure_side_by_side(gpu, size, frames, &mut [tracer])?.remove(0);
+            rows.push(TableRow { config, scale, flip_mean, median_ms: timing.median_ms });
+        }
+    }
+    Ok(rows)
+}
+
+/// The table as the CSV `budget::ErrorTable` reads, with how it was made.
+pub fn csv_text(
+    rows: &[TableRow],
+    path: &str,
+    size: (u32, u32),
+    reference_grid: u32,
+    frames: usize,
+    device: &str,
+) -> String {
+    let instants: Vec<String> = INSTANTS.iter().map(f64::to_string).collect();
+    let mut text = format!(
+        "# The frame budget's error table: read by src/budget/errors.rs, which says how it is used.\n\
+         # made by: spheres bench --error-table {path} --size {}x{} --frames {frames} --reference-grid {reference_grid} \
+         (spheres {})\n\
+         # size: {}x{}\n\
+         # flip_mean: FLIP mean of the 8-bit frame against the f64 reference ({reference_grid}×{reference_grid} \
+         samples per pixel, DEPTH 16), averaged over iTime {} (mouse 0)\n\
+         # median_ms: median of {frames} frames through the renderer on {device}\n\
+         {HEADER}\n",
+        size.0,
+        size.1,
+        env!("CARGO_PKG_VERSION"),
+        size.0,
+        size.1,
+        instants.join(", "),
+    );
+    for row in rows {
+        text.push_str(&csv_row(row));
+        text.push('\n');
+    }
+    text
+}

@@ -1,0 +1,108 @@
+//! `FRAME_BUDGET_MS`: the shipped error table still holds for this build,
+//! `bench` under a budget prints a point that `render` draws, a large
+//! budget buys a frame closer to the converged one than the seed's, and a
+//! budget of 0 leaves the frame as configured. (The controller itself is
+//! tested on a synthetic machine in `src/budget/controller.rs`; the window
+//! holding a budget in `window_xvfb.rs`.)
+
+use std::process::Command;
+
+use crate::common::gpu;
+use spheres::budget::{Config, ErrorTable, Point, Samples};
+use spheres::config::Options;
+use spheres::measure::compare::compare;
+use spheres::measure::error_table::{error_of, references};
+use spheres::render::OffscreenRenderer;
+
+/// The reference grid the shipped table was measured with (its header).
+const TABLE_REFERENCE_GRID: u32 = 12;
+
+/// Rows of the shipped table measured again: a sharp one, a stretched
+/// one, a supersampled one and adaptive antialiasing. A change of the
+/// shader, the filter or the comparison that moves them makes this fail:
+/// then measure the table again with the command in its header.
+#[test]
+fn the_shipped_error_table_holds_for_this_build() {
+    let table = ErrorTable::shipped();
+    assert!(
+        table.provenance.iter().any(|line| line.contains(&format!("--reference-grid {TABLE_REFERENCE_GRID}"))),
+        "{:?}",
+        table.provenance
+    );
+    let gpu = gpu();
+    let references = references(table.size, TABLE_REFERENCE_GRID, |_| {});
+    for point in [
+        Point { config: Config { samples: Samples::One, depth: 3 }, scale: 1.0 },
+        Point { config: Config { samples: Samples::Grid, depth: 6 }, scale: 0.5 },
+        Point { config: Config { samples: Samples::Even(2), depth: 4 }, scale: 1.5 },
+        Point { config: Config { samples: Samples::Adaptive, depth: 8 }, scale: 1.0 },
+    ] {
+        let mut renderer = OffscreenRenderer::new(&gpu, &point.apply(&Options::default()), table.size).unwrap();
+        let measured = error_of(&gpu, &mut renderer, &references).unwrap();
+        let shipped = table.error(point.config, point.scale).unwrap();
+        eprintln!("{}: shipped FLIP {shipped:.5}, measured {measured:.5}", point.describe());
+        assert!(
+            (measured - shipped).abs() <= 0.02 * shipped + 0.0002,
+            "{}: the table says {shipped:.5}, this build measures {measured:.5}",
+            point.describe()
+        );
+    }
+}
+
+fn spheres(args: &[&str]) -> String {
+    let output = Command::new(env!("CARGO_BIN_EXE_spheres")).args(args).output().expect("spheres runs");
+    let stdout = String::from_utf8_lossy(&output.stdout).to_string();
+    assert!(output.status.success(), "spheres {args:?}: {stdout}{}", String::from_utf8_lossy(&output.stderr));
+    stdout
+}
+
+/// The bar: at 320×180 a budget far above the exact frame's cost
+/// (2000 ms) prints a point that `spheres render` draws at least as close
+/// to a converged frame (SAMPLE_GRID 8, DEPTH 16) as the seed's own frame.
+#[test]
+fn a_large_budget_prints_a_point_render_draws_closer_to_converged_than_the_seed() {
+    let report = spheres(&["bench", "--size", "320x180", "--frames", "12", "--set", "FRAME_BUDGET_MS=2000"]);
+    let line = |key: &str| {
+        report.lines().find_map(|line| line.strip_prefix(key)).unwrap_or_else(|| panic!("no {key} in {report}"))
+    };
+    let median: f64 = line("median_ms_per_frame: ").trim().parse().unwrap();
+    assert!(median <= 2000.0 * 1.15, "{median} ms against a 2000 ms budget");
+    assert!(line("error: FLIP mean ").contains("error table"), "{report}");
+    let dir = std::env::temp_dir().join(format!("spheres-budget-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let draw = |name: &str, sets: &[&str]| {
+        let path = dir.join(name);
+        let mut args = vec!["render", "--size", "320x180", "--time", "1", "--out", path.to_str().unwrap()];
+        args.extend(sets.iter().flat_map(|set| ["--set", set.trim_start_matches("--set ")]));
+        spheres(&args);
+        image::open(&path).unwrap().to_rgba8()
+    };
+    let chosen_sets: Vec<&str> = line("chosen_set: ").split(" --set ").collect();
+    let chosen = draw("chosen.png", &chosen_sets);
+    let converged = draw("converged.png", &["SAMPLE_GRID=8", "DEPTH=16"]);
+    let seed = draw("seed.png", &[]);
+    let (chosen_flip, seed_flip) = (compare(&converged, &chosen, 0).flip_mean, compare(&converged, &seed, 0).flip_mean);
+    eprintln!("against SAMPLE_GRID 8, DEPTH 16: the chosen point {chosen_flip:.5}, the seed {seed_flip:.5}");
+    assert!(chosen_flip <= seed_flip, "{chosen_sets:?}: {chosen_flip} against the seed's {seed_flip}");
+    std::fs::remove_dir_all(dir).ok();
+}
+
+/// Budget 0, the default, is today's benchmark of the configured frame:
+/// no controller runs (the golden frames hold the frame itself).
+#[test]
+fn budget_zero_times_the_configured_frame() {
+    assert_eq!(Options::default().frame_budget_ms, 0.0, "off by default");
+    let report = spheres(&["bench", "--size", "64x36", "--frames", "2", "--set", "FRAME_BUDGET_MS=0"]);
+    assert!(!report.contains("chosen") && report.contains("entry: Fragment"), "no controller at budget 0: {report}");
+}
+
+/// A budget with `--entry` is refused with what to do.
+#[test]
+fn a_budget_with_entries_is_refused_with_the_reason() {
+    let output = Command::new(env!("CARGO_BIN_EXE_spheres"))
+        .args(["bench", "--size", "64x36", "--frames", "2", "--entry", "fragment", "--set", "FRAME_BUDGET_MS=10"])
+        .output()
+        .unwrap();
+    let stderr = String::from_utf8_lossy(&output.stderr);
+    assert!(!output.status.success() && stderr.contains("leave out --entry"), "{stderr}");
+}
