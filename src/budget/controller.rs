@@ -9,7 +9,8 @@
 //! evaluations, and a change of configuration (which may build a pipeline)
 //! only when the better one has been proposed twice in a row, promises
 //! clearly less error than the one in force, and the last such change is a
-//! while ago. Costs are learned, not assumed: one number follows what the
+//! while ago, or at once where the one in force went over the budget and
+//! another that fits is clearly more exact than it is at a smaller scale. Costs are learned, not assumed: one number follows what the
 //! configuration in force costs per traced pixel (so a costlier scene or a
 //! busier machine moves it), and the first measurement of each other
 //! configuration corrects its cost relative to the rest, which the table's
@@ -23,7 +24,7 @@ use super::errors::ErrorTable;
 use super::point::{Config, Point, SCALE_LIMITS};
 
 /// Frames whose median makes one evaluation.
-pub const EVALUATION_FRAMES: usize = 4;
+const EVALUATION_FRAMES: usize = 4;
 /// Frames not counted after a change (a new texture size, a new pipeline).
 const SETTLE_FRAMES: usize = 1;
 /// The share of the budget a new point aims at: head room for noise.
@@ -343,10 +344,11 @@ mod tests {
     /// A table over three configurations whose error halves with each
     /// doubling of the scale, the costlier configurations more exact.
     fn table() -> ErrorTable {
-        let mut text = String::from("# size: 100x100\nsamples,depth,scale,flip_mean,median_ms\n");
+        let mut text = format!("# size: 100x100\n{}\n", super::super::errors::HEADER);
         for (samples, depth, error, ms) in [("1", 1, 0.4, 1.0), ("1", 8, 0.2, 2.0), ("grid", 8, 0.05, 12.0)] {
             for scale in [0.25, 0.5, 1.0, 2.0] {
-                let line = format!("{samples},{depth},{scale},{},{}\n", error / scale, ms * scale * scale);
+                let flip = error / scale;
+                let line = format!("{samples},{depth},{scale},{flip},{},{flip},{flip},{flip}\n", ms * scale * scale);
                 text.push_str(&line);
             }
         }

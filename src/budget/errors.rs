@@ -12,8 +12,10 @@
 //! controller has not drawn yet; the controller measures its own.
 //!
 //! The CSV: `#` lines say how it was made; then a header and one row per
-//! point, `samples,depth,scale,flip_mean,median_ms`, `samples` as
-//! [`Samples::name`] writes it.
+//! point, `samples,depth,scale,flip_mean,median_ms,flip_t1,flip_t3.9,flip_t7.3`
+//! ([`HEADER`]: the mean error, the time, and the error at each of
+//! [`INSTANTS`], which lets a test measure one row again against a single
+//! reference), `samples` as [`Samples::name`] writes it.
 
 use std::collections::BTreeMap;
 use std::sync::OnceLock;
@@ -23,8 +25,12 @@ use super::point::{Config, Samples};
 /// The shipped table, measured by the command in its header.
 pub const SHIPPED_TABLE: &str = include_str!("error_table.csv");
 
-/// The CSV's header line.
-pub const HEADER: &str = "samples,depth,scale,flip_mean,median_ms";
+/// The instants the errors are averaged over: the golden frames' (the
+/// spheres low and high, near and far from the camera).
+pub const INSTANTS: [f64; 3] = [1.0, 3.9, 7.3];
+
+/// The CSV's header line (a unit test holds it to [`INSTANTS`]).
+pub const HEADER: &str = "samples,depth,scale,flip_mean,median_ms,flip_t1,flip_t3.9,flip_t7.3";
 
 /// Errors and times of points, by configuration and scale.
 #[derive(Debug, Clone)]
@@ -33,8 +39,8 @@ pub struct ErrorTable {
     pub provenance: Vec<String>,
     /// The frame size the errors were measured at.
     pub size: (u32, u32),
-    /// Per configuration, (scale, FLIP mean, median ms) by rising scale.
-    rows: BTreeMap<Config, Vec<(f64, f64, f64)>>,
+    /// Per configuration, its rows by rising scale.
+    rows: BTreeMap<Config, Vec<TableRow>>,
 }
 
 /// One row of the table.
@@ -44,6 +50,8 @@ pub struct TableRow {
     pub scale: f64,
     pub flip_mean: f64,
     pub median_ms: f64,
+    /// The error at each of [`INSTANTS`], whose mean `flip_mean` is.
+    pub flip_at_instants: [f64; 3],
 }
 
 impl ErrorTable {
@@ -57,7 +65,7 @@ impl ErrorTable {
     pub fn parse(text: &str) -> Result<Self, String> {
         let mut provenance = Vec::new();
         let mut size = None;
-        let mut rows: BTreeMap<Config, Vec<(f64, f64, f64)>> = BTreeMap::new();
+        let mut rows: BTreeMap<Config, Vec<TableRow>> = BTreeMap::new();
         let mut header_seen = false;
         for (index, line) in text.lines().enumerate() {
             let line_number = index + 1;
@@ -80,14 +88,14 @@ impl ErrorTable {
                 continue;
             }
             let row = parse_row(line).ok_or_else(|| format!("line {line_number}: not a row of {HEADER}: {line:?}"))?;
-            rows.entry(row.config).or_default().push((row.scale, row.flip_mean, row.median_ms));
+            rows.entry(row.config).or_default().push(row);
         }
         let size = size.ok_or("no `# size: WxH` line")?;
         if rows.is_empty() {
             return Err("no rows".to_string());
         }
         for points in rows.values_mut() {
-            points.sort_by(|a, b| a.0.total_cmp(&b.0));
+            points.sort_by(|a, b| a.scale.total_cmp(&b.scale));
         }
         Ok(Self { provenance, size, rows })
     }
@@ -99,19 +107,17 @@ impl ErrorTable {
 
     /// The scales measured for `config`, rising.
     pub fn scales(&self, config: Config) -> impl Iterator<Item = f64> + '_ {
-        self.rows.get(&config).into_iter().flatten().map(|&(scale, _, _)| scale)
+        self.rows.get(&config).into_iter().flatten().map(|row| row.scale)
     }
 
     /// Every row, by configuration and rising scale.
     pub fn rows(&self) -> impl Iterator<Item = TableRow> + '_ {
-        self.rows.iter().flat_map(|(config, points)| {
-            points.iter().map(|&(scale, flip_mean, median_ms)| TableRow {
-                config: *config,
-                scale,
-                flip_mean,
-                median_ms,
-            })
-        })
+        self.rows.values().flatten().copied()
+    }
+
+    /// The row of `config` at exactly `scale`, if measured.
+    pub fn row(&self, config: Config, scale: f64) -> Option<TableRow> {
+        self.rows.get(&config)?.iter().find(|row| row.scale == scale).copied()
     }
 
     /// The FLIP mean of `config` at `scale`: the measured one at a measured
@@ -123,7 +129,7 @@ impl ErrorTable {
     /// table lacks.
     pub fn error(&self, config: Config, scale: f64) -> Option<f64> {
         let points = self.rows.get(&config)?;
-        Some(worse_neighbour(points.iter().map(|&(s, flip, _)| (s, flip)), scale))
+        Some(worse_neighbour(points.iter().map(|row| (row.scale, row.flip_mean)), scale))
     }
 
     /// The table's time of `config` per traced pixel against the cheapest
@@ -143,12 +149,13 @@ impl ErrorTable {
 /// The least-squares slope of a configuration's times against the square
 /// of its scale; `None` for fewer than two scales or a slope that is not
 /// positive.
-fn per_pixel_cost(points: &[(f64, f64, f64)]) -> Option<f64> {
+fn per_pixel_cost(points: &[TableRow]) -> Option<f64> {
     let n = points.len() as f64;
-    let (mean_x, mean_y) = points.iter().fold((0.0, 0.0), |(x, y), &(scale, _, ms)| (x + scale * scale / n, y + ms / n));
-    let (covariance, variance) = points.iter().fold((0.0, 0.0), |(c, v), &(scale, _, ms)| {
-        let dx = scale * scale - mean_x;
-        (c + dx * (ms - mean_y), v + dx * dx)
+    let squares = |row: &TableRow| row.scale * row.scale;
+    let (mean_x, mean_y) = points.iter().fold((0.0, 0.0), |(x, y), row| (x + squares(row) / n, y + row.median_ms / n));
+    let (covariance, variance) = points.iter().fold((0.0, 0.0), |(c, v), row| {
+        let dx = squares(row) - mean_x;
+        (c + dx * (row.median_ms - mean_y), v + dx * dx)
     });
     (variance > 0.0).then(|| covariance / variance).filter(|slope| *slope > 0.0)
 }
@@ -174,18 +181,24 @@ fn parse_size(text: &str) -> Option<(u32, u32)> {
 
 fn parse_row(line: &str) -> Option<TableRow> {
     let fields: Vec<&str> = line.split(',').map(str::trim).collect();
-    let [samples, depth, scale, flip_mean, median_ms] = fields[..] else { return None };
-    let config =
-        Config { samples: Samples::from_name(samples)?, depth: depth.parse().ok().filter(|d| (1..=16).contains(d))? };
+    let [samples, depth, scale, flip_mean, median_ms, at_1, at_2, at_3] = fields[..] else { return None };
+    let depth = depth.parse().ok().filter(|d| (1..=16).contains(d))?;
+    let config = Config { samples: Samples::from_name(samples)?, depth };
     let number = |text: &str| text.parse::<f64>().ok().filter(|value| value.is_finite() && *value >= 0.0);
-    let scale = number(scale).filter(|scale| *scale > 0.0)?;
-    Some(TableRow { config, scale, flip_mean: number(flip_mean)?, median_ms: number(median_ms)? })
+    Some(TableRow {
+        config,
+        scale: number(scale).filter(|scale| *scale > 0.0)?,
+        flip_mean: number(flip_mean)?,
+        median_ms: number(median_ms)?,
+        flip_at_instants: [number(at_1)?, number(at_2)?, number(at_3)?],
+    })
 }
 
 /// One row as the CSV writes it.
 pub fn csv_row(row: &TableRow) -> String {
+    let [at_1, at_2, at_3] = row.flip_at_instants;
     format!(
-        "{},{},{},{:.6},{:.3}",
+        "{},{},{},{:.6},{:.3},{at_1:.6},{at_2:.6},{at_3:.6}",
         row.config.samples.name(),
         row.config.depth,
         row.scale,
@@ -198,8 +211,11 @@ pub fn csv_row(row: &TableRow) -> String {
 mod tests {
     use super::*;
 
-    const SMALL: &str = "# made by hand for the tests\n# size: 320x180\nsamples,depth,scale,flip_mean,median_ms\n\
-        1,3,0.5,0.20,1.0\n1,3,1,0.10,4.0\n1,3,2,0.05,16.0\ngrid,3,0.5,0.08,6.0\ngrid,3,1,0.04,21.0\n";
+    fn small() -> String {
+        let rows = "1,3,0.5,0.20,1.0\n1,3,1,0.10,4.0\n1,3,2,0.05,16.0\ngrid,3,0.5,0.08,6.0\ngrid,3,1,0.04,21.0\n";
+        let rows: String = rows.lines().map(|row| format!("{row},0,0,0\n")).collect();
+        format!("# made by hand for the tests\n# size: 320x180\n{HEADER}\n{rows}")
+    }
 
     #[test]
     fn the_shipped_table_parses_and_covers_every_choice() {
@@ -212,7 +228,7 @@ mod tests {
 
     #[test]
     fn errors_between_measured_scales_are_the_worse_neighbours_and_hold_at_the_ends() {
-        let table = ErrorTable::parse(SMALL).unwrap();
+        let table = ErrorTable::parse(&small()).unwrap();
         let one = Config { samples: Samples::One, depth: 3 };
         assert_eq!(table.size, (320, 180));
         assert_eq!(table.error(one, 1.0), Some(0.10));
@@ -223,17 +239,26 @@ mod tests {
         assert_eq!(table.error(Config { samples: Samples::Grid, depth: 8 }, 1.0), None);
         let grid = Config { samples: Samples::Grid, depth: 3 };
         assert_eq!(table.relative_cost(one), 1.0, "the cheapest");
-        assert!((table.relative_cost(grid) - 5.0).abs() < 1e-12, "20 ms per unit of scale² against 4, the fixed 1 ms left out");
+        assert!(
+            (table.relative_cost(grid) - 5.0).abs() < 1e-12,
+            "20 ms per unit of scale² against 4, the fixed 1 ms left out"
+        );
+    }
+
+    #[test]
+    fn the_header_names_every_instant() {
+        let names: Vec<String> = INSTANTS.iter().map(|time| format!("flip_t{time}")).collect();
+        assert!(HEADER.ends_with(&format!(",{}", names.join(","))), "{HEADER}");
     }
 
     #[test]
     fn broken_tables_are_refused_with_the_line() {
-        let no_header = "# size: 4x4\n1,3,1,0.1,1\n";
+        let no_header = "# size: 4x4\n1,3,1,0.1,1,0.1,0.1,0.1\n";
         assert!(ErrorTable::parse(no_header).unwrap_err().contains("line 2"));
-        let bad_row = "# size: 4x4\nsamples,depth,scale,flip_mean,median_ms\n1,99,1,0.1,1\n";
-        assert!(ErrorTable::parse(bad_row).unwrap_err().contains("line 3"));
-        assert!(ErrorTable::parse("samples,depth,scale,flip_mean,median_ms\n1,3,1,0.1,1\n")
-            .unwrap_err()
-            .contains("size"));
+        let bad_row = format!("# size: 4x4\n{HEADER}\n1,99,1,0.1,1,0.1,0.1,0.1\n");
+        assert!(ErrorTable::parse(&bad_row).unwrap_err().contains("line 3"));
+        let short_row = format!("# size: 4x4\n{HEADER}\n1,3,1,0.1,1\n");
+        assert!(ErrorTable::parse(&short_row).unwrap_err().contains("line 3"));
+        assert!(ErrorTable::parse(&format!("{HEADER}\n1,3,1,0.1,1,0.1,0.1,0.1\n")).unwrap_err().contains("size"));
     }
 }

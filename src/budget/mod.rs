@@ -8,6 +8,6 @@ mod controller;
 mod errors;
 mod point;
 
-pub use controller::{BudgetController, EVALUATION_FRAMES};
-pub use errors::{csv_row, ErrorTable, TableRow, HEADER, SHIPPED_TABLE};
-pub use point::{Config, Point, Samples, ADAPTIVE_THRESHOLD, SCALE_LIMITS};
+pub use controller::BudgetController;
+pub use errors::{csv_row, ErrorTable, TableRow, HEADER, INSTANTS};
+pub use point::{Config, Point, Samples};

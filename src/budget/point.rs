@@ -4,11 +4,6 @@
 
 use crate::config::{AntialiasingMode, Options};
 
-/// The threshold adaptive antialiasing runs at when the budget chooses it:
-/// the default, whose frames the sweep measured as the grid's to the
-/// digits shown (docs/tradeoff.md).
-pub const ADAPTIVE_THRESHOLD: f64 = 6.0;
-
 /// How each pixel is sampled.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord)]
 pub enum Samples {
@@ -107,8 +102,14 @@ pub struct Point {
     pub scale: f64,
 }
 
-/// The range of `RENDER_SCALE` (the option table's).
-pub const SCALE_LIMITS: (f64, f64) = (0.25, 2.0);
+/// The range of `RENDER_SCALE`, as the option table declares it.
+pub static SCALE_LIMITS: std::sync::LazyLock<(f64, f64)> = std::sync::LazyLock::new(|| {
+    let spec = crate::config::OPTION_SPECS.iter().find(|spec| spec.key == "RENDER_SCALE");
+    match spec.map(|spec| spec.kind) {
+        Some(crate::config::ValueKind::Number { min, max }) => (min, max),
+        _ => unreachable!("RENDER_SCALE is a number of the option table"),
+    }
+});
 
 impl Point {
     /// The point `options` draw.
@@ -128,8 +129,10 @@ impl Point {
         options.antialiasing_enabled = enabled;
         options.sample_grid = grid;
         options.antialiasing_mode = mode;
+        // Adaptive antialiasing at its default threshold, whose frames the
+        // sweep measured as the grid's to the digits shown (docs/tradeoff.md).
         if self.config.samples == Samples::Adaptive {
-            options.antialiasing_threshold = ADAPTIVE_THRESHOLD;
+            options.antialiasing_threshold = Options::default().antialiasing_threshold;
         }
         options
     }

@@ -152,7 +152,7 @@ pub fn sweep(size: (u32, u32), frames: u32, reference_grid: u32, out: &Path) -> 
 /// `bench --error-table FILE`: the frame budget's error table at `size`.
 pub fn error_table(size: (u32, u32), frames: u32, reference_grid: u32, path: &Path) -> anyhow::Result<()> {
     let gpu = Gpu::new()?;
-    let steps = crate::budget::Config::choices().len() * error_table::SCALES.len() + error_table::INSTANTS.len();
+    let steps = crate::budget::Config::choices().len() * error_table::SCALES.len() + crate::budget::INSTANTS.len();
     let bar = progress_bar(steps as u64, "{msg}");
     let rows = error_table::measure(&gpu, size, reference_grid, frames as usize, |step| {
         bar.inc(1);
@@ -171,7 +171,7 @@ pub fn error_table(size: (u32, u32), frames: u32, reference_grid: u32, path: &Pa
 pub fn budget_chart(frames: u32, reference_grid: u32, dir: &Path) -> anyhow::Result<()> {
     let gpu = Gpu::new()?;
     let budgets = budget_run::chart_budgets(crate::budget::ErrorTable::shipped(), 8);
-    let bar = progress_bar(budgets.len() as u64 + error_table::INSTANTS.len() as u64, "{msg}");
+    let bar = progress_bar(budgets.len() as u64 + crate::budget::INSTANTS.len() as u64, "{msg}");
     let runs = budget_run::chart_runs(&gpu, &budgets, frames as usize, reference_grid, |step| {
         bar.inc(1);
         bar.set_message(step.to_string());

@@ -15,12 +15,20 @@ use super::{load, ConfigError, Options};
 /// How often a watched file is read.
 pub const POLL_INTERVAL: Duration = Duration::from_millis(250);
 
+/// How soon a changed file is read again, and taken only if it reads the
+/// same: a save that truncates the file and then writes it can be caught
+/// in between, empty or half written (it was, under load: an empty config
+/// is every default).
+pub const SETTLE_INTERVAL: Duration = Duration::from_millis(40);
+
 /// One watched file.
 #[derive(Debug)]
 pub struct FileWatcher {
     path: PathBuf,
-    /// The contents when last read (None: missing or unreadable).
+    /// The contents when last reported (None: missing or unreadable).
     last_contents: Option<String>,
+    /// New contents read once, waiting for a second read to agree.
+    settling: Option<Option<String>>,
     next_poll: Instant,
 }
 
@@ -28,24 +36,33 @@ impl FileWatcher {
     /// Starts watching; the file's current contents are the baseline.
     pub fn new(path: PathBuf) -> Self {
         let last_contents = std::fs::read_to_string(&path).ok();
-        Self { path, last_contents, next_poll: Instant::now() + POLL_INTERVAL }
+        Self { path, last_contents, settling: None, next_poll: Instant::now() + POLL_INTERVAL }
     }
 
     pub fn path(&self) -> &Path {
         &self.path
     }
 
-    /// The new contents when it is time to look and the file changed
-    /// (`Some(None)`: it disappeared or became unreadable).
+    /// The new contents when it is time to look and the file changed and
+    /// read the same twice, [`SETTLE_INTERVAL`] apart (`Some(None)`: it
+    /// disappeared or became unreadable).
     pub fn poll(&mut self, now: Instant) -> Option<Option<String>> {
         if now < self.next_poll {
             return None;
         }
-        self.next_poll = now + POLL_INTERVAL;
         let contents = std::fs::read_to_string(&self.path).ok();
         if contents == self.last_contents {
+            self.settling = None;
+            self.next_poll = now + POLL_INTERVAL;
             return None;
         }
+        if self.settling.as_ref() != Some(&contents) {
+            self.settling = Some(contents);
+            self.next_poll = now + SETTLE_INTERVAL;
+            return None;
+        }
+        self.settling = None;
+        self.next_poll = now + POLL_INTERVAL;
         self.last_contents = contents.clone();
         Some(contents)
     }
@@ -104,17 +121,22 @@ mod tests {
         };
         assert_eq!(watcher.poll(later()), None, "unchanged");
 
+        std::fs::write(&path, "").unwrap();
+        assert_eq!(watcher.poll(later()), None, "a change waits for a second read");
         std::fs::write(&path, "DEPTH = 5\n").unwrap();
+        assert_eq!(watcher.poll(later()), None, "the truncated file was not taken; the new one waits too");
         let Some(ConfigChange::Applied(options)) = watcher.poll(later()) else { panic!("a good edit applies") };
         assert_eq!(options.depth, 5);
         assert!(!options.antialiasing_enabled, "the --set overrides stay on top");
 
         std::fs::write(&path, "DEPTH = 0\n").unwrap();
+        assert_eq!(watcher.poll(later()), None);
         let Some(ConfigChange::Refused(error)) = watcher.poll(later()) else { panic!("a broken edit is refused") };
         assert!(error.to_string().contains("DEPTH = 0 is out of range"), "{error}");
         assert_eq!(watcher.poll(later()), None, "reported once, not on every poll");
 
         std::fs::write(&path, "DEPTH = 4\n").unwrap();
+        assert_eq!(watcher.poll(later()), None);
         assert!(matches!(watcher.poll(later()), Some(ConfigChange::Applied(options)) if options.depth == 4));
         std::fs::remove_file(path).ok();
     }

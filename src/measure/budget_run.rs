@@ -150,7 +150,8 @@ pub fn chart_runs(
             let run = run(gpu, &options, &WgslSource::embedded(), size, frames)?;
             let chosen = run.chosen.apply(&options);
             let mut renderer = crate::render::OffscreenRenderer::new(gpu, &chosen, size)?;
-            let measured_error = super::error_table::error_of(gpu, &mut renderer, &references)?;
+            let errors = super::error_table::errors_of(gpu, &mut renderer, &references)?;
+            let measured_error = super::error_table::mean(&errors);
             let tracer = NamedTracer::entry(&gpu.device, Entry::Window, &chosen, &WgslSource::embedded());
             let chosen_ms = measure_side_by_side(gpu, size, frames.min(10), &mut [tracer])?.remove(0).median_ms;
             Ok(ChartRun { budget_ms, run, measured_error, chosen_ms })

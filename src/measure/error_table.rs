@@ -2,50 +2,67 @@
 //! table (`src/budget/error_table.csv`, format in `budget::errors`): every
 //! configuration the budget chooses from at every render scale, its 8-bit
 //! frame (as the window shows it, `RENDER_SCALE`'s filter included) against
-//! the converged f64 reference at several instants, and its median time
-//! through the same renderer.
+//! the converged f64 reference at the table's instants (`budget::INSTANTS`),
+//! and its median time through the same renderer.
 
 use super::bench::{measure_side_by_side, Entry, MeasureError, NamedTracer};
 use super::compare;
 use super::reference::Frame;
-use crate::budget::{csv_row, Config, Point, TableRow, HEADER};
+use crate::budget::{csv_row, Config, Point, TableRow, HEADER, INSTANTS};
 use crate::config::Options;
 use crate::gpu::Gpu;
 use crate::render::{OffscreenRenderer, WgslSource};
 
-/// The instants the errors are averaged over: the golden frames' (the
-/// spheres low and high, near and far from the camera).
-pub const INSTANTS: [f64; 3] = [1.0, 3.9, 7.3];
-
 /// The render scales measured; the controller interpolates between them.
 pub const SCALES: [f64; 12] = [0.25, 0.35, 0.5, 0.7, 0.85, 0.95, 1.0, 1.15, 1.3, 1.5, 1.75, 2.0];
 
-/// The converged references at [`INSTANTS`]: `grid` × `grid` samples per
-/// pixel, `DEPTH` 16, in f64; `progress` hears each one.
-pub fn references(size: (u32, u32), grid: u32, mut progress: impl FnMut(&str)) -> Vec<image::RgbaImage> {
+/// The converged reference at `time`: `grid` × `grid` samples per pixel,
+/// `DEPTH` 16, in f64.
+pub fn reference(size: (u32, u32), grid: u32, time: f64) -> image::RgbaImage {
     let options = Options { sample_grid: grid, depth: 16, antialiasing_enabled: false, ..Options::default() };
+    Frame::new(&options, time, 0.0, size).render_rgba8()
+}
+
+/// The converged references at [`INSTANTS`]; `progress` hears each one.
+pub fn references(size: (u32, u32), grid: u32, mut progress: impl FnMut(&str)) -> Vec<image::RgbaImage> {
     INSTANTS
         .iter()
         .map(|&time| {
             progress(&format!("converged reference at iTime {time} ({grid}² samples per pixel, f64)"));
-            Frame::new(&options, time, 0.0, size).render_rgba8()
+            reference(size, grid, time)
         })
         .collect()
 }
 
-/// The FLIP mean of the frames `renderer` draws at [`INSTANTS`] against
-/// `references`, averaged: the table's error of the point it draws.
-pub fn error_of(
+/// The FLIP mean of the frame `renderer` draws at `time` against `reference`.
+pub fn error_at(
+    gpu: &Gpu,
+    renderer: &mut OffscreenRenderer,
+    time: f64,
+    reference: &image::RgbaImage,
+) -> Result<f64, MeasureError> {
+    let frame = renderer.render(gpu, time, [0.0; 4])?;
+    Ok(f64::from(compare::compare(reference, &frame, 0).flip_mean))
+}
+
+/// The errors of the frames `renderer` draws at [`INSTANTS`] against
+/// `references`, one by one: the table's error of the point it draws is
+/// their mean.
+pub fn errors_of(
     gpu: &Gpu,
     renderer: &mut OffscreenRenderer,
     references: &[image::RgbaImage],
-) -> Result<f64, MeasureError> {
-    let mut sum = 0.0;
-    for (&time, reference) in INSTANTS.iter().zip(references) {
-        let frame = renderer.render(gpu, time, [0.0; 4])?;
-        sum += f64::from(compare::compare(reference, &frame, 0).flip_mean);
+) -> Result<[f64; 3], MeasureError> {
+    let mut errors = [0.0; 3];
+    for ((error, &time), reference) in errors.iter_mut().zip(&INSTANTS).zip(references) {
+        *error = error_at(gpu, renderer, time, reference)?;
     }
-    Ok(sum / INSTANTS.len() as f64)
+    Ok(errors)
+}
+
+/// The mean of `errors`.
+pub fn mean(errors: &[f64; 3]) -> f64 {
+    errors.iter().sum::<f64>() / errors.len() as f64
 }
 
 /// Measures every row; `progress` hears what is being measured.
@@ -66,10 +83,11 @@ pub fn measure(
             progress(&point.describe());
             let options = point.apply(&Options::default());
             renderer.set_options(&options);
-            let flip_mean = error_of(gpu, &mut renderer, &references)?;
+            let flip_at_instants = errors_of(gpu, &mut renderer, &references)?;
             let tracer = NamedTracer::entry(&gpu.device, Entry::Window, &options, &WgslSource::embedded());
             let timing = measure_side_by_side(gpu, size, frames, &mut [tracer])?.remove(0);
-            rows.push(TableRow { config, scale, flip_mean, median_ms: timing.median_ms });
+            let flip_mean = mean(&flip_at_instants);
+            rows.push(TableRow { config, scale, flip_mean, median_ms: timing.median_ms, flip_at_instants });
         }
     }
     Ok(rows)
@@ -93,6 +111,7 @@ pub fn csv_text(
          # flip_mean: FLIP mean of the 8-bit frame against the f64 reference ({reference_grid}×{reference_grid} \
          samples per pixel, DEPTH 16), averaged over iTime {} (mouse 0)\n\
          # median_ms: median of {frames} frames through the renderer on {device}\n\
+         # flip_t…: the FLIP mean at each of those instants\n\
          {HEADER}\n",
         size.0,
         size.1,

@@ -137,6 +137,8 @@ impl WindowState {
             panel
         });
         self.resize(width, height);
+        // The new renderer has the user's options; the budget's point again.
+        self.apply_drawn_options();
         self.title.show("the GPU device was lost; recovered with a new one".to_string(), Instant::now());
         Ok(())
     }

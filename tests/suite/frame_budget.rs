@@ -8,19 +8,21 @@
 use std::process::Command;
 
 use crate::common::gpu;
+use spheres::budget::INSTANTS;
 use spheres::budget::{Config, ErrorTable, Point, Samples};
 use spheres::config::Options;
 use spheres::measure::compare::compare;
-use spheres::measure::error_table::{error_of, references};
+use spheres::measure::error_table::{error_at, reference};
 use spheres::render::OffscreenRenderer;
 
 /// The reference grid the shipped table was measured with (its header).
 const TABLE_REFERENCE_GRID: u32 = 12;
 
-/// Rows of the shipped table measured again: a sharp one, a stretched
-/// one, a supersampled one and adaptive antialiasing. A change of the
-/// shader, the filter or the comparison that moves them makes this fail:
-/// then measure the table again with the command in its header.
+/// Rows of the shipped table measured again at its first instant (one f64
+/// reference, the table keeps each instant's error): a sharp one, a
+/// stretched one, a supersampled one and adaptive antialiasing. A change of
+/// the shader, the filter or the comparison that moves them makes this
+/// fail: then measure the table again with the command in its header.
 #[test]
 fn the_shipped_error_table_holds_for_this_build() {
     let table = ErrorTable::shipped();
@@ -30,7 +32,7 @@ fn the_shipped_error_table_holds_for_this_build() {
         table.provenance
     );
     let gpu = gpu();
-    let references = references(table.size, TABLE_REFERENCE_GRID, |_| {});
+    let reference = reference(table.size, TABLE_REFERENCE_GRID, INSTANTS[0]);
     for point in [
         Point { config: Config { samples: Samples::One, depth: 3 }, scale: 1.0 },
         Point { config: Config { samples: Samples::Grid, depth: 6 }, scale: 0.5 },
@@ -38,8 +40,8 @@ fn the_shipped_error_table_holds_for_this_build() {
         Point { config: Config { samples: Samples::Adaptive, depth: 8 }, scale: 1.0 },
     ] {
         let mut renderer = OffscreenRenderer::new(&gpu, &point.apply(&Options::default()), table.size).unwrap();
-        let measured = error_of(&gpu, &mut renderer, &references).unwrap();
-        let shipped = table.error(point.config, point.scale).unwrap();
+        let measured = error_at(&gpu, &mut renderer, INSTANTS[0], &reference).unwrap();
+        let shipped = table.row(point.config, point.scale).unwrap().flip_at_instants[0];
         eprintln!("{}: shipped FLIP {shipped:.5}, measured {measured:.5}", point.describe());
         assert!(
             (measured - shipped).abs() <= 0.02 * shipped + 0.0002,
