@@ -93,7 +93,7 @@ impl AdaptiveComputeTracer {
     /// Writes frames of `format`: [`COMPUTE_FORMAT`] or
     /// [`super::interface::SCALED_FORMAT`].
     pub fn writing(device: &wgpu::Device, options: &Options, source: &WgslSource, format: wgpu::TextureFormat) -> Self {
-        let module = source.create_module_writing(device, format);
+        let module = super::compute::module_writing(device, source, format);
         let constants = shader::pipeline_constants(options, device);
         let uniform_size = std::mem::size_of::<FrameUniforms>();
         let uniform = uniform_layout_entry(wgpu::ShaderStages::COMPUTE, uniform_size);

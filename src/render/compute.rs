@@ -15,7 +15,23 @@ use super::{FrameInputs, FrameUniforms, LiveUniforms};
 use crate::config::Options;
 
 pub use super::interface::COMPUTE_FORMAT;
-use super::interface::{COMPUTE_TARGET, FRAME_UNIFORMS};
+use super::interface::{compute_storage_name, COMPUTE_TARGET, FRAME_UNIFORMS};
+
+/// `source`'s module with `compute_target` declared as a storage texture of
+/// `format` (one [`compute_storage_name`] names) instead of
+/// [`COMPUTE_FORMAT`].
+pub(super) fn module_writing(
+    device: &wgpu::Device,
+    source: &WgslSource,
+    format: wgpu::TextureFormat,
+) -> wgpu::ShaderModule {
+    let declared = |name: &str| format!("texture_storage_2d<{name}, write>");
+    let default = compute_storage_name(COMPUTE_FORMAT).expect("the compute format has a name");
+    match compute_storage_name(format) {
+        Some(name) if name != default => source.create_module_replacing(device, &declared(default), &declared(name)),
+        _ => source.create_module(device),
+    }
+}
 
 /// The compiled compute tracer for one set of options.
 pub struct ComputeTracer {
@@ -38,7 +54,7 @@ impl ComputeTracer {
     /// Writes storage textures of `format`: [`COMPUTE_FORMAT`] or
     /// [`super::interface::SCALED_FORMAT`].
     pub fn writing(device: &wgpu::Device, options: &Options, source: &WgslSource, format: wgpu::TextureFormat) -> Self {
-        let module = source.create_module_writing(device, format);
+        let module = module_writing(device, source, format);
         let layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
             label: Some("compute tracer layout"),
             entries: &[

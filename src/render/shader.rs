@@ -212,21 +212,12 @@ impl WgslSource {
         create_trusted_module(device, &self.path, &self.code)
     }
 
-    /// The shader module with `compute_target` declared as a storage
-    /// texture of `format` (one [`super::interface::compute_storage_name`]
-    /// names) instead of [`super::interface::COMPUTE_FORMAT`]. A shader
-    /// without the built-in's declaration is built as it is, and wgpu's
-    /// validation then says why it does not fit.
-    pub fn create_module_writing(&self, device: &wgpu::Device, format: wgpu::TextureFormat) -> wgpu::ShaderModule {
-        let default = super::interface::compute_storage_name(super::interface::COMPUTE_FORMAT).expect("named");
-        match super::interface::compute_storage_name(format) {
-            Some(name) if name != default => {
-                let declared = format!("texture_storage_2d<{default}, write>");
-                let code = self.code.replacen(&declared, &format!("texture_storage_2d<{name}, write>"), 1);
-                create_trusted_module(device, &self.path, &code)
-            }
-            _ => self.create_module(device),
-        }
+    /// The shader module with the first `from` in its code replaced by
+    /// `to` (the compute target's declared format, see
+    /// `compute::module_writing`); the code as it is where `from` is absent,
+    /// and wgpu's validation then says why it does not fit.
+    pub fn create_module_replacing(&self, device: &wgpu::Device, from: &str, to: &str) -> wgpu::ShaderModule {
+        create_trusted_module(device, &self.path, &self.code.replacen(from, to, 1))
     }
 
     /// The shader module with [`FULL_PATH_VECTOR_WGSL`] appended, for a

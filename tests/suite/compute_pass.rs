@@ -53,7 +53,8 @@ fn one_compute_renderer_follows_the_frame_size() {
 
 /// The offscreen target takes storage writes, so `render` gets the frame
 /// without the copy; through the copy onto a render attachment it is the
-/// same to the bit, at a render scale too.
+/// same to the bit, and the fragment pass's within a level, at a render
+/// scale too (where compute writes the half-float scaled frame).
 #[test]
 fn the_direct_write_and_the_copy_draw_the_same_bytes() {
     let gpu = gpu();
@@ -75,6 +76,10 @@ fn the_direct_write_and_the_copy_draw_the_same_bytes() {
         let through_copy = direct.render_tracer(&gpu, &mut copied, &inputs).expect("a frame");
         assert!(gpu.take_errors().is_empty());
         assert_eq!(largest_difference(&written, &through_copy), 0, "{size:?}");
+        // The scaled frame, written by compute in half floats, is the
+        // fragment pass's.
+        let fragment = render(&gpu, &Options { pass: TracePass::Fragment, ..options }, size, 1.0, 0.0);
+        assert!(largest_difference(&written, &fragment) <= 1, "{size:?} against the fragment pass");
     }
 }
 
