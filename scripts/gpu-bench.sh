@@ -4,7 +4,8 @@
 # adaptive antialiasing in both forms, the original's algorithm restated in
 # GLSL and, when given, the original shader itself through the Shadertoy
 # host, side by side in one `spheres bench` each; antialiasing on and off at
-# the seed's DEPTH 3, and on at DEPTH 8; and what `PASS = "auto"` chooses.
+# the seed's DEPTH 3, and on at DEPTH 8; what `PASS = "auto"` chooses; and
+# the frame budget's choice at 4K for 4 and 16.7 ms.
 # Then the golden frames and a few adaptive ones rendered on this adapter
 # through each pass (tar'd into OUT_DIR/frames.tar), for
 # tests/suite/gpu_frames.rs to compare with the goldens once unpacked into
@@ -64,6 +65,13 @@ for size in $sizes; do
     --set ANTIALIASING_MODE=adaptive
   run "$spheres" bench --size "$size" --frames "$frames" --set ANTIALIASING_MODE=adaptive
 done
+# The frame budget at 4K (docs/tradeoff.md): the point chosen for a 4 ms
+# and a 16.7 ms frame, its error and the median.
+if [ -z "${FRAMES_ONLY:-}" ]; then
+  for budget in 4 16.7; do
+    run "$spheres" bench --size 3840x2160 --frames 60 --set FRAME_BUDGET_MS=$budget
+  done
+fi
 
 # The golden frames (tests/suite/golden_frames.rs) and adaptive frames, as
 # this adapter draws them through each pass: NAME__PASS.png.
