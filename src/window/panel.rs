@@ -175,7 +175,8 @@ impl Panel {
             self.frame_time_graph(ui);
             ui.separator();
             // The keys scroll when the window is too low for all of them.
-            egui::ScrollArea::vertical().max_height((height - 220.0).max(120.0)).show(ui, |ui| {
+            // (The budget's line below them keeps about 60 px of the height.)
+            egui::ScrollArea::vertical().max_height((height - 280.0).max(120.0)).show(ui, |ui| {
                 egui::Grid::new("keys").num_columns(2).striped(true).show(ui, |ui| {
                     for spec in OPTION_SPECS {
                         ui.label(spec.key).on_hover_text(format!(
