@@ -109,13 +109,7 @@ fn run_budget(gpu: &Gpu, options: &Options, request: &BenchRequest, pass: &str) 
         ),
         None => println!("error: not in the error table (a start outside the budget's choices)"),
     }
-    let timed = |count: usize| {
-        let tail = &run.times_ms[run.times_ms.len().saturating_sub(count)..];
-        let mut tail = tail.to_vec();
-        tail.sort_by(f64::total_cmp);
-        crate::render::median(&tail)
-    };
-    println!("last half median_ms: {:.3}", timed(run.times_ms.len() / 2));
+    println!("last half median_ms: {:.3}", run.last_half_median_ms());
     println!("median_ms_per_frame: {:.3}", run.median_ms());
     Ok(())
 }

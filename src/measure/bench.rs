@@ -184,6 +184,18 @@ pub fn measure(gpu: &Gpu, options: &Options, size: (u32, u32), frames: usize) ->
     Ok(measurements.remove(0))
 }
 
+/// Refuses no frames, and a size this adapter cannot draw.
+pub fn check_frames_and_size(gpu: &Gpu, size: (u32, u32), frames: usize) -> Result<(), MeasureError> {
+    if frames == 0 {
+        return Err(MeasureError::NoFrames);
+    }
+    let max = gpu.max_texture_size();
+    if size.0 == 0 || size.1 == 0 || size.0 > max || size.1 > max {
+        return Err(MeasureError::BadSize { width: size.0, height: size.1, max });
+    }
+    Ok(())
+}
+
 /// Times `tracers` side by side, each drawing into the same
 /// [`COMPUTE_FORMAT`] target; one measurement per tracer, in order.
 pub fn measure_side_by_side(
@@ -192,15 +204,9 @@ pub fn measure_side_by_side(
     frames: usize,
     tracers: &mut [NamedTracer],
 ) -> Result<Vec<Measurement>, MeasureError> {
-    if frames == 0 {
-        return Err(MeasureError::NoFrames);
-    }
+    check_frames_and_size(gpu, size, frames)?;
     if tracers.is_empty() {
         return Err(MeasureError::NothingToTime);
-    }
-    let max = gpu.max_texture_size();
-    if size.0 == 0 || size.1 == 0 || size.0 > max || size.1 > max {
-        return Err(MeasureError::BadSize { width: size.0, height: size.1, max });
     }
     let mut tracers: Vec<&mut dyn Tracer> =
         tracers.iter_mut().map(|named| -> &mut dyn Tracer { &mut *named.tracer }).collect();

@@ -4,7 +4,7 @@
 //! timed as the benchmark times frames, and handed to the controller, which
 //! moves the point as it does in the window.
 
-use super::bench::{measure_side_by_side, Entry, MeasureError, NamedTracer};
+use super::bench::{check_frames_and_size, measure_side_by_side, Entry, MeasureError, NamedTracer};
 use crate::budget::{BudgetController, ErrorTable, Point};
 use crate::config::Options;
 use crate::gpu::Gpu;
@@ -40,10 +40,19 @@ pub struct BudgetRun {
 impl BudgetRun {
     /// The median over all timed frames, settling included.
     pub fn median_ms(&self) -> f64 {
-        let mut sorted = self.times_ms.clone();
-        sorted.sort_by(f64::total_cmp);
-        median(&sorted)
+        sorted_median(&self.times_ms)
     }
+
+    /// The median over the second half of the frames, after most settling.
+    pub fn last_half_median_ms(&self) -> f64 {
+        sorted_median(&self.times_ms[self.times_ms.len() / 2..])
+    }
+}
+
+fn sorted_median(times: &[f64]) -> f64 {
+    let mut sorted = times.to_vec();
+    sorted.sort_by(f64::total_cmp);
+    median(&sorted)
 }
 
 /// Runs `frames` frames at `size` under `options.frame_budget_ms`, after
@@ -55,13 +64,7 @@ pub fn run(
     size: (u32, u32),
     frames: usize,
 ) -> Result<BudgetRun, MeasureError> {
-    if frames == 0 {
-        return Err(MeasureError::NoFrames);
-    }
-    let max = gpu.max_texture_size();
-    if size.0 == 0 || size.1 == 0 || size.0 > max || size.1 > max {
-        return Err(MeasureError::BadSize { width: size.0, height: size.1, max });
-    }
+    check_frames_and_size(gpu, size, frames)?;
     let table = ErrorTable::shipped();
     let start = Point::of(options);
     let mut controller = BudgetController::new(options.frame_budget_ms, table, start, size);
@@ -217,8 +220,6 @@ pub fn markdown_table(runs: &[ChartRun], device: &str) -> String {
     );
     for chart_run in runs {
         let run = &chart_run.run;
-        let mut tail: Vec<f64> = run.times_ms[run.times_ms.len() / 2..].to_vec();
-        tail.sort_by(f64::total_cmp);
         let predicted = run.error.map_or_else(|| "—".to_string(), |error| format!("{error:.4}"));
         text.push_str(&format!(
             "| {} | {} | {} | {:.2} | {:.2} | {:.2} | {predicted} | {:.4} |\n",
@@ -226,7 +227,7 @@ pub fn markdown_table(runs: &[ChartRun], device: &str) -> String {
             run.chosen.describe(),
             run.changes.len(),
             run.median_ms(),
-            median(&tail),
+            run.last_half_median_ms(),
             chart_run.chosen_ms,
             chart_run.measured_error
         ));

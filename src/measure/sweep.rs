@@ -16,7 +16,6 @@ use std::path::{Path, PathBuf};
 use super::bench::{self, MeasureError, Measurement};
 use super::chart::{self, ChartPoint};
 use super::compare;
-use super::reference::Frame;
 use crate::config::{AntialiasingMode, Intersection, Options};
 use crate::gpu::Gpu;
 use crate::render::TimingSource;
@@ -128,10 +127,10 @@ pub fn default_cases(size: (u32, u32)) -> Vec<SweepCase> {
     cases
 }
 
-/// The converged reference: `grid` × `grid` samples per pixel, DEPTH 16, f64.
+/// The converged reference at [`ERROR_TIME`] (see
+/// [`super::error_table::reference`]).
 pub fn converged_reference(size: (u32, u32), grid: u32) -> image::RgbaImage {
-    let options = Options { sample_grid: grid, depth: 16, antialiasing_enabled: false, ..Options::default() };
-    Frame::new(&options, ERROR_TIME, 0.0, size).render_rgba8()
+    super::error_table::reference(size, grid, ERROR_TIME)
 }
 
 /// Error of `case`'s frame at [`ERROR_TIME`] against `reference`, rendered
