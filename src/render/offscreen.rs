@@ -85,10 +85,7 @@ impl OffscreenRenderer {
         // The 8-bit target is the compute pass's format: it writes it directly.
         let target = if format == OFFSCREEN_FORMAT { Target::storage(format) } else { Target::attachment(format) };
         let renderer = Renderer::onto(&gpu.device, target, options, source);
-        let mut usage = wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::COPY_SRC;
-        if target.storage {
-            usage |= wgpu::TextureUsages::STORAGE_BINDING;
-        }
+        let usage = target.usage(wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::COPY_SRC);
         let texture = create_frame_texture(&gpu.device, "offscreen frame", (width, height), format, usage);
         let view = texture.create_view(&wgpu::TextureViewDescriptor::default());
         let pixel_bytes = format.block_copy_size(None).expect("a colour format");

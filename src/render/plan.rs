@@ -41,6 +41,16 @@ impl Target {
         Self { format, storage: true }
     }
 
+    /// `base` with `STORAGE_BINDING` added for a storage target: the usage
+    /// its texture must be made with.
+    pub fn usage(self, base: wgpu::TextureUsages) -> wgpu::TextureUsages {
+        if self.storage {
+            base | wgpu::TextureUsages::STORAGE_BINDING
+        } else {
+            base
+        }
+    }
+
     /// Whether the compute entry points can write it as it is: a storage
     /// texture of a format they write (see `compute_storage_name`).
     pub fn takes_compute_writes(self) -> bool {

@@ -61,9 +61,7 @@ impl GpuParts {
         if surface_accepts_copies {
             usage |= wgpu::TextureUsages::COPY_DST;
         }
-        if target.storage {
-            usage |= wgpu::TextureUsages::STORAGE_BINDING;
-        }
+        let usage = target.usage(usage);
         let offered_present_modes = capabilities.present_modes.clone();
         let (present_mode, _) = choose_present_mode(options.present_mode, &offered_present_modes);
         let surface_config = wgpu::SurfaceConfiguration {
