@@ -187,10 +187,12 @@ impl Tracer for Renderer {
         inputs: &FrameInputs,
         timestamps: Option<PassTimestamps<'_>>,
     ) {
-        let traced = traced_size(inputs.size, self.options.render_scale);
-        if traced == inputs.size {
+        // The plan decides, not the rounded size: a scale a hair from 1 can
+        // round to the target's size, and its tracer still draws half floats.
+        if self.plan.target == self.target {
             self.tracer.encode(queue, encoder, target, inputs, timestamps);
         } else {
+            let traced = traced_size(inputs.size, self.options.render_scale);
             let scaled = FrameInputs { size: traced, ..*inputs };
             self.tracer.encode(queue, encoder, self.scaler.target(traced), &scaled, timestamps);
             self.scaler.draw(queue, encoder, target, inputs.size);

@@ -114,3 +114,19 @@ fn auto_keeps_its_choice_while_pass_stays_auto_and_chooses_again_after() {
     assert_eq!(pass.choice.reason, format!("PASS = \"{}\"", named.name()));
     assert_eq!(pass.resolve(&gpu, &auto, &source).unwrap().pass, chosen);
 }
+
+/// A scale a hair from 1 rounds to the target's own size; its tracer was
+/// built for the half-float scaled frame and still draws into that, then
+/// copies it pixel for pixel: the scale-1 frame within a level, through
+/// either pass, and no wgpu error.
+#[test]
+fn a_scale_that_rounds_to_the_targets_size_draws_the_unscaled_frame() {
+    let gpu = gpu();
+    for pass in [TracePass::Fragment, TracePass::Compute] {
+        let options = through(pass, true, 3);
+        let exact = render(&gpu, &options, (100, 50), 1.0, 0.0);
+        let nearly = render(&gpu, &Options { render_scale: 1.004, ..options }, (100, 50), 1.0, 0.0);
+        assert!(gpu.take_errors().is_empty(), "{pass:?}");
+        assert!(largest_difference(&exact, &nearly) <= 1, "{pass:?}");
+    }
+}
