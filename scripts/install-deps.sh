@@ -6,6 +6,9 @@
 #                        for the window tests (only with --tests)
 #   chromium             headless Chromium with WebGPU on SwiftShader, for
 #                        the browser page's test (only with --tests)
+#   python3              `python3 -m http.server`, the static host the
+#                        browser test serves the exported site with (only
+#                        with --tests)
 #   ffmpeg               MP4 and WebM clips of `spheres record`, and their
 #                        tests, which decode them (only with --tests; the
 #                        demo asks for it when a clip needs it)
@@ -22,6 +25,7 @@ if [ "${1:-}" = "--tests" ]; then
   command -v xwd >/dev/null 2>&1 || packages+=(x11-apps)
   command -v chromium >/dev/null 2>&1 || [ -n "${SPHERES_CHROMIUM:-}" ] || packages+=(chromium)
   command -v ffmpeg >/dev/null 2>&1 || packages+=(ffmpeg)
+  python3 -c 'import http.server' >/dev/null 2>&1 || packages+=(python3)
 fi
 [ ${#packages[@]} -eq 0 ] && exit 0
 

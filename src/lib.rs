@@ -14,7 +14,7 @@
 //! | 3 | [`measure`] | the benchmark and its sweep, the f64 reference, frame comparison |
 //! | 3 | [`output`] | PNGs with their provenance |
 //! | 4 | [`window`] | the demo window |
-//! | 4 | [`serve`] | the browser page's server |
+//! | 4 | [`web`] | the browser page as a static site, and its server |
 //! | 5 | [`commands`] | what each `spheres` command does |
 //!
 //! The shader itself is the parts in `shaders/raytracer/`, embedded and
@@ -30,5 +30,5 @@ pub mod gpu;
 pub mod measure;
 pub mod output;
 pub mod render;
-pub mod serve;
+pub mod web;
 pub mod window;

@@ -53,9 +53,12 @@ enum Command {
     /// written, none dropped; --loop records one seamless period.
     #[command(after_help = RECORD_HELP)]
     Record(RecordArgs),
-    /// Serve the browser page (web/, WebGPU) and the shader on http://127.0.0.1; options come from its URL,
-    /// for example /web/index.html?DEPTH=5&time=1&mouse=250,0.
+    /// Serve the browser page (WebGPU) on http://127.0.0.1: the same files export-web writes; options come
+    /// from its URL, for example /?DEPTH=5&time=1&mouse=250,0.
     Serve(ServeArgs),
+    /// Write the browser page as a static site into DIR (the page, its scripts, the shader and the option
+    /// table), for any file server: python3 -m http.server -d DIR, a project page, a CDN.
+    ExportWeb(ExportWebArgs),
     /// Print the commented example config (all keys with their defaults and ranges).
     ExampleConfig(ExampleConfigArgs),
     /// Print the built-in raytracer as one WGSL module: the parts of shaders/raytracer/ concatenated, as the
@@ -75,10 +78,35 @@ struct ServeArgs {
     /// The port on 127.0.0.1; 0 takes a free one.
     #[arg(long, default_value_t = 8000)]
     port: u16,
-    /// A checkout whose web/ and shaders/ are served, read on every request (default: the repository this
-    /// binary was built from while it exists, else the copies built into the binary).
-    #[arg(long, value_name = "DIR")]
+    #[command(flatten)]
+    site: SiteArgs,
+}
+
+#[derive(Args)]
+struct ExportWebArgs {
+    /// The folder to write; made when missing. One holding other files than the site's is refused.
+    #[arg(value_name = "DIR")]
+    dir: PathBuf,
+    #[command(flatten)]
+    site: SiteArgs,
+}
+
+/// Where the page's files come from; shared by serve and export-web.
+#[derive(Args)]
+struct SiteArgs {
+    /// A checkout whose web/ and shaders/raytracer/ are used instead of the copies built into the binary
+    /// (serve reads them again on every request, so an edit shows on reload).
+    #[arg(long, value_name = "CHECKOUT")]
     root: Option<PathBuf>,
+}
+
+impl SiteArgs {
+    fn source(&self) -> anyhow::Result<spheres::web::SiteSource> {
+        Ok(match &self.root {
+            Some(root) => spheres::web::SiteSource::checkout(root)?,
+            None => spheres::web::SiteSource::Embedded,
+        })
+    }
 }
 
 /// Where the options come from; shared by every command that renders.
@@ -247,6 +275,7 @@ fn main() -> ExitCode {
         Some(Command::Bench(args)) => run_bench(&args),
         Some(Command::Record(args)) => run_record(&args),
         Some(Command::Serve(args)) => run_serve(&args),
+        Some(Command::ExportWeb(args)) => run_export_web(&args),
         Some(Command::ExampleConfig(args)) => {
             print_text(&if args.markdown { config::markdown_table() } else { config::example_config() })
         }
@@ -385,9 +414,9 @@ fn print_text(text: &str) -> anyhow::Result<()> {
 }
 
 fn run_serve(args: &ServeArgs) -> anyhow::Result<()> {
-    let files = args.root.clone().map_or_else(spheres::serve::default_files, spheres::serve::PageFiles::Checkout);
-    let from = files.describe();
-    let server = spheres::serve::PageServer::bind(files, args.port)?;
+    let source = args.site.source()?;
+    let from = source.describe();
+    let server = spheres::web::PageServer::bind(source, args.port)?;
     // The first line is the address, for people and for scripts. A reader
     // that stops reading must not stop the server, so write errors are ignored.
     let mut out = std::io::stdout();
@@ -398,4 +427,23 @@ fn run_serve(args: &ServeArgs) -> anyhow::Result<()> {
     );
     server.run();
     Ok(())
+}
+
+fn run_export_web(args: &ExportWebArgs) -> anyhow::Result<()> {
+    let source = args.site.source()?;
+    let files = spheres::web::export(&args.dir, &source)?;
+    let mut text = format!("wrote the page from {} into {}:\n", source.describe(), args.dir.display());
+    for file in &files {
+        text.push_str(&format!("  {:<16} {:>7} bytes\n", file.name, file.bytes.len()));
+    }
+    let total: usize = files.iter().map(|file| file.bytes.len()).sum();
+    text.push_str(&format!(
+        "  {:<16} {:>7} bytes\n\
+         Any file server hosts it, for example: python3 -m http.server -d {} 8000\n\
+         then open http://127.0.0.1:8000/ (WebGPU needs http://127.0.0.1, http://localhost or https).\n",
+        "in all",
+        total,
+        args.dir.display()
+    ));
+    print_text(&text)
 }

@@ -1,30 +1,32 @@
 // Bouncing spheres in the browser: the native app's shader, unchanged,
-// through WebGPU.
+// through WebGPU, from a static site (`spheres export-web DIR` writes it,
+// `spheres serve` serves the same files).
 //
-// The page loads ../shaders/raytracer.wgsl (the parts the native app is
-// built from, concatenated by the server), asks the server's /settings for
-// the pipeline constants and live options that its URL means (so the
-// options are checked by the same code as `--set`) and for the GPU
-// interface (src/render/interface.rs: the uniform block's layout, the
-// passes, their targets, formats and bindings), and draws
-// the shader's full-screen passes with Shadertoy's inputs fed as the native
-// host feeds them: resolution in physical pixels, time reduced modulo 2π,
-// iMouse with Shadertoy's signs.
+// The page loads raytracer.wgsl (the parts the native app is built from,
+// concatenated) and site.json (the option table and the GPU interface of
+// src/render/interface.rs: the uniform block's layout, the passes, their
+// targets, formats and bindings), checks its URL's options itself
+// (options.js, tested against the Rust checker) and draws the shader's
+// full-screen passes with Shadertoy's inputs fed as the native host feeds
+// them: resolution in physical pixels, time reduced modulo 2π, iMouse with
+// Shadertoy's signs.
 //
 // ?time=T draws that one frame and stops: rendered into a texture, read back
 // and put into the canvas through a 2D context, so that what the canvas shows
 // is exactly the 8-bit frame (and so that headless browsers, whose WebGPU
 // canvas may stay black, show it too). document.title becomes "rendered"
 // then, or "error: …" when something failed. ?present=copy animates that way.
+// Otherwise the animation runs with its frame time shown and an options
+// panel (P) whose changes go into the URL and reach the frame live.
 
-// Every frame repeats after 2π seconds (see ANIMATION_PERIOD in src/render/frame.rs).
-const ANIMATION_PERIOD = 2 * Math.PI;
 // WebGPU copies rows of a texture to a buffer in multiples of this many bytes.
 const ROW_ALIGNMENT = 256;
 // Frame times shown as the median of this many frames.
 const TIMING_WINDOW = 60;
 
 import { ShadertoyMouse } from './mouse.js';
+import { pageState } from './options.js';
+import { OptionsPanel } from './panel.js';
 
 const canvas = document.getElementById('frame');
 const status = document.getElementById('status');
@@ -43,12 +45,12 @@ function fail(message) {
   console.error(message);
 }
 
-// The time the shader sees: the f64 time reduced into [0, 2π), as
-// FrameInputs::shader_time does with rem_euclid, then rounded to f32 by the
-// Float32Array.
-function shaderTime(time) {
-  const reduced = time % ANIMATION_PERIOD;
-  return reduced < 0 ? reduced + ANIMATION_PERIOD : reduced;
+// The time the shader sees: the f64 time reduced into [0, period), as
+// FrameInputs::shader_time does with rem_euclid (the period is
+// ANIMATION_PERIOD, from site.json), then rounded to f32 by the Float32Array.
+function shaderTime(time, period) {
+  const reduced = time % period;
+  return reduced < 0 ? reduced + period : reduced;
 }
 
 // The canvas's size in physical pixels, at least 1 × 1.
@@ -126,18 +128,20 @@ class PassTimer {
   }
 }
 
-async function fetchSettings() {
+// site.json: the option table and the GPU interface.
+async function loadSite() {
   let response;
   try {
-    response = await fetch(`/settings${location.search}`, { cache: 'no-store' });
+    response = await fetch(new URL('site.json', location.href), { cache: 'no-store' });
   } catch (error) {
-    throw new Error(`cannot reach the server (${error.message}): open the page through \`spheres serve\``);
+    throw new Error(`cannot load site.json (${error.message}): serve this folder over HTTP, for example with ` +
+      '`python3 -m http.server` in it, and open http://127.0.0.1:8000/');
   }
-  const settings = await response.json();
-  if (settings.error) {
-    throw new Error(settings.error);
+  if (!response.ok) {
+    throw new Error(`cannot load site.json (HTTP ${response.status}): the folder is not a whole site; ` +
+      'write it again with `spheres export-web DIR`');
   }
-  return settings;
+  return response.json();
 }
 
 async function createDevice() {
@@ -165,60 +169,66 @@ async function createDevice() {
   return { device, timestamps, cpu };
 }
 
-// The raytracer's passes for `format`, one pipeline each, as the server's
-// interface lists them: the grid's one pass, or adaptive antialiasing's
-// probes, cheap half (which marks in a depth buffer the quads of pixels that
-// need the full path) and full path (whose depth test reads those marks),
-// as src/render/adaptive.rs builds them from the same list.
-async function createPipelines(device, settings, format, cpu) {
-  const shaderUrl = new URL('../shaders/raytracer.wgsl', location.href);
-  const response = await fetch(shaderUrl, { cache: 'no-store' });
+// The shader module, compiled once: a change of options builds new
+// pipelines from it, not a new module.
+async function loadShader(device) {
+  const response = await fetch(new URL('raytracer.wgsl', location.href), { cache: 'no-store' });
   if (!response.ok) {
-    throw new Error(`cannot load shaders/raytracer.wgsl (HTTP ${response.status})`);
+    throw new Error(`cannot load raytracer.wgsl (HTTP ${response.status}): the folder is not a whole site; ` +
+      'write it again with `spheres export-web DIR`');
   }
-  const module = device.createShaderModule({ label: 'shaders/raytracer.wgsl', code: await response.text() });
+  const module = device.createShaderModule({ label: 'raytracer.wgsl', code: await response.text() });
   const errors = (await module.getCompilationInfo()).messages.filter((message) => message.type === 'error');
   if (errors.length > 0) {
-    throw new Error('shaders/raytracer.wgsl does not compile:\n' +
+    throw new Error('raytracer.wgsl does not compile:\n' +
       errors.map((message) => `${message.lineNum}:${message.linePos}: ${message.message}`).join('\n'));
   }
-  const { interface: gpu } = settings;
-  const constants = { ...settings.constants, CPU_ADAPTER: cpu ? 1 : 0 };
+  return module;
+}
+
+// The raytracer's passes for `state` and `format`, one pipeline each, as
+// site.json's interface lists them: the grid's one pass, or adaptive
+// antialiasing's probes, cheap half (which marks in a depth buffer the quads
+// of pixels that need the full path) and full path (whose depth test reads
+// those marks), as src/render/adaptive.rs builds them from the same list.
+// Built asynchronously, so that an animation goes on while they compile.
+async function createPasses(device, module, site, state, format, cpu) {
+  const gpu = site.interface;
+  const constants = { ...state.constants, [site.cpuAdapterConstant]: cpu ? 1 : 0 };
   // The marks' depth test: written everywhere by one pass, tested by a later.
   const depthStencil = {
     written: { format: gpu.formats.marks, depthWriteEnabled: true, depthCompare: 'always' },
     kept: { format: gpu.formats.marks, depthWriteEnabled: false, depthCompare: 'less' },
   };
-  device.pushErrorScope('validation');
-  const passes = gpu.passes.map((pass) => ({
-    ...pass,
-    pipeline: device.createRenderPipeline({
-      label: pass.entry,
-      layout: 'auto',
-      vertex: { module, entryPoint: gpu.vertexEntry, constants },
-      fragment: {
-        module,
-        entryPoint: pass.entry,
-        constants,
-        targets: [{ format: pass.target === 'probes' ? gpu.formats.probes : format }],
-      },
-      primitive: { topology: 'triangle-list' },
-      depthStencil: pass.marks ? depthStencil[pass.marks] : undefined,
-    }),
-  }));
-  const error = await device.popErrorScope();
-  if (error) {
+  try {
+    return await Promise.all(gpu.passes[state.tracer].map(async (pass) => ({
+      ...pass,
+      pipeline: await device.createRenderPipelineAsync({
+        label: pass.entry,
+        layout: 'auto',
+        vertex: { module, entryPoint: gpu.vertexEntry, constants },
+        fragment: {
+          module,
+          entryPoint: pass.entry,
+          constants,
+          targets: [{ format: pass.target === 'probes' ? gpu.formats.probes : format }],
+        },
+        primitive: { topology: 'triangle-list' },
+        depthStencil: pass.marks ? depthStencil[pass.marks] : undefined,
+      }),
+    })));
+  } catch (error) {
     throw new Error(`WebGPU refused the pipeline: ${error.message}`);
   }
-  return passes;
 }
 
 // Everything one frame needs besides its target.
 class Raytracer {
-  constructor(device, settings, passes, timer) {
+  constructor(device, site, state, passes, timer) {
     this.device = device;
-    this.gpu = settings.interface;
-    this.live = settings.live;
+    this.gpu = site.interface;
+    this.period = site.animationPeriod;
+    this.live = state.live;
     this.passes = passes;
     this.timer = timer;
     this.size = [0, 0];
@@ -226,6 +236,13 @@ class Raytracer {
       size: this.gpu.uniforms.bytes,
       usage: GPUBufferUsage.UNIFORM | GPUBufferUsage.COPY_DST,
     });
+  }
+
+  // New passes (other pipeline constants or another tracer): their bind
+  // groups are made on the next frame.
+  setPasses(passes) {
+    this.passes = passes;
+    this.size = [0, 0];
   }
 
   // The textures between the passes (the probes and the marks, where the
@@ -264,7 +281,7 @@ class Raytracer {
     const layout = this.gpu.uniforms;
     const data = new Float32Array(layout.bytes / 4);
     data.set([width, height], layout.resolution / 4);
-    data[layout.time / 4] = shaderTime(time);
+    data[layout.time / 4] = shaderTime(time, this.period);
     data.set(mouse, layout.mouse / 4);
     data.set([0, 0], layout.jitter / 4);
     data.set(this.live, layout.options / 4);
@@ -368,11 +385,11 @@ async function drawStill(device, raytracer, format, time, mouse) {
 }
 
 // No time given: the animation, steered by dragging, with the frame time
-// shown; presented through the WebGPU canvas, or with ?present=copy through
-// a 2D canvas.
-function animate(device, raytracer, format, settings) {
+// shown and the options panel; presented through the WebGPU canvas, or with
+// ?present=copy through a 2D canvas.
+function animate(device, raytracer, format, site, state, rebuild) {
   let presentFrame;
-  if (settings.present === 'copy') {
+  if (state.present === 'copy') {
     const presenter = new CopyPresenter(device, format);
     presentFrame = (size, time, mouse) => presenter.present(raytracer, size, time, mouse);
   } else {
@@ -390,7 +407,7 @@ function animate(device, raytracer, format, settings) {
       }
     };
   }
-  const mouse = new ShadertoyMouse(settings.mouseMode, settings.mouse || [0, 0, 0, 0]);
+  const mouse = new ShadertoyMouse(state.mouseMode, state.mouse || [0, 0, 0, 0]);
   canvas.addEventListener('pointerdown', (event) => {
     if (event.button === 0) {
       canvas.setPointerCapture(event.pointerId);
@@ -400,6 +417,53 @@ function animate(device, raytracer, format, settings) {
   canvas.addEventListener('pointermove', (event) => mouse.move(pointerPosition(event)));
   canvas.addEventListener('pointerup', () => mouse.release());
   canvas.addEventListener('pointercancel', () => mouse.release());
+
+  // The panel's changes: checked as the URL is (they go into it), then the
+  // live block at once, or new pipelines built while the old ones draw.
+  let current = state;
+  let building = null;
+  let pending = null;
+  const buildLatest = async () => {
+    while (pending) {
+      const wanted = pending;
+      pending = null;
+      building = rebuild(wanted);
+      try {
+        raytracer.setPasses(await building);
+        raytracer.live = wanted.live;
+      } catch (error) {
+        panel.showError(error.message);
+      }
+      building = null;
+    }
+  };
+  const panel = new OptionsPanel(site, state.values, (search) => {
+    const next = pageState(site, search);
+    if (next.error) {
+      return next.error;
+    }
+    history.replaceState(null, '', search ? `?${search}` : location.pathname);
+    mouse.mode = next.mouseMode;
+    const rebuilt = next.tracer !== current.tracer
+      || Object.keys(next.constants).some((key) => next.constants[key] !== current.constants[key]);
+    if (rebuilt) {
+      pending = next;
+      if (!building) {
+        buildLatest();
+      }
+    } else if (!building && !pending) {
+      raytracer.live = next.live;
+    } else {
+      pending = next;
+    }
+    current = next;
+    return null;
+  });
+  window.addEventListener('keydown', (event) => {
+    if ((event.key === 'p' || event.key === 'P') && !(event.target instanceof HTMLInputElement)) {
+      panel.toggle();
+    }
+  });
 
   const start = performance.now();
   const intervals = [];
@@ -428,7 +492,9 @@ function animate(device, raytracer, format, settings) {
       const timing = gpuMs === null
         ? `${intervalMs.toFixed(1)} ms per frame (time between frames; this browser has no GPU timestamps)`
         : `${gpuMs.toFixed(2)} ms GPU per frame, ${intervalMs.toFixed(1)} ms between frames`;
-      show(`${timing}\n${size[0]}×${size[1]} · ${settings.options}\ndrag to steer the camera`);
+      const compiling = building ? ' · building pipelines…' : '';
+      show(`${timing}${compiling}\n${size[0]}×${size[1]} · ${current.options}\n` +
+        'drag to steer the camera · P options');
     }
     requestAnimationFrame(frame);
   };
@@ -436,20 +502,23 @@ function animate(device, raytracer, format, settings) {
 }
 
 async function main() {
-  const settings = await fetchSettings();
+  const site = await loadSite();
+  const state = pageState(site, location.search);
+  if (state.error) {
+    throw new Error(state.error);
+  }
   const { device, timestamps, cpu } = await createDevice();
-  const still = settings.time !== null;
+  const still = state.time !== null;
   // Frames read back into a 2D canvas are drawn in the 8-bit RGBA format of
   // the native app's PNGs, whose bytes ImageData takes as they are.
-  const format = still || settings.present === 'copy'
-    ? settings.interface.formats.frame
-    : navigator.gpu.getPreferredCanvasFormat();
-  const passes = await createPipelines(device, settings, format, cpu);
-  const raytracer = new Raytracer(device, settings, passes, timestamps ? new PassTimer(device) : null);
+  const format = still || state.present === 'copy' ? site.interface.formats.frame : navigator.gpu.getPreferredCanvasFormat();
+  const module = await loadShader(device);
+  const rebuild = (wanted) => createPasses(device, module, site, wanted, format, cpu);
+  const raytracer = new Raytracer(device, site, state, await rebuild(state), timestamps ? new PassTimer(device) : null);
   if (still) {
-    await drawStill(device, raytracer, format, settings.time, settings.mouse || [0, 0, 0, 0]);
+    await drawStill(device, raytracer, format, state.time, state.mouse || [0, 0, 0, 0]);
   } else {
-    animate(device, raytracer, format, settings);
+    animate(device, raytracer, format, site, state, rebuild);
   }
 }
 

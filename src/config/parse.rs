@@ -234,23 +234,71 @@ pub fn load(config: Option<&Path>, overrides: &[String]) -> Result<Options, Conf
     builder.finish()
 }
 
-/// The value of a `KEY=VALUE` argument as TOML, or a bare word as the string it names.
+/// The value of a `KEY=VALUE` argument: one TOML scalar (a boolean, an
+/// integer, a float or a string, optionally followed by a `#` comment) on
+/// one line, or a bare word as the string it names. Arrays, tables and
+/// dates are refused: no option takes one, and the browser page's checker
+/// (`web/options.js`, tested against this one) reads exactly this grammar.
 fn parse_argument_value(value_text: &str) -> Option<toml::Value> {
+    if value_text.contains(['\n', '\r']) {
+        return None;
+    }
     let document = format!("value = {value_text}");
     let bare_word = !value_text.is_empty()
         && value_text.chars().all(|c| c.is_ascii_alphabetic() || c == '_')
         && !matches!(value_text, "true" | "false" | "inf" | "nan");
-    toml::from_str::<toml::Table>(&document)
+    let scalar = toml::from_str::<toml::Table>(&document)
         .ok()
+        .filter(|table| table.len() == 1)
         .and_then(|mut table| table.remove("value"))
-        .or_else(|| bare_word.then(|| toml::Value::String(value_text.to_string())))
+        .filter(|value| {
+            matches!(
+                value,
+                toml::Value::Boolean(_) | toml::Value::Integer(_) | toml::Value::Float(_) | toml::Value::String(_)
+            )
+        });
+    scalar.or_else(|| bare_word.then(|| toml::Value::String(value_text.to_string())))
+}
+
+/// A value as messages show it: TOML source text, with strings always in
+/// double quotes (escaping `"`, `\\` and control characters), so that the
+/// page's checker can write the same.
+fn shown_value(value: &toml::Value) -> String {
+    match value {
+        toml::Value::String(text) => {
+            let mut shown = String::from('"');
+            for c in text.chars() {
+                match c {
+                    '"' => shown.push_str("\\\""),
+                    '\\' => shown.push_str("\\\\"),
+                    c if c < ' ' || c == '\u{7f}' => shown.push_str(&format!("\\u{:04X}", u32::from(c))),
+                    c => shown.push(c),
+                }
+            }
+            shown.push('"');
+            shown
+        }
+        toml::Value::Float(number) => shown_float(*number),
+        other => other.to_string(),
+    }
+}
+
+/// A float as TOML writes it: `nan`, `inf`, `-0.0`, a whole number with `.0`,
+/// else Rust's shortest text that reads back as the same value.
+fn shown_float(number: f64) -> String {
+    match number {
+        _ if number.is_nan() => if number.is_sign_negative() { "-nan" } else { "nan" }.to_string(),
+        _ if number.is_infinite() => if number < 0.0 { "-inf" } else { "inf" }.to_string(),
+        _ if number % 1.0 == 0.0 => format!("{number}.0"),
+        _ => format!("{number}"),
+    }
 }
 
 /// Checks `value` against `spec`'s kind and range; the error names key,
 /// value and what is allowed.
 pub(crate) fn check_value(spec: &OptionSpec, value: &toml::Value) -> Result<CheckedValue, String> {
     let key = spec.key;
-    let shown = value.to_string();
+    let shown = shown_value(value);
     let range = describe_kind(spec.kind);
     match (spec.kind, value) {
         (ValueKind::Boolean, toml::Value::Boolean(v)) => Ok(CheckedValue::Boolean(*v)),

@@ -2,9 +2,9 @@
 //! and the shader's variable), the formats of the textures between passes,
 //! the uniform block's layout, and the passes of the fragment tracers.
 //!
-//! The Rust tracers build from these; the browser page receives them as
-//! JSON ([`page_interface`], sent by `spheres serve`) instead of restating
-//! them; `tests/suite/shader_validation.rs` checks them against naga's
+//! The Rust tracers build from these; the browser page reads them from its
+//! `site.json` ([`page_interface`], written by `spheres export-web`) instead
+//! of restating them; `tests/suite/shader_validation.rs` checks them against naga's
 //! reflection of the shader.
 
 use super::shader;
@@ -131,19 +131,16 @@ pub fn webgpu_format_name(format: wgpu::TextureFormat) -> &'static str {
     }
 }
 
-/// What the browser page needs to drive the shader's fragment passes
-/// (`adaptive`: adaptive antialiasing's three, else the grid's one): the
-/// vertex entry, the uniform block's size and field offsets in bytes, the
-/// formats, and each pass with the slots of what it reads and what each
-/// slot holds.
-pub fn page_interface(adaptive: bool) -> serde_json::Value {
-    let passes: &[FragmentPass] = if adaptive { &ADAPTIVE_PASSES } else { &GRID_PASSES };
+/// One list of fragment passes as the browser page reads it: each with its
+/// entry, target, use of the marks, and the slots of what it reads with
+/// what each slot holds.
+fn page_passes(passes: &[FragmentPass]) -> serde_json::Value {
     let resource = |binding: &Binding| match *binding {
         PROBES => "probes",
         MARKS => "marks",
         other => unreachable!("no fragment pass reads {other:?}"),
     };
-    let passes: Vec<serde_json::Value> = passes
+    passes
         .iter()
         .map(|pass| {
             serde_json::json!({
@@ -156,7 +153,14 @@ pub fn page_interface(adaptive: bool) -> serde_json::Value {
                 })).collect::<Vec<_>>(),
             })
         })
-        .collect();
+        .collect()
+}
+
+/// What the browser page needs to drive the shader's fragment passes: the
+/// vertex entry, the uniform block's size and field offsets in bytes, the
+/// formats, and the passes of each tracer (`grid`: the grid's one, also for
+/// one sample; `adaptive`: adaptive antialiasing's three).
+pub fn page_interface() -> serde_json::Value {
     serde_json::json!({
         "vertexEntry": shader::VERTEX_ENTRY,
         "uniformSlot": FRAME_UNIFORMS.slot,
@@ -166,6 +170,8 @@ pub fn page_interface(adaptive: bool) -> serde_json::Value {
             "time": std::mem::offset_of!(FrameUniforms, time),
             "mouse": std::mem::offset_of!(FrameUniforms, mouse),
             "jitter": std::mem::offset_of!(FrameUniforms, jitter),
+            // The live options: one f32 for each key that `reaches: Uniform`,
+            // in the option table's order (tests/suite/shader_validation.rs).
             "options": std::mem::offset_of!(FrameUniforms, options),
             "optionsBytes": std::mem::size_of::<LiveUniforms>(),
         },
@@ -176,6 +182,9 @@ pub fn page_interface(adaptive: bool) -> serde_json::Value {
             "probes": webgpu_format_name(PROBE_FORMAT),
             "marks": webgpu_format_name(MARK_FORMAT),
         },
-        "passes": passes,
+        "passes": {
+            "grid": page_passes(&GRID_PASSES),
+            "adaptive": page_passes(&ADAPTIVE_PASSES),
+        },
     })
 }

@@ -34,6 +34,7 @@ fn every_command_has_help() {
         &["bench", "--help"],
         &["record", "--help"],
         &["serve", "--help"],
+        &["export-web", "--help"],
         &["example-config", "--help"],
     ] {
         let output = spheres(args);
@@ -165,7 +166,7 @@ fn bench_times_the_port_and_the_original_glsl_side_by_side() {
 }
 
 #[test]
-fn serve_prints_its_address_and_answers_it() {
+fn serve_prints_its_address_and_answers_with_the_exported_files() {
     use std::io::{BufRead, BufReader, Read, Write};
     let mut child = Command::new(env!("CARGO_BIN_EXE_spheres"))
         .args(["serve", "--port", "0"])
@@ -179,29 +180,117 @@ fn serve_prints_its_address_and_answers_it() {
         let address = url.trim_start_matches("http://").split('/').next().unwrap().to_string();
         let mut stream = std::net::TcpStream::connect(address).expect("the server accepts connections");
         write!(stream, "GET {path} HTTP/1.0\r\n\r\n").unwrap();
-        let mut answer = String::new();
-        stream.read_to_string(&mut answer).unwrap();
+        let mut answer = Vec::new();
+        stream.read_to_end(&mut answer).unwrap();
         answer
     };
     let url =
         first_line.trim().strip_prefix("serving ").unwrap_or_else(|| panic!("first line: {first_line}")).to_string();
-    let page = get(&url, "/web/index.html");
-    let settings = get(&url, "/settings?DEPTH=5&time=2");
-    let refused = get(&url, "/settings?DEPTH=50");
+    let page = String::from_utf8(get(&url, "/?DEPTH=5")).unwrap();
+    let description = String::from_utf8(get(&url, "/site.json")).unwrap();
     child.kill().ok();
     child.wait().ok();
-    assert!(url.starts_with("http://127.0.0.1:") && url.ends_with("/web/index.html"), "{url}");
+    assert!(url.starts_with("http://127.0.0.1:") && url.ends_with('/'), "{url}");
     assert!(page.starts_with("HTTP/1.0 200") && page.contains("spheres.js"), "{page}");
-    assert!(settings.contains("\"DEPTH\":5.0") && settings.contains("\"time\":2.0"), "{settings}");
-    assert!(refused.starts_with("HTTP/1.0 400") && refused.contains("URL parameter DEPTH=50"), "{refused}");
+    assert!(description.contains("\"key\":\"DEPTH\"") && description.contains("a whole number from 1 to 16"));
 }
 
 #[test]
-fn serve_without_the_page_says_where_to_run_it() {
-    let output = spheres(&["serve", "--port", "0", "--root", "/nonexistent"]);
-    let message = stderr(&output);
-    assert_eq!(output.status.code(), Some(1), "{message}");
-    assert!(message.contains("web/index.html") && message.contains("--root"), "{message}");
+fn serve_and_export_web_refuse_a_root_that_is_no_checkout() {
+    for command in [&["serve", "--port", "0"][..], &["export-web", "/tmp/never-written"]] {
+        let output = spheres(&[command, &["--root", "/nonexistent"]].concat());
+        let message = stderr(&output);
+        assert_eq!(output.status.code(), Some(1), "{message}");
+        assert!(message.contains("web/index.html") && message.contains("--root"), "{message}");
+    }
+    assert!(!std::path::Path::new("/tmp/never-written").exists());
+}
+
+#[test]
+fn export_web_writes_the_site_says_how_to_host_it_and_keeps_other_files() {
+    let dir = scratch_dir("export-web");
+    let site = dir.join("site");
+    let output = spheres(&["export-web", site.to_str().unwrap()]);
+    let text = String::from_utf8_lossy(&output.stdout).into_owned();
+    assert!(output.status.success(), "{}", stderr(&output));
+    assert!(text.contains("python3 -m http.server") && text.contains("in all"), "{text}");
+    let mut written: Vec<String> =
+        std::fs::read_dir(&site).unwrap().map(|entry| entry.unwrap().file_name().to_string_lossy().into()).collect();
+    written.sort();
+    let mut expected: Vec<String> = spheres::web::site_file_names().iter().map(|name| name.to_string()).collect();
+    expected.sort();
+    assert_eq!(written, expected);
+    // A folder of someone else's files is not written into.
+    let other = dir.join("other");
+    std::fs::create_dir_all(&other).unwrap();
+    std::fs::write(other.join("index.html"), "mine").unwrap();
+    std::fs::write(other.join("notes.txt"), "mine").unwrap();
+    let output = spheres(&["export-web", other.to_str().unwrap()]);
+    assert_eq!(output.status.code(), Some(1));
+    assert!(stderr(&output).contains("notes.txt"), "{}", stderr(&output));
+    assert_eq!(std::fs::read_to_string(other.join("index.html")).unwrap(), "mine");
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+/// `cargo install` into a fresh root, then the installed binary run from
+/// another folder with the checkout out of its reach (a private mount
+/// namespace with an empty folder over it, where the test may make one):
+/// `serve` and `export-web` still serve and write the whole page, from
+/// the copies built into the binary.
+#[test]
+fn an_installed_binary_serves_and_exports_the_page_away_from_the_checkout() {
+    let dir = scratch_dir("install");
+    let checkout = env!("CARGO_MANIFEST_DIR");
+    // The test build's own target folder, so that nothing is compiled again.
+    let target = std::path::Path::new(env!("CARGO_BIN_EXE_spheres")).parent().unwrap().parent().unwrap();
+    let installed = Command::new(std::env::var("CARGO").unwrap_or_else(|_| "cargo".into()))
+        .args(["install", "--path", checkout, "--debug", "--offline", "--locked", "--quiet", "--root"])
+        .arg(dir.join("root"))
+        .arg("--target-dir")
+        .arg(target)
+        .output()
+        .expect("cargo runs");
+    assert!(installed.status.success(), "cargo install: {}", String::from_utf8_lossy(&installed.stderr));
+    let binary = dir.join("root/bin/spheres");
+    let elsewhere = dir.join("elsewhere");
+    std::fs::create_dir_all(&elsewhere).unwrap();
+    // serve answers one request for the page and one for the shader, then
+    // the shell stops it; export-web writes the site.
+    let script = r#"
+        set -e
+        "$1" export-web site > export.txt
+        "$1" serve --port 0 > serve.txt & server=$!
+        for _ in $(seq 50); do grep -q serving serve.txt && break; sleep 0.1; done
+        port=$(sed -n 's#serving http://127.0.0.1:\([0-9]*\)/#\1#p' serve.txt)
+        python3 -c 'import sys, urllib.request; [sys.stdout.write(str(len(urllib.request.urlopen(f"http://127.0.0.1:{sys.argv[1]}/{name}").read())) + " ") for name in sys.argv[2:]]' "$port" index.html raytracer.wgsl site.json > fetched.txt
+        kill $server
+    "#;
+    let script_file = dir.join("away.sh");
+    std::fs::write(&script_file, script).unwrap();
+    let hidden = Command::new("unshare")
+        .args(["-m", "sh", "-c", "mount -t tmpfs none \"$0\" && test ! -e \"$0/web\" && exec sh \"$1\" \"$2\""])
+        .arg(checkout)
+        .arg(&script_file)
+        .arg(&binary)
+        .current_dir(&elsewhere)
+        .output();
+    let hid_the_checkout = hidden.as_ref().is_ok_and(|output| output.status.success());
+    if !hid_the_checkout {
+        eprintln!("no private mount namespace here ({hidden:?}); running the installed binary beside the checkout");
+        let output = Command::new("sh").arg(&script_file).arg(&binary).current_dir(&elsewhere).output().unwrap();
+        assert!(output.status.success(), "{}", String::from_utf8_lossy(&output.stderr));
+    }
+    let export = std::fs::read_to_string(elsewhere.join("export.txt")).unwrap();
+    assert!(export.contains("the copies built into this binary"), "{export}");
+    for file in spheres::web::site_files(&spheres::web::SiteSource::Embedded).unwrap() {
+        let written = std::fs::read(elsewhere.join("site").join(file.name)).unwrap();
+        assert_eq!(written, file.bytes, "{}", file.name);
+    }
+    let fetched = std::fs::read_to_string(elsewhere.join("fetched.txt")).unwrap();
+    let sizes: Vec<usize> = fetched.split_whitespace().map(|size| size.parse().unwrap()).collect();
+    assert_eq!(sizes.len(), 3, "{fetched}");
+    assert!(sizes.iter().all(|size| *size > 1000), "the page, the shader and site.json: {fetched}");
+    std::fs::remove_dir_all(&dir).unwrap();
 }
 
 #[test]

@@ -1,7 +1,9 @@
-//! The browser page (`web/`) in headless Chromium, with WebGPU on
-//! SwiftShader: its frames must match the native renderer's golden images
-//! under the same metric and thresholds, and its errors must say what is
-//! wrong.
+//! The browser page in headless Chromium, with WebGPU on SwiftShader, as a
+//! user publishes it: the site `spheres export-web` writes, hosted by
+//! `python3 -m http.server` with no `spheres` process running. Its frames
+//! must match the native renderer's golden images under the same metric and
+//! thresholds, its checker must give the Rust checker's answer on every
+//! generated query, and its errors must say what is wrong.
 //!
 //! Chromium is driven over the DevTools protocol on a pipe
 //! (`--remote-debugging-pipe`: JSON messages ending in NUL, the browser
@@ -21,7 +23,6 @@ use std::time::{Duration, Instant};
 use crate::common::{compare_with_golden, GOLDEN_SIZE, LAVAPIPE};
 use base64::Engine as _;
 use serde_json::{json, Value};
-use spheres::serve::{PageFiles, PageServer};
 
 /// How long one page may take to draw its frame on SwiftShader.
 const PAGE_TIMEOUT: Duration = Duration::from_secs(120);
@@ -202,6 +203,14 @@ impl Chromium {
         }
     }
 
+    /// Evaluates `script`, a promise of a string, in the page; returns the string.
+    fn evaluate_to_string(&mut self, script: &str) -> String {
+        let evaluated =
+            self.page("Runtime.evaluate", json!({ "expression": script, "awaitPromise": true, "returnByValue": true }));
+        let text = evaluated["result"]["value"].as_str();
+        text.unwrap_or_else(|| panic!("the script ran to a string: {evaluated}")).to_string()
+    }
+
     /// The viewport as a PNG, decoded.
     fn screenshot(&mut self) -> image::RgbaImage {
         let shot = self.page("Page.captureScreenshot", json!({ "format": "png" }));
@@ -219,19 +228,53 @@ impl Drop for Chromium {
     }
 }
 
-/// The page server on a free port, answering from a thread for the rest of
-/// the test binary's life. It serves the copies built into the binary, as an
-/// installed `spheres serve` does (a unit test of `serve` holds them to the
-/// files on disk).
+/// The site `spheres export-web` writes, hosted by `python3 -m http.server`
+/// on a free port for the rest of the test binary's life: the page's
+/// address. The server stops when this process ends (the shell around it
+/// waits for its stdin, which this process holds, to close).
 fn page_url() -> String {
     static URL: std::sync::OnceLock<String> = std::sync::OnceLock::new();
     URL.get_or_init(|| {
-        let server = PageServer::bind(PageFiles::Embedded, 0).expect("the page server binds");
-        let url = server.url();
-        std::thread::spawn(move || server.run());
-        url
+        let site = std::env::temp_dir().join(format!("spheres-site-{}", std::process::id()));
+        let _ = std::fs::remove_dir_all(&site);
+        let exported = Command::new(env!("CARGO_BIN_EXE_spheres"))
+            .arg("export-web")
+            .arg(&site)
+            .output()
+            .expect("spheres export-web runs");
+        assert!(exported.status.success(), "export-web: {}", String::from_utf8_lossy(&exported.stderr));
+        let mut server = Command::new("sh")
+            .args(["-c", "python3 -u -m http.server 0 --bind 127.0.0.1 --directory \"$1\" & cat >/dev/null; kill $!"])
+            .arg("sh")
+            .arg(&site)
+            .stdin(Stdio::piped())
+            .stdout(Stdio::piped())
+            .stderr(Stdio::null())
+            .spawn()
+            .expect("python3 runs (scripts/install-deps.sh installs it)");
+        let mut line = String::new();
+        BufReader::new(server.stdout.take().expect("a pipe")).read_line(&mut line).expect("python3 says its port");
+        // "Serving HTTP on 127.0.0.1 port 41873 (http://127.0.0.1:41873/) ..."
+        let port = line
+            .split_whitespace()
+            .skip_while(|word| *word != "port")
+            .nth(1)
+            .unwrap_or_else(|| panic!("python3 -m http.server said {line:?}"))
+            .to_string();
+        // Held open (and so the server alive) until the process ends.
+        std::mem::forget(server);
+        format!("http://127.0.0.1:{port}/")
     })
     .clone()
+}
+
+/// A browser on a page of the site that stopped at once (a refused option),
+/// for the tests that import the page's modules themselves.
+fn browser_on_a_stopped_page() -> Chromium {
+    let mut browser = Chromium::launch();
+    let url = format!("{}?DEPTH=99", page_url());
+    assert!(browser.open(&url).starts_with("error"));
+    browser
 }
 
 #[test]
@@ -264,10 +307,18 @@ fn the_page_draws_the_native_golden_frames() {
 fn the_page_says_what_is_wrong() {
     let _one_browser = BROWSER_LOCK.lock().unwrap_or_else(|poisoned| poisoned.into_inner());
     let mut browser = Chromium::launch();
-    let title = browser.open(&format!("{}?time=1&DEPTH=99", page_url()));
-    assert!(title.starts_with("error: URL parameter DEPTH=99") && title.contains("16"), "{title}");
-    let title = browser.open(&format!("{}?time=1&DEPHT=3", page_url()));
-    assert!(title.contains("DEPTH"), "a misspelt key gets a suggestion: {title}");
+    // Refused with `spheres render --set`'s words, after the place each
+    // names (`URL parameter DEPTH=99` there, `--set DEPTH=99` here).
+    for argument in ["DEPTH=99", "DEPTH=abc", "DEPHT=3"] {
+        let title = browser.open(&format!("{}?time=1&{argument}", page_url()));
+        let rendered = Command::new(env!("CARGO_BIN_EXE_spheres"))
+            .args(["render", "--size", "8x8", "--out", "/nonexistent/never.png", "--set", argument])
+            .output()
+            .expect("spheres render runs");
+        let refusal = String::from_utf8_lossy(&rendered.stderr).trim().to_string();
+        let native = refusal.strip_prefix(&format!("error: --set {argument}: ")).unwrap_or_else(|| panic!("{refusal}"));
+        assert_eq!(title, format!("error: URL parameter {argument}: {native}"), "{argument}");
+    }
     // A browser without WebGPU: the page must say so instead of staying blank.
     browser.page("Page.enable", json!({}));
     browser.page(
@@ -278,8 +329,231 @@ fn the_page_says_what_is_wrong() {
     assert!(title.starts_with("error: This browser has no WebGPU"), "{title}");
 }
 
+/// Queries for the two checkers: every option's valid values and edges,
+/// values out of range and of the wrong type, the TOML forms a value may
+/// take, unknown keys with and without a "did you mean", the frame's own
+/// keys, the field of view's two keys together, and pseudo-random mixes.
+fn checker_queries() -> Vec<String> {
+    use spheres::config::{ValueKind, OPTION_SPECS};
+    let encode = |pairs: &[(&str, &str)]| {
+        let mut query = form_urlencoded::Serializer::new(String::new());
+        for (key, value) in pairs {
+            query.append_pair(key, value);
+        }
+        query.finish()
+    };
+    let mut values_of: Vec<(&str, Vec<String>)> = Vec::new();
+    for spec in OPTION_SPECS {
+        let mut values: Vec<String> = vec![spec.default.to_string(), "abc".into(), "true".into(), r#""3""#.into()];
+        match spec.kind {
+            ValueKind::Boolean => values.extend(["false", "1", "0.5", "TRUE", "'true'"].map(String::from)),
+            ValueKind::Integer { min, max } => {
+                values.extend([min, max, (min + max) / 2, min - 1, max + 1].map(|value| value.to_string()));
+                values.extend(
+                    [
+                        "2.5",
+                        "1e1",
+                        "0x3",
+                        "0o7",
+                        "0b11",
+                        "1_0",
+                        "+4",
+                        "-0",
+                        "03",
+                        "99999999999999999999",
+                        "3 # three",
+                        "3#c",
+                        "3 4",
+                        "0x",
+                    ]
+                    .map(String::from),
+                );
+            }
+            ValueKind::Number { min, max } => {
+                for value in [min, max, min + (max - min) * 0.37, min - 1.0, max * 2.0 + 1.0, -0.0] {
+                    values.push(spheres::config::format_number(value));
+                }
+                values.extend(
+                    [
+                        "1e400",
+                        "inf",
+                        "-inf",
+                        "+inf",
+                        "nan",
+                        "-nan",
+                        "1_0.5",
+                        "5e-1",
+                        "5E+1",
+                        ".5",
+                        "5.",
+                        "1.e3",
+                        "7",
+                        "0.1e-3",
+                        "1e-7",
+                        "123456789012345678901234.5",
+                    ]
+                    .map(String::from),
+                );
+            }
+            ValueKind::Choice(choices) => {
+                values.extend(choices.iter().map(|choice| choice.to_string()));
+                values.extend(choices.iter().map(|choice| format!("'{choice}'")));
+                values.extend(choices.iter().map(|choice| format!("\"{choice}\" # chosen")));
+                values.extend(
+                    [
+                        "GRID",
+                        "5",
+                        r#""a\"b""#,
+                        "'''x'''",
+                        r#""""y""""#,
+                        r#""\u0041""#,
+                        r#""\x41\e""#,
+                        "\"tab\there\"",
+                        r#""bad\q""#,
+                        "'it''s'",
+                        "\u{1}",
+                        "ü",
+                    ]
+                    .map(String::from),
+                );
+            }
+        }
+        values_of.push((spec.key, values));
+    }
+    let mut queries: Vec<String> = Vec::new();
+    for (key, values) in &values_of {
+        for value in values {
+            queries.push(encode(&[(key, value)]));
+        }
+    }
+    for (key, value) in [
+        ("DEPHT", "3"),
+        ("depth", "3"),
+        ("FOO", "1"),
+        ("", "5"),
+        ("ANTIALIASING", "true"),
+        ("A=B", "1"),
+        ("DÉPTH", "3"),
+        ("ß", "1"),
+        ("time", "1"),
+        ("time", "-2.5"),
+        ("time", "soon"),
+        ("time", "inf"),
+        ("time", "1e3"),
+        ("time", " 7.3 "),
+        ("time", ".5"),
+        ("time", "5."),
+        ("time", "1e400"),
+        ("time", "nan"),
+        ("time", "1_0"),
+        ("time", "0x10"),
+        ("mouse", "250,0"),
+        ("mouse", "1,2,3,4"),
+        ("mouse", "1"),
+        ("mouse", "1,2,3"),
+        ("mouse", "a,b"),
+        ("mouse", "1e39,0"),
+        ("mouse", " 3 , 4 "),
+        ("mouse", "nan,0"),
+        ("mouse", "0.1,-0.3"),
+        ("present", "canvas"),
+        ("present", "copy"),
+        ("present", "screen"),
+    ] {
+        queries.push(encode(&[(key, value)]));
+    }
+    for raw in [
+        "",
+        "DEPTH",
+        "DEPTH=",
+        "DEPTH=%205%20",
+        "DEPTH=+5",
+        "DEPTH=5&DEPTH=6",
+        "DEPTH=99&FOO=1",
+        "FOO=1&DEPTH=99",
+        "START_FOV=170",
+        "VARIANCE_FOV=89",
+        "START_FOV=100&VARIANCE_FOV=89",
+        "VARIANCE_FOV=30&START_FOV=160",
+        "START_FOV=10&VARIANCE_FOV=5",
+        "START_FOV=1.5",
+        "PASS=compute&DEPTH=2",
+        "ANTIALIASING_MODE=adaptive",
+        "ANTIALIASING_MODE=adaptive&SAMPLE_GRID=2",
+        "ANTIALIASING_MODE=adaptive&ANTIALIASING_ENABLED=false",
+        "DEPTH=%zz",
+        "DEPTH=%ff",
+        "time=1&mouse=250,0&DEPTH=5&ANTIALIASING_ENABLED=false",
+        "&&DEPTH=4&&",
+    ] {
+        queries.push(raw.to_string());
+    }
+    // Mixes: two to four parameters from the pools above.
+    let mut state = 0x5eed_u64;
+    let mut next = move |below: usize| {
+        // A 64-bit linear congruential step (Knuth's MMIX constants).
+        state = state.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+        ((state >> 33) as usize) % below
+    };
+    for _ in 0..200 {
+        let count = 2 + next(3);
+        let pairs: Vec<(&str, &str)> = (0..count)
+            .map(|_| {
+                let (key, values) = &values_of[next(values_of.len())];
+                // Mostly values a key takes, so that mixes get past the first.
+                (*key, values[if next(3) == 0 { next(values.len()) } else { 0 }].as_str())
+            })
+            .collect();
+        queries.push(encode(&pairs));
+    }
+    queries
+}
+
+/// Whether two page states agree: the same keys and texts, numbers equal as
+/// f64 (JavaScript writes 3 where Rust writes 3.0).
+fn same_state(page: &Value, rust: &Value) -> bool {
+    match (page, rust) {
+        (Value::Number(a), Value::Number(b)) => a.as_f64() == b.as_f64(),
+        (Value::Array(a), Value::Array(b)) => a.len() == b.len() && a.iter().zip(b).all(|(a, b)| same_state(a, b)),
+        (Value::Object(a), Value::Object(b)) => {
+            a.len() == b.len() && a.iter().all(|(key, value)| b.get(key).is_some_and(|other| same_state(value, other)))
+        }
+        (a, b) => a == b,
+    }
+}
+
 #[test]
-fn the_animated_page_moves_and_shows_its_frame_time() {
+fn the_pages_checker_gives_the_rust_checkers_answer_on_every_generated_query() {
+    let _one_browser = BROWSER_LOCK.lock().unwrap_or_else(|poisoned| poisoned.into_inner());
+    let mut browser = browser_on_a_stopped_page();
+    let queries = checker_queries();
+    let script = format!(
+        "Promise.all([import('./options.js'), fetch('site.json').then((response) => response.json())])
+            .then(([{{ pageState }}, site]) => JSON.stringify({}.map((query) => {{
+                const state = pageState(site, query);
+                delete state.values;
+                return state;
+            }})))",
+        Value::from(queries.clone())
+    );
+    let page: Vec<Value> = serde_json::from_str(&browser.evaluate_to_string(&script)).expect("page states");
+    assert_eq!(page.len(), queries.len());
+    let mut refused = 0;
+    let mut disagreements = Vec::new();
+    for (query, page) in queries.iter().zip(&page) {
+        let rust = spheres::web::page_state_of(query);
+        refused += usize::from(rust.get("error").is_some());
+        if !same_state(page, &rust) {
+            disagreements.push(format!("{query:?}:\n  page: {page}\n  rust: {rust}"));
+        }
+    }
+    eprintln!("{} queries, {refused} refused, {} disagreements", queries.len(), disagreements.len());
+    assert!(disagreements.is_empty(), "{}", disagreements.join("\n"));
+    assert!(refused > queries.len() / 4 && refused < queries.len() * 3 / 4, "both answers are tried: {refused}");
+}
+
+#[test]
+fn the_animated_page_moves_shows_its_frame_time_and_takes_the_panels_changes() {
     let _one_browser = BROWSER_LOCK.lock().unwrap_or_else(|poisoned| poisoned.into_inner());
     let mut browser = Chromium::launch();
     // present=copy: headless Chromium's WebGPU canvas stays black (see the
@@ -304,6 +578,53 @@ fn the_animated_page_moves_and_shows_its_frame_time() {
     // Below the frame-time overlay, which changes on its own.
     let bottom = |frame: &image::RgbaImage| image::imageops::crop_imm(frame, 0, 120, 320, 60).to_image();
     assert_ne!(bottom(&first), bottom(&later), "the animation moves between frames");
+
+    // The site holds exactly what the page loads: the document and every
+    // resource it fetched are the exported files, all of them.
+    let loaded = browser.wait_for(
+        &url,
+        "JSON.stringify(['index.html', ...performance.getEntriesByType('resource').map((entry) => new URL(entry.name).pathname.slice(1))])",
+        |_| true,
+    );
+    let mut loaded: Vec<String> = serde_json::from_str(&loaded).unwrap();
+    loaded.sort();
+    loaded.dedup();
+    let mut exported: Vec<String> = spheres::web::site_file_names().iter().map(|name| name.to_string()).collect();
+    exported.sort();
+    assert_eq!(loaded, exported, "the page loads every exported file and nothing else");
+
+    // The panel: P opens it; a slider's change goes into the URL and the
+    // frame; a refused one shows its message and changes nothing.
+    let set = |browser: &mut Chromium, key: &str, value: &str| {
+        browser.page(
+            "Runtime.evaluate",
+            json!({ "expression": format!(
+                "(() => {{ const row = [...document.querySelectorAll('#panel label')].find((label) => label.textContent.startsWith('{key}'));
+                   const field = row.querySelector('input[type=number]');
+                   field.value = '{value}';
+                   field.dispatchEvent(new Event('change'));
+                   return location.search; }})()"
+            ) }),
+        );
+    };
+    browser.page(
+        "Input.dispatchKeyEvent",
+        json!({ "type": "keyDown", "key": "p", "text": "p", "code": "KeyP", "windowsVirtualKeyCode": 80 }),
+    );
+    let shown = browser.wait_for(&url, "!document.getElementById('panel').hidden", |_| true);
+    assert_eq!(shown, "true", "P opens the panel");
+    set(&mut browser, "DEPTH", "5");
+    let moved = format!("{}?DEPTH=5&ANTIALIASING_ENABLED=false&present=copy", page_url());
+    let status = browser.wait_for(&moved, "document.getElementById('status').textContent", |text| {
+        text.contains("DEPTH=5") && !text.contains("building")
+    });
+    assert!(status.contains("DEPTH=5"), "{status}");
+    set(&mut browser, "START_FOV", "175");
+    let refusal =
+        browser.wait_for(&moved, "document.querySelector('#panel .error').textContent", |text| !text.is_empty());
+    assert!(refusal.contains("START_FOV = 175.0") && refusal.contains("swing"), "{refusal}");
+    let title = browser.wait_for(&moved, "document.title", |_| true);
+    assert!(!title.starts_with("error"), "a refused change leaves the page drawing: {title}");
 }
 
 /// One input the page's mouse (`web/mouse.js`) and the window's
@@ -341,11 +662,7 @@ fn mouse_inputs(count: usize, seed: u64) -> Vec<MouseInput> {
 #[test]
 fn the_pages_mouse_gives_the_windows_imouse_on_the_same_inputs() {
     let _one_browser = BROWSER_LOCK.lock().unwrap_or_else(|poisoned| poisoned.into_inner());
-    let mut browser = Chromium::launch();
-    // Any page of the site will do: the test imports the page's mouse module
-    // itself. A refused option ends the page's own start at once.
-    let url = format!("{}?DEPTH=99", page_url());
-    assert!(browser.open(&url).starts_with("error"));
+    let mut browser = browser_on_a_stopped_page();
     for (mode, seed) in [(spheres::config::MouseMode::Continue, 7), (spheres::config::MouseMode::Original, 11)] {
         let inputs = mouse_inputs(300, seed);
         // The window's mouse: a press takes the position of the last move,
@@ -389,10 +706,8 @@ fn the_pages_mouse_gives_the_windows_imouse_on_the_same_inputs() {
             mode.name(),
             Value::from(events)
         );
-        let evaluated = browser
-            .page("Runtime.evaluate", json!({ "expression": script, "awaitPromise": true, "returnByValue": true }));
-        let text = evaluated["result"]["value"].as_str().unwrap_or_else(|| panic!("the page's mouse ran: {evaluated}"));
-        let page: Vec<[f64; 4]> = serde_json::from_str(text).expect("iMouse values");
+        let text = browser.evaluate_to_string(&script);
+        let page: Vec<[f64; 4]> = serde_json::from_str(&text).expect("iMouse values");
         assert_eq!(page.len(), expected.len());
         for (index, (page, window)) in page.iter().zip(&expected).enumerate() {
             let window = window.map(f64::from);
