@@ -415,7 +415,10 @@ fn print_text(text: &str) -> anyhow::Result<()> {
 
 fn run_serve(args: &ServeArgs) -> anyhow::Result<()> {
     let source = args.site.source()?;
-    let from = source.describe();
+    let from = match source {
+        spheres::web::SiteSource::Checkout(_) => format!("{} (re-read on every request)", source.describe()),
+        spheres::web::SiteSource::Embedded => source.describe(),
+    };
     let server = spheres::web::PageServer::bind(source, args.port)?;
     // The first line is the address, for people and for scripts. A reader
     // that stops reading must not stop the server, so write errors are ignored.

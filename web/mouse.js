@@ -15,6 +15,15 @@ export class ShadertoyMouse {
     this.clickFrame = false;
   }
 
+  // A new MOUSE_MODE, as the window's set_mode takes it: "original" drops
+  // the offset a "continue" drag kept, so the camera follows the cursor.
+  setMode(mode) {
+    this.mode = mode;
+    if (mode === 'original') {
+      this.offsetX = 0;
+    }
+  }
+
   press(position) {
     if (this.mode === 'continue') {
       // The x the shader saw last, reached again from this position.

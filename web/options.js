@@ -306,14 +306,13 @@ class OptionsBuilder {
     const split = argument.indexOf('=');
     const name = rustTrim(argument.slice(0, split));
     const valueText = rustTrim(argument.slice(split + 1));
-    const parsed = parseArgumentValue(valueText);
-    if (!parsed) {
-      throw new PageError(`${location}: cannot read \`${valueText}\` as a value for ${name}: ` +
-        'write a number (5, 90.5) or a boolean (true, false)');
-    }
     const option = this.site.options.find((candidate) => candidate.key === name);
     if (!option) {
       throw new PageError(`${location}: ${unknownKeyMessage(this.site, name)}`);
+    }
+    const parsed = parseArgumentValue(valueText);
+    if (!parsed) {
+      throw new PageError(`${location}: cannot read \`${valueText}\` as a value for ${name}: write ${option.allowed}`);
     }
     try {
       this.values[name] = checkValue(option, parsed);
@@ -404,7 +403,8 @@ function checkedState(site, search) {
         throw new PageError(`present: \`${value}\` is not a way to show frames: write canvas (the default) or copy`);
       }
       present = value;
-    } else {
+    } else if (!key.startsWith(site.trackerParameters.prefix) && !site.trackerParameters.keys.includes(key)) {
+      // Not a link tracker's parameter (utm_source, fbclid, …), which is passed over.
       builder.applyUrlParameter(key, value);
     }
   }

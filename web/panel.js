@@ -34,21 +34,28 @@ function sliderScale(option) {
   };
 }
 
-// A value as the URL writes it: short, and read back by the checker.
-function urlText(option, value) {
-  if (option.kind === 'number') {
-    return String(Number(value.toPrecision(URL_DIGITS)));
-  }
+// A value as the URL writes it, which the checker reads back as the same
+// value: JavaScript's shortest text of a number (1e-7 and 1e+21 are TOML
+// floats too), a boolean's word, a choice's bare name.
+function urlText(value) {
   return String(value);
 }
 
+// A dragged slider's number, to URL_DIGITS significant digits: no value a
+// user picks by hand needs more, and the URL stays short.
+function rounded(value) {
+  return Number(value.toPrecision(URL_DIGITS));
+}
+
 export class OptionsPanel {
-  // `apply(search)` takes the URL query the panel wants and returns the
-  // message that refuses it, or null once it is in force.
-  constructor(site, values, apply) {
+  // `search` is the URL query the options came from; `apply(search)` takes
+  // the query the panel wants and returns the message that refuses it, or
+  // null once it is in force.
+  constructor(site, values, search, apply) {
     this.site = site;
     this.apply = apply;
     this.values = { ...values };
+    this.search = search;
     this.controls = {};
     this.element = document.createElement('form');
     this.element.id = 'panel';
@@ -126,18 +133,23 @@ export class OptionsPanel {
       field.min = option.min;
       field.max = option.max;
       field.step = integer ? 1 : 'any';
-      slider.addEventListener('input', () => {
+      // A live option follows the slider as it moves; one that builds
+      // pipelines (DEPTH, WALL_RADIUS) changes when the slider is let go.
+      slider.addEventListener(option.reach === 'uniform' ? 'input' : 'change', () => {
         const value = scale.fromSlider(Number(slider.value));
-        this.change(option, integer ? value : Number(value.toPrecision(URL_DIGITS)));
+        this.change(option, integer ? value : rounded(value));
       });
       field.addEventListener('change', () => {
-        if (field.value !== '') {
+        if (field.value === '') {
+          this.showError(`${option.key}: that is no number; write ${option.allowed}`);
+          show(this.values[option.key]);
+        } else {
           this.change(option, Number(field.value));
         }
       });
       show = (value) => {
         slider.value = scale.toSlider(value);
-        field.value = integer ? value : Number(value.toPrecision(URL_DIGITS + 2));
+        field.value = value;
       };
       row.append(slider, field);
     }
@@ -146,38 +158,50 @@ export class OptionsPanel {
     return row;
   }
 
-  // Puts `key = value` into the URL's query if the check takes it.
+  // Puts `key = value` into the query if the check takes it; a refusal
+  // shows its message and leaves the controls as they were.
   change(option, value) {
-    const params = new URLSearchParams(location.search);
+    const params = new URLSearchParams(this.search);
     if (value === option.default) {
       params.delete(option.key);
     } else {
-      params.set(option.key, urlText(option, value));
+      params.set(option.key, urlText(value));
     }
-    const refusal = this.apply(params.toString());
-    if (refusal) {
-      this.showError(refusal);
-      this.controls[option.key](this.values[option.key]);
-      return;
-    }
-    this.showError(null);
-    this.values[option.key] = value;
+    this.propose(params, { [option.key]: value });
   }
 
   // Every option the panel shows back at its default.
   reset() {
-    const params = new URLSearchParams(location.search);
+    const params = new URLSearchParams(this.search);
+    const defaults = {};
     for (const option of this.site.options.filter(pageReads)) {
       params.delete(option.key);
+      defaults[option.key] = option.default;
     }
-    const refusal = this.apply(params.toString());
-    this.showError(refusal);
+    this.propose(params, defaults);
+  }
+
+  propose(params, changed) {
+    const search = params.toString();
+    const refusal = this.apply(search);
     if (!refusal) {
-      for (const option of this.site.options.filter(pageReads)) {
-        this.values[option.key] = option.default;
-        this.controls[option.key](option.default);
-      }
+      this.search = search;
+      Object.assign(this.values, changed);
     }
+    this.showError(refusal);
+    for (const key of Object.keys(changed)) {
+      this.controls[key](this.values[key]);
+    }
+  }
+
+  // Back to `values` and `search` (a change the GPU refused), saying why.
+  restore(values, search, message) {
+    this.values = { ...values };
+    this.search = search;
+    for (const [key, show] of Object.entries(this.controls)) {
+      show(this.values[key]);
+    }
+    this.showError(message);
   }
 }
 

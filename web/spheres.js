@@ -145,6 +145,10 @@ async function loadSite() {
 }
 
 async function createDevice() {
+  if (window.isSecureContext === false) {
+    throw new Error(`WebGPU needs a secure origin, and ${location.origin} is none: open the page over https://, ` +
+      'or on this machine over http://127.0.0.1 or http://localhost.');
+  }
   if (!navigator.gpu) {
     throw new Error('This browser has no WebGPU (navigator.gpu is missing). Open the page in a browser with WebGPU ' +
       'enabled (Chrome or Edge 113+, Firefox 141+, Safari 26+), over http://127.0.0.1 or https.');
@@ -384,6 +388,36 @@ async function drawStill(device, raytracer, format, time, mouse) {
   document.title = 'rendered';
 }
 
+// The URL's query, written as the options change but at most every
+// URL_WRITE_MS (browsers limit how often a page may rewrite its address,
+// and a dragged slider changes it every frame); the last one is always
+// written.
+const URL_WRITE_MS = 250;
+
+class UrlWriter {
+  constructor() {
+    this.latest = null;
+    this.timer = null;
+  }
+
+  write(search) {
+    this.latest = search;
+    if (this.timer === null) {
+      this.timer = setTimeout(() => this.flush(), URL_WRITE_MS);
+    }
+  }
+
+  flush() {
+    this.timer = null;
+    try {
+      history.replaceState(null, '', this.latest ? `?${this.latest}` : location.pathname);
+    } catch (error) {
+      // Refused (too often): the next change writes it again.
+      console.warn(`the address was not updated: ${error.message}`);
+    }
+  }
+}
+
 // No time given: the animation, steered by dragging, with the frame time
 // shown and the options panel; presented through the WebGPU canvas, or with
 // ?present=copy through a 2D canvas.
@@ -418,49 +452,61 @@ function animate(device, raytracer, format, site, state, rebuild) {
   canvas.addEventListener('pointerup', () => mouse.release());
   canvas.addEventListener('pointercancel', () => mouse.release());
 
-  // The panel's changes: checked as the URL is (they go into it), then the
-  // live block at once, or new pipelines built while the old ones draw.
-  let current = state;
-  let building = null;
+  // The panel's changes: checked as the URL is (they go into it). The live
+  // block takes one at once; other pipeline constants or another tracer
+  // are built while the old pipelines go on drawing, and swapped in when
+  // ready (only the latest of several asked for meanwhile is built next).
+  // A build WebGPU refuses puts back the options that last built.
+  const urlWriter = new UrlWriter();
+  let drawn = { ...state, search: location.search.slice(1) };
+  let current = drawn;
   let pending = null;
+  let building = false;
   const buildLatest = async () => {
+    building = true;
     while (pending) {
       const wanted = pending;
       pending = null;
-      building = rebuild(wanted);
       try {
-        raytracer.setPasses(await building);
-        raytracer.live = wanted.live;
+        raytracer.setPasses(await rebuild(wanted));
+        drawn = wanted;
       } catch (error) {
-        panel.showError(error.message);
+        if (!pending) {
+          current = drawn;
+          raytracer.live = drawn.live;
+          mouse.setMode(drawn.mouseMode);
+          urlWriter.write(drawn.search);
+          panel.restore(drawn.values, drawn.search, `${error.message}; drawing on with the options that last built`);
+        }
       }
-      building = null;
     }
+    building = false;
   };
-  const panel = new OptionsPanel(site, state.values, (search) => {
+  const panel = new OptionsPanel(site, drawn.values, drawn.search, (search) => {
     const next = pageState(site, search);
     if (next.error) {
       return next.error;
     }
-    history.replaceState(null, '', search ? `?${search}` : location.pathname);
-    mouse.mode = next.mouseMode;
+    next.search = search;
+    urlWriter.write(search);
+    mouse.setMode(next.mouseMode);
+    raytracer.live = next.live;
     const rebuilt = next.tracer !== current.tracer
       || Object.keys(next.constants).some((key) => next.constants[key] !== current.constants[key]);
+    current = next;
     if (rebuilt) {
       pending = next;
       if (!building) {
         buildLatest();
       }
-    } else if (!building && !pending) {
-      raytracer.live = next.live;
-    } else {
-      pending = next;
     }
-    current = next;
     return null;
   });
   window.addEventListener('keydown', (event) => {
-    if ((event.key === 'p' || event.key === 'P') && !(event.target instanceof HTMLInputElement)) {
+    const typing = event.target instanceof HTMLSelectElement
+      || (event.target instanceof HTMLInputElement && event.target.type === 'number');
+    const plain = !event.ctrlKey && !event.metaKey && !event.altKey && !event.repeat;
+    if ((event.key === 'p' || event.key === 'P') && plain && !typing) {
       panel.toggle();
     }
   });

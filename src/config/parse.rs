@@ -154,12 +154,13 @@ impl ConfigBuilder {
         };
         let key = key.trim();
         let value_text = value_text.trim();
+        let Some(spec) = OPTION_SPECS.iter().find(|spec| spec.key == key) else {
+            return Err(fail(Some(key.to_string()), unknown_key_message(key)));
+        };
         let value = parse_argument_value(value_text).ok_or_else(|| {
             fail(
                 Some(key.to_string()),
-                format!(
-                    "cannot read `{value_text}` as a value for {key}: write a number (5, 90.5) or a boolean (true, false)"
-                ),
+                format!("cannot read `{value_text}` as a value for {key}: write {}", describe_kind(spec.kind)),
             )
         })?;
         self.apply_value(key, &value, location.clone(), location)

@@ -15,6 +15,16 @@ const TIME_KEY: &str = "time";
 const MOUSE_KEY: &str = "mouse";
 const PRESENT_KEY: &str = "present";
 
+/// Parameters that link trackers add to a shared address (the prefix, then
+/// whole keys): not the page's, so they are passed over instead of refusing
+/// a shared link as an unknown key. `site.json` carries them to the page.
+pub const TRACKER_PREFIX: &str = "utm_";
+pub const TRACKER_KEYS: [&str; 8] = ["fbclid", "gclid", "dclid", "gbraid", "wbraid", "msclkid", "igshid", "mc_eid"];
+
+fn added_by_a_tracker(key: &str) -> bool {
+    key.starts_with(TRACKER_PREFIX) || TRACKER_KEYS.contains(&key)
+}
+
 /// What is wrong with the page's URL.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum PageError {
@@ -60,6 +70,7 @@ pub fn parse_query(query: &str) -> Result<PageSettings, PageError> {
                     other => return Err(PageError::Present(other.to_string())),
                 }
             }
+            tracker if added_by_a_tracker(tracker) => {}
             _ => builder.apply_url_parameter(&key, &value)?,
         }
     }
@@ -132,6 +143,7 @@ mod tests {
             PageSettings { options: Options::default(), time: None, mouse: None, present_by_copy: false }
         );
         assert!(parse_query("present=copy").unwrap().present_by_copy);
+        assert_eq!(parse_query("DEPTH=5&utm_source=mastodon&fbclid=x").unwrap().options.depth, 5);
     }
 
     #[test]

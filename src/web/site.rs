@@ -17,6 +17,8 @@ use crate::render::interface::page_interface;
 use crate::render::shader::{assemble, raytracer_wgsl, CPU_ADAPTER, RAYTRACER_PARTS, RAYTRACER_PATH};
 use crate::render::ANIMATION_PERIOD;
 
+use super::query::{TRACKER_KEYS, TRACKER_PREFIX};
+
 /// The page's own files in `web/`, embedded at build time (a test holds
 /// them to the files on disk).
 pub const PAGE_FILES: [(&str, &str); 5] = [
@@ -58,7 +60,7 @@ impl SiteSource {
     /// Where they come from, in words.
     pub fn describe(&self) -> String {
         match self {
-            SiteSource::Checkout(root) => format!("the checkout {} (re-read on every request)", root.display()),
+            SiteSource::Checkout(root) => format!("the checkout {}", root.display()),
             SiteSource::Embedded => "the copies built into this binary".to_string(),
         }
     }
@@ -164,6 +166,7 @@ pub fn description() -> serde_json::Value {
         "internalConstants": internal,
         "cpuAdapterConstant": CPU_ADAPTER,
         "fovLimits": [FOV_LIMITS.0, FOV_LIMITS.1],
+        "trackerParameters": { "prefix": TRACKER_PREFIX, "keys": TRACKER_KEYS },
         "animationPeriod": ANIMATION_PERIOD,
         "interface": page_interface(),
     })

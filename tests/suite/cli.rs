@@ -260,10 +260,10 @@ fn an_installed_binary_serves_and_exports_the_page_away_from_the_checkout() {
         set -e
         "$1" export-web site > export.txt
         "$1" serve --port 0 > serve.txt & server=$!
+        trap 'kill $server 2>/dev/null' EXIT
         for _ in $(seq 50); do grep -q serving serve.txt && break; sleep 0.1; done
         port=$(sed -n 's#serving http://127.0.0.1:\([0-9]*\)/#\1#p' serve.txt)
         python3 -c 'import sys, urllib.request; [sys.stdout.write(str(len(urllib.request.urlopen(f"http://127.0.0.1:{sys.argv[1]}/{name}").read())) + " ") for name in sys.argv[2:]]' "$port" index.html raytracer.wgsl site.json > fetched.txt
-        kill $server
     "#;
     let script_file = dir.join("away.sh");
     std::fs::write(&script_file, script).unwrap();

@@ -109,3 +109,15 @@ fn the_anchor_rule_is_githubs() {
     assert_eq!(anchor(" Against the original GLSL"), "against-the-original-glsl");
     assert_eq!(anchor(" How fast, how exact"), "how-fast-how-exact");
 }
+
+#[test]
+fn the_browser_pages_size_in_the_docs_is_the_exported_sites() {
+    let text = std::fs::read_to_string(root().join("docs/browser.md")).unwrap();
+    let (before, _) = text.split_once(" bytes in all").expect("docs/browser.md gives the site's size");
+    let written: u64 = before.rsplit('\n').next().unwrap().replace(' ', "").parse().expect("a number of bytes");
+    let site = spheres::web::site_files(&spheres::web::SiteSource::Embedded).unwrap();
+    let actual: u64 = site.iter().map(|file| file.bytes.len() as u64).sum();
+    // Within 5 %: the page may change by a few lines without a docs edit.
+    let off = (written as f64 / actual as f64 - 1.0).abs();
+    assert!(off < 0.05, "docs/browser.md says {written} bytes, spheres export-web writes {actual}: update it");
+}

@@ -485,6 +485,10 @@ fn checker_queries() -> Vec<String> {
         "DEPTH=%ff",
         "time=1&mouse=250,0&DEPTH=5&ANTIALIASING_ENABLED=false",
         "&&DEPTH=4&&",
+        "utm_source=mastodon&DEPTH=2&fbclid=x1",
+        "UTM_SOURCE=x",
+        "ANTIALIASING_MODE=adaptive2",
+        "INTERSECTION=robust-x",
     ] {
         queries.push(raw.to_string());
     }
@@ -619,6 +623,12 @@ fn the_animated_page_moves_shows_its_frame_time_and_takes_the_panels_changes() {
         text.contains("DEPTH=5") && !text.contains("building")
     });
     assert!(status.contains("DEPTH=5"), "{status}");
+    let slider = browser.wait_for(
+        &moved,
+        "[...document.querySelectorAll('#panel label')].find((label) => label.textContent.startsWith('DEPTH')).querySelector('input[type=range]').value",
+        |_| true,
+    );
+    assert_eq!(slider, "5", "the slider follows the typed number");
     set(&mut browser, "START_FOV", "175");
     let refusal =
         browser.wait_for(&moved, "document.querySelector('#panel .error').textContent", |text| !text.is_empty());
