@@ -1,6 +1,7 @@
 //! The raytracer's compute entry point (`cs_main`): the same tracing
-//! functions as the fragment pass, one invocation per pixel in 8×8 tiles,
-//! writing into a storage texture.
+//! functions as the fragment pass, one invocation per pixel in tiles of
+//! the shader's `@workgroup_size` (8×8 in the built-in one), writing into a
+//! storage texture.
 //!
 //! As a [`Tracer`] it draws into any [`COMPUTE_FORMAT`] view of a texture
 //! with `STORAGE_BINDING` usage (the benchmark's target); the window and the
@@ -40,6 +41,8 @@ pub struct ComputeTracer {
     layout: wgpu::BindGroupLayout,
     uniform_buffer: wgpu::Buffer,
     live: LiveUniforms,
+    /// The shader's workgroup, x and y.
+    workgroup: (u32, u32),
     /// The bind group of the last target drawn into: targets change only
     /// when a window resizes, so it is made again only then.
     bound: Option<(wgpu::TextureView, wgpu::BindGroup)>,
@@ -84,7 +87,8 @@ impl ComputeTracer {
         let uniform_buffer =
             create_uniform_buffer(device, "compute frame uniforms", std::mem::size_of::<FrameUniforms>());
         let live = LiveUniforms::of(options);
-        Self { device: device.clone(), pipeline, layout, uniform_buffer, live, bound: None }
+        let workgroup = source.compute_workgroup_size();
+        Self { device: device.clone(), pipeline, layout, uniform_buffer, live, workgroup, bound: None }
     }
 
     fn bind_group_for(&mut self, target: &wgpu::TextureView) -> wgpu::BindGroup {
@@ -133,7 +137,7 @@ impl Tracer for ComputeTracer {
         });
         pass.set_pipeline(&self.pipeline);
         pass.set_bind_group(0, &bind_group, &[]);
-        let side = shader::COMPUTE_WORKGROUP_SIDE;
-        pass.dispatch_workgroups(inputs.size.0.div_ceil(side), inputs.size.1.div_ceil(side), 1);
+        let (width, height) = self.workgroup;
+        pass.dispatch_workgroups(inputs.size.0.div_ceil(width), inputs.size.1.div_ceil(height), 1);
     }
 }

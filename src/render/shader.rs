@@ -125,7 +125,9 @@ pub const RESOLVE_FULL_VECTOR_ENTRY: &str = "fs_resolve_full_vector";
 /// size (`super::CopyPass`).
 pub const COPY_WGSL: &str = include_str!("../../shaders/copy.wgsl");
 
-/// Side of the compute entry point's square workgroup, as in `@workgroup_size`.
+/// Side of the adaptive compute passes' square tiles, as in their
+/// `@workgroup_size`; the grid's `cs_main` may have any size, which
+/// [`WgslSource::compute_workgroup_size`] reads from the shader.
 pub const COMPUTE_WORKGROUP_SIDE: u32 = 8;
 
 /// The pipeline constant the host sets by the adapter rather than by the
@@ -200,6 +202,27 @@ impl WgslSource {
 
     pub fn code(&self) -> &str {
         &self.code
+    }
+
+    /// The `@workgroup_size` of [`COMPUTE_ENTRY`] (x and y; z is 1), read
+    /// from the shader so that a `--shader` file may try another: the
+    /// dispatch covers the frame with whatever tiles the shader declares.
+    pub fn compute_workgroup_size(&self) -> (u32, u32) {
+        static EMBEDDED: OnceLock<(u32, u32)> = OnceLock::new();
+        let read = || {
+            naga::front::wgsl::parse_str(&self.code)
+                .ok()
+                .and_then(|module| {
+                    let entry = module.entry_points.iter().find(|point| point.name == COMPUTE_ENTRY)?;
+                    Some((entry.workgroup_size[0], entry.workgroup_size[1]))
+                })
+                .unwrap_or((COMPUTE_WORKGROUP_SIDE, COMPUTE_WORKGROUP_SIDE))
+        };
+        if self.is_embedded() {
+            *EMBEDDED.get_or_init(read)
+        } else {
+            read()
+        }
     }
 
     /// Whether this is the shader compiled into the binary.

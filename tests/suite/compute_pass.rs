@@ -130,3 +130,26 @@ fn a_scale_that_rounds_to_the_targets_size_draws_the_unscaled_frame() {
         assert!(largest_difference(&exact, &nearly) <= 1, "{pass:?}");
     }
 }
+
+#[test]
+fn a_shader_with_other_compute_tiles_is_dispatched_by_its_own_workgroup_size() {
+    let gpu = gpu();
+    let built_in = WgslSource::embedded();
+    let declared = "@compute @workgroup_size(8, 8)\nfn cs_main";
+    assert!(built_in.code().contains(declared), "the built-in cs_main's tiles are 8 × 8");
+    assert_eq!(built_in.compute_workgroup_size(), (8, 8));
+    let options = through(TracePass::Compute, true, 3);
+    // 70 × 37: no whole number of either tile across or down.
+    let size = (70, 37);
+    let expected = render(&gpu, &options, size, 1.0, 0.0);
+    for (x, y) in [(16, 4), (32, 1), (4, 16)] {
+        let code = built_in.code().replacen(declared, &format!("@compute @workgroup_size({x}, {y})\nfn cs_main"), 1);
+        let variant = WgslSource::from_code("tiles.wgsl", code).expect("a valid shader");
+        assert_eq!(variant.compute_workgroup_size(), (x, y));
+        let mut renderer = Renderer::new(&gpu.device, OFFSCREEN_FORMAT, &options, &variant);
+        let target = OffscreenRenderer::new(&gpu, &options, size).expect("an offscreen target");
+        let frame = target.render_tracer(&gpu, &mut renderer, &FrameInputs::new(1.0, size, [0.0; 4])).expect("a frame");
+        assert!(gpu.take_errors().is_empty());
+        assert_eq!(largest_difference(&expected, &frame), 0, "{x} × {y} tiles draw every pixel once");
+    }
+}
