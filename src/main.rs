@@ -446,7 +446,18 @@ fn run_export_web(args: &ExportWebArgs) -> anyhow::Result<()> {
          then open http://127.0.0.1:8000/ (WebGPU needs http://127.0.0.1, http://localhost or https).\n",
         "in all",
         total,
-        args.dir.display()
+        shell_word(&args.dir.display().to_string())
     ));
     print_text(&text)
+}
+
+/// `text` as one word of a POSIX shell command: as it is where it is plain,
+/// else in single quotes, so that a printed command can be pasted.
+fn shell_word(text: &str) -> String {
+    let plain = !text.is_empty() && text.chars().all(|c| c.is_ascii_alphanumeric() || "/._-+:,@%".contains(c));
+    if plain {
+        text.to_string()
+    } else {
+        format!("'{}'", text.replace('\'', "'\\''"))
+    }
 }

@@ -209,11 +209,13 @@ fn serve_and_export_web_refuse_a_root_that_is_no_checkout() {
 #[test]
 fn export_web_writes_the_site_says_how_to_host_it_and_keeps_other_files() {
     let dir = scratch_dir("export-web");
-    let site = dir.join("site");
+    let site = dir.join("the site");
     let output = spheres(&["export-web", site.to_str().unwrap()]);
     let text = String::from_utf8_lossy(&output.stdout).into_owned();
     assert!(output.status.success(), "{}", stderr(&output));
-    assert!(text.contains("python3 -m http.server") && text.contains("in all"), "{text}");
+    // The printed command pastes as it is, the folder's space quoted.
+    let command = format!("python3 -m http.server -d '{}' 8000", site.display());
+    assert!(text.contains(&command) && text.contains("in all"), "{text}");
     let mut written: Vec<String> =
         std::fs::read_dir(&site).unwrap().map(|entry| entry.unwrap().file_name().to_string_lossy().into()).collect();
     written.sort();
