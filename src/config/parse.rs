@@ -154,16 +154,14 @@ impl ConfigBuilder {
         };
         let key = key.trim();
         let value_text = value_text.trim();
-        let Some(spec) = OPTION_SPECS.iter().find(|spec| spec.key == key) else {
-            return Err(fail(Some(key.to_string()), unknown_key_message(key)));
-        };
+        let spec = spec_of(key).map_err(|message| fail(Some(key.to_string()), message))?;
         let value = parse_argument_value(value_text).ok_or_else(|| {
             fail(
                 Some(key.to_string()),
                 format!("cannot read `{value_text}` as a value for {key}: write {}", describe_kind(spec.kind)),
             )
         })?;
-        self.apply_value(key, &value, location.clone(), location)
+        self.apply_checked(spec, &value, location.clone(), location)
     }
 
     fn apply_value(
@@ -173,11 +171,28 @@ impl ConfigBuilder {
         origin: Location,
         location: Location,
     ) -> Result<(), ConfigError> {
-        let fail = |message: String| ConfigError { location: location.clone(), key: Some(key.to_string()), message };
-        let Some(spec) = OPTION_SPECS.iter().find(|spec| spec.key == key) else {
-            return Err(fail(unknown_key_message(key)));
-        };
-        let checked = check_value(spec, value).map_err(fail)?;
+        let spec = spec_of(key).map_err(|message| ConfigError {
+            location: location.clone(),
+            key: Some(key.to_string()),
+            message,
+        })?;
+        self.apply_checked(spec, value, origin, location)
+    }
+
+    /// Checks `value` against `spec` and stores it; `origin` is where the
+    /// value is remembered to come from, `location` where a refusal points.
+    fn apply_checked(
+        &mut self,
+        spec: &'static OptionSpec,
+        value: &toml::Value,
+        origin: Location,
+        location: Location,
+    ) -> Result<(), ConfigError> {
+        let checked = check_value(spec, value).map_err(|message| ConfigError {
+            location,
+            key: Some(spec.key.to_string()),
+            message,
+        })?;
         self.options.store(spec.key, checked);
         self.origins.insert(spec.key, origin);
         Ok(())
@@ -329,6 +344,11 @@ pub(crate) fn check_value(spec: &OptionSpec, value: &toml::Value) -> Result<Chec
         },
         _ => Err(format!("{key} = {shown} has the wrong type ({}): {key} takes {range}", value.type_str())),
     }
+}
+
+/// The option table's entry for `key`, or the message that refuses it.
+fn spec_of(key: &str) -> Result<&'static OptionSpec, String> {
+    OPTION_SPECS.iter().find(|spec| spec.key == key).ok_or_else(|| unknown_key_message(key))
 }
 
 fn unknown_key_message(key: &str) -> String {

@@ -172,12 +172,20 @@ pub enum ShaderError {
 pub struct WgslSource {
     path: String,
     code: String,
+    /// `@workgroup_size` of [`COMPUTE_ENTRY`], x and y, read once from the
+    /// module the check parsed.
+    compute_workgroup: (u32, u32),
 }
 
 impl WgslSource {
     /// The shader compiled into the binary (the tests check it).
     pub fn embedded() -> Self {
-        Self { path: RAYTRACER_PATH.to_string(), code: raytracer_wgsl().to_string() }
+        // Parsed once per process (the tests validate it), not per tracer.
+        static WORKGROUP: OnceLock<(u32, u32)> = OnceLock::new();
+        let compute_workgroup = *WORKGROUP.get_or_init(|| {
+            compute_workgroup_of(&naga::front::wgsl::parse_str(raytracer_wgsl()).expect("the built-in shader parses"))
+        });
+        Self { path: RAYTRACER_PATH.to_string(), code: raytracer_wgsl().to_string(), compute_workgroup }
     }
 
     /// A shader read from `path` and checked.
@@ -190,8 +198,8 @@ impl WgslSource {
 
     /// Source text named `path` in diagnostics, checked.
     pub fn from_code(path: &str, code: String) -> Result<Self, ShaderError> {
-        let source = Self { path: path.to_string(), code };
-        source.check()?;
+        let mut source = Self { path: path.to_string(), code, compute_workgroup: (0, 0) };
+        source.compute_workgroup = source.check()?;
         Ok(source)
     }
 
@@ -208,21 +216,7 @@ impl WgslSource {
     /// from the shader so that a `--shader` file may try another: the
     /// dispatch covers the frame with whatever tiles the shader declares.
     pub fn compute_workgroup_size(&self) -> (u32, u32) {
-        static EMBEDDED: OnceLock<(u32, u32)> = OnceLock::new();
-        let read = || {
-            naga::front::wgsl::parse_str(&self.code)
-                .ok()
-                .and_then(|module| {
-                    let entry = module.entry_points.iter().find(|point| point.name == COMPUTE_ENTRY)?;
-                    Some((entry.workgroup_size[0], entry.workgroup_size[1]))
-                })
-                .unwrap_or((COMPUTE_WORKGROUP_SIDE, COMPUTE_WORKGROUP_SIDE))
-        };
-        if self.is_embedded() {
-            *EMBEDDED.get_or_init(read)
-        } else {
-            read()
-        }
+        self.compute_workgroup
     }
 
     /// Whether this is the shader compiled into the binary.
@@ -256,8 +250,9 @@ impl WgslSource {
     }
 
     /// Parses and validates the WGSL with naga, as wgpu will, and checks
-    /// that it has the raytracer's entry points and options.
-    pub fn check(&self) -> Result<(), ShaderError> {
+    /// that it has the raytracer's entry points and options; returns
+    /// [`COMPUTE_ENTRY`]'s workgroup size, read from the same parse.
+    pub fn check(&self) -> Result<(u32, u32), ShaderError> {
         // Where the adapter suits it, the vector form of the full path is
         // appended and uses the raytracer's functions. The appendix only
         // adds an entry point, so where the whole validates the shader does
@@ -296,9 +291,16 @@ impl WgslSource {
         }
         match misfit {
             Some(reason) => Err(ShaderError::VectorFullPathMisfit { path: self.path.clone(), reason }),
-            None => Ok(()),
+            None => Ok(compute_workgroup_of(&module)),
         }
     }
+}
+
+/// The x and y of [`COMPUTE_ENTRY`]'s `@workgroup_size` in `module`, which
+/// has that entry point (the check made sure).
+fn compute_workgroup_of(module: &naga::Module) -> (u32, u32) {
+    let entry = module.entry_points.iter().find(|point| point.name == COMPUTE_ENTRY).expect("the compute entry point");
+    (entry.workgroup_size[0], entry.workgroup_size[1])
 }
 
 /// `code` parsed and validated by naga, as wgpu will, or naga's diagnostic
