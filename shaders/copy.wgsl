@@ -23,11 +23,12 @@ fn vs_main(@builtin(vertex_index) vertex_index: u32) -> @builtin(position) vec4<
 }
 
 /// The same size: the traced pixel as it is (both textures have the same
-/// top-left origin). Larger (`RENDER_SCALE` above 1): the mean of the traced
-/// pixels whose centres lie inside this pixel, one to four of them up to a
-/// scale of 2, which is how the shader averages a pixel's own samples, so
-/// the scale is a supersampling as fine as it is continuous and blurs
-/// nothing. Smaller: bilinear samples at the pixel's four quarter points,
+/// top-left origin). Larger (`RENDER_SCALE` above 1): the traced pixels
+/// this pixel overlaps, each weighted by the share of this pixel it covers
+/// (`overlap`), so that the mean is centred on the pixel at every scale, not
+/// only at whole ones: at 2 exactly the four inside it, which is how the
+/// shader averages a pixel's own samples, and between 1 and 2 two or three a
+/// side. Smaller: bilinear samples at the pixel's four quarter points,
 /// averaged, so that a frame traced at a fraction of the size is stretched
 /// smoothly.
 @fragment
@@ -38,19 +39,20 @@ fn fs_copy(@builtin(position) position: vec4<f32>) -> @location(0) vec4<f32> {
     }
     let ratio = traced_size / copy.target_size;
     if all(ratio > vec2<f32>(1.0)) {
-        // Traced pixel i has its centre at i + 0.5, inside this pixel when
-        // pixel × ratio ≤ i + 0.5 < (pixel + 1) × ratio.
-        let pixel = floor(position.xy);
-        let first = vec2<i32>(ceil(pixel * ratio - 0.5));
-        let end = min(vec2<i32>(ceil((pixel + 1.0) * ratio - 0.5)), vec2<i32>(traced_size));
+        // This pixel spans [pixel × ratio, (pixel + 1) × ratio) in traced
+        // pixels; traced pixel i spans [i, i + 1).
+        let low = floor(position.xy) * ratio;
+        let high = min(low + ratio, traced_size);
+        let first = vec2<i32>(floor(low));
+        let end = vec2<i32>(ceil(high));
         var sum = vec4<f32>(0.0);
         for (var y = first.y; y < end.y; y++) {
+            let height = overlap(f32(y), low.y, high.y);
             for (var x = first.x; x < end.x; x++) {
-                sum += textureLoad(traced, vec2<i32>(x, y), 0);
+                sum += textureLoad(traced, vec2<i32>(x, y), 0) * (overlap(f32(x), low.x, high.x) * height);
             }
         }
-        let count = f32(max((end.x - first.x) * (end.y - first.y), 1));
-        return sum / count;
+        return sum / ((high.x - low.x) * (high.y - low.y));
     }
     var sum = vec4<f32>(0.0);
     for (var i = 0u; i < 4u; i++) {
@@ -58,4 +60,9 @@ fn fs_copy(@builtin(position) position: vec4<f32>) -> @location(0) vec4<f32> {
         sum += textureSampleLevel(traced, filtered, (position.xy + quarter) / copy.target_size, 0.0);
     }
     return sum / 4.0;
+}
+
+/// How much of the traced pixel [i, i + 1) lies in [low, high).
+fn overlap(i: f32, low: f32, high: f32) -> f32 {
+    return max(min(i + 1.0, high) - max(i, low), 0.0);
 }

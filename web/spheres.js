@@ -286,6 +286,7 @@ class Raytracer {
     const data = new Float32Array(layout.bytes / 4);
     data.set([width, height], layout.resolution / 4);
     data[layout.time / 4] = shaderTime(time, this.period);
+    data[layout.aspect / 4] = width / height;
     data.set(mouse, layout.mouse / 4);
     data.set([0, 0], layout.jitter / 4);
     data.set(this.live, layout.options / 4);

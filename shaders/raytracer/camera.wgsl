@@ -34,16 +34,16 @@ fn rotation_matrix(pitch: f32, yaw: f32, roll: f32) -> mat3x3<f32> {
 }
 
 /// The orbiting, swaying camera of chapter 3.5 with its breathing field of
-/// view. Only the mouse's x steers: it shifts the orbit angle.
-fn build_camera(time: f32, mouse_x: f32, resolution: vec2<f32>) -> Camera {
+/// view. Only the mouse's x steers: it shifts the orbit angle. `aspect` is
+/// the picture's width over its height.
+fn build_camera(time: f32, mouse_x: f32, aspect: f32) -> Camera {
     let mouse_input = mouse_x / 100.0;
     let angle = time - mouse_input;
     let fov = frame.options.start_fov + portable_sin(angle) * frame.options.variance_fov;
     // The original's "window ratio" is height / width (the document's
-    // Formel 4); the plane's width is its inverse, its height 1. Formel 3:
-    // half the width over the tangent of half the field of view.
-    let window_ratio = resolution.y / resolution.x;
-    let plane_width = 1.0 / window_ratio;
+    // Formel 4); the plane's width is its inverse, the aspect, its height 1.
+    // Formel 3: half the width over the tangent of half the field of view.
+    let plane_width = aspect;
     let distance = abs((plane_width / 2.0) / portable_tan(radians(fov / 2.0)));
     let position = vec3<f32>(
         portable_sin(angle) * frame.options.radius_of_camera_orbit,
@@ -55,10 +55,12 @@ fn build_camera(time: f32, mouse_x: f32, resolution: vec2<f32>) -> Camera {
 }
 
 /// Unit direction of the primary ray through `frag_coord` (GL convention:
-/// origin bottom-left, pixel centres at +0.5): Formeln 1 and 2.
+/// origin bottom-left, pixel centres at +0.5) of a frame of `resolution`
+/// pixels: Formeln 1 and 2. The plane is the picture's aspect wide (not
+/// the pixels', which a frame traced at RENDER_SCALE may round) and 1 high.
 fn primary_ray_direction(frag_coord: vec2<f32>, resolution: vec2<f32>, camera: Camera) -> vec3<f32> {
     let point_on_plane = vec3<f32>(
-        ((frag_coord.x / resolution.x) - 0.5) * resolution.x / resolution.y,
+        ((frag_coord.x / resolution.x) - 0.5) * frame.aspect,
         (frag_coord.y / resolution.y) - 0.5,
         -camera.distance_to_plane,
     );

@@ -13,7 +13,7 @@ struct FrameConstants {
 }
 
 fn frame_constants() -> FrameConstants {
-    return FrameConstants(build_camera(frame.time, frame.mouse.x, frame.resolution), bounce_heights(frame.time));
+    return FrameConstants(build_camera(frame.time, frame.mouse.x, frame.aspect), bounce_heights(frame.time));
 }
 
 /// A corner of the full-screen triangle with the frame's constants. Flat

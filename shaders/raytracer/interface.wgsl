@@ -91,12 +91,15 @@ struct LiveOptions {
 }
 
 struct FrameUniforms {
-    /// iResolution.xy: the target's size in pixels.
+    /// iResolution.xy: the traced frame's size in pixels (the target's, or
+    /// the target's at RENDER_SCALE, each side rounded).
     resolution: vec2<f32>,
     /// iTime in seconds.
     time: f32,
-    /// Keeps `mouse` on a 16-byte boundary, as WGSL lays it out anyway.
-    padding: f32,
+    /// The picture's width over its height: the target's, which a frame
+    /// traced at RENDER_SCALE keeps although its rounded sides need not
+    /// (iResolution.x / iResolution.y in the original).
+    aspect: f32,
     /// iMouse: xy the drag position, zw where it began (Shadertoy's semantics).
     mouse: vec4<f32>,
     /// Offset in pixels added to every sample of the frame: (0, 0) except

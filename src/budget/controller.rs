@@ -223,9 +223,9 @@ impl BudgetController {
 
     /// The most exact scale of `config` that is predicted to fit: the
     /// affordable one or a measured one below it (the error need not fall
-    /// with the scale: above 1 a second rounding to 8 bits costs more than
-    /// the extra samples buy, docs/tradeoff.md). With whether it fits and
-    /// its error.
+    /// with the scale: scale 1 is sharper than 1.05, and for antialiased
+    /// configurations than any scale short of 2, docs/tradeoff.md). With
+    /// whether it fits and its error.
     fn best_scale(&self, unit: f64, config: Config) -> (f64, bool, f64) {
         let (affordable, fits) = self.affordable_scale(unit, config);
         let error = |scale: f64| self.table.error(config, scale).unwrap_or(f64::INFINITY);

@@ -123,9 +123,8 @@ impl ErrorTable {
     /// The FLIP mean of `config` at `scale`: the measured one at a measured
     /// scale, else the larger of the two measured on either side (held
     /// flat beyond the ends). Never the mean of the two: the error need not
-    /// change smoothly between them (scale 1 is sharp, 0.95 is blurred, and
-    /// between 1 and 2 the traced pixels' centres fall off the pixels'),
-    /// so only what was measured is claimed. `None` for a configuration the
+    /// change smoothly between them (scale 1 is sharp, 0.95 and 1.05 are
+    /// blurred), so only what was measured is claimed. `None` for a configuration the
     /// table lacks.
     pub fn error(&self, config: Config, scale: f64) -> Option<f64> {
         let points = self.rows.get(&config)?;

@@ -97,7 +97,9 @@ fn draw_into(pixels: &mut [u8], points: &[(&ChartPoint, f64, f64)], title: &str)
         .x_label_area_size(50)
         .y_label_area_size(70)
         .build_cartesian_2d(
-            (min_time / 1.5..max_time * 1.5).log_scale(),
+            // Room on the right for the labels of the slowest points, which
+            // are written to the right of them.
+            (min_time / 1.5..max_time * 3.0).log_scale(),
             (min_error / 1.5..max_error * 1.5).log_scale(),
         )?;
     chart

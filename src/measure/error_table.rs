@@ -13,8 +13,12 @@ use crate::config::Options;
 use crate::gpu::Gpu;
 use crate::render::{OffscreenRenderer, WgslSource};
 
-/// The render scales measured; the controller interpolates between them.
-pub const SCALES: [f64; 12] = [0.25, 0.35, 0.5, 0.7, 0.85, 0.95, 1.0, 1.15, 1.3, 1.5, 1.75, 2.0];
+/// The render scales measured; the controller takes the worse of the two
+/// around a scale between them, so they bracket where the error turns:
+/// 1 is sharp and both 0.95 and 1.05 are blurred (one sample a pixel at
+/// `DEPTH` 16 has FLIP 0.0150 at 1, 0.0160 at 1.05 and 0.0145 at 1.15 at
+/// iTime 1), and from 1.05 up and 1 down the error changes monotonically.
+pub const SCALES: [f64; 13] = [0.25, 0.35, 0.5, 0.7, 0.85, 0.95, 1.0, 1.05, 1.15, 1.3, 1.5, 1.75, 2.0];
 
 /// The converged reference at `time`: `grid` × `grid` samples per pixel,
 /// `DEPTH` 16, in f64.

@@ -16,8 +16,14 @@ use crate::config::Options;
 pub struct FrameInputs {
     /// Shadertoy's `iTime`, in seconds.
     pub time: f64,
-    /// Width and height of the target in pixels.
+    /// Width and height of the frame traced, in pixels.
     pub size: (u32, u32),
+    /// The picture's width over its height: `size`'s, except for a frame
+    /// traced at a `RENDER_SCALE` ([`FrameInputs::traced_at`]), which keeps
+    /// its target's although its rounded sides need not (1000 × 563 at
+    /// 1.22 is 1220 × 687, 0.02 % wider), so that it is the target's
+    /// picture, not a stretched one.
+    pub aspect: f32,
     /// Shadertoy's `iMouse` in pixels, origin bottom-left.
     pub mouse: [f32; 4],
     /// Offset in pixels of every sample; (0, 0) except when accumulating.
@@ -33,9 +39,15 @@ pub struct FrameInputs {
 pub const ANIMATION_PERIOD: f64 = std::f64::consts::TAU;
 
 impl FrameInputs {
-    /// An ordinary frame: no jitter.
+    /// An ordinary frame of the target's size: no jitter.
     pub fn new(time: f64, size: (u32, u32), mouse: [f32; 4]) -> Self {
-        Self { time, size, mouse, jitter: [0.0; 2] }
+        Self { time, size, aspect: size.0 as f32 / size.1 as f32, mouse, jitter: [0.0; 2] }
+    }
+
+    /// The same frame traced at `size` pixels: the same picture, drawn with
+    /// more or fewer of them.
+    pub fn traced_at(&self, size: (u32, u32)) -> Self {
+        Self { size, ..*self }
     }
 
     /// The time handed to the shader: `time` reduced into [0, 2π) in f64.
@@ -53,7 +65,7 @@ impl FrameInputs {
         FrameUniforms {
             resolution: [self.size.0 as f32, self.size.1 as f32],
             time: self.shader_time(),
-            padding: 0.0,
+            aspect: self.aspect,
             mouse: self.mouse,
             jitter: self.jitter,
             padding_end: [0.0; 2],
@@ -99,12 +111,12 @@ impl LiveUniforms {
 #[repr(C)]
 #[derive(Debug, Clone, Copy, PartialEq, Pod, Zeroable)]
 pub struct FrameUniforms {
-    /// Shadertoy's `iResolution.xy`: the target's size in pixels.
+    /// Shadertoy's `iResolution.xy`: the traced frame's size in pixels.
     pub resolution: [f32; 2],
     /// Shadertoy's `iTime`, in seconds.
     pub time: f32,
-    /// Keeps `mouse` on a 16-byte boundary.
-    pub padding: f32,
+    /// [`FrameInputs::aspect`].
+    pub aspect: f32,
     /// Shadertoy's `iMouse`, in pixels with the origin bottom-left.
     pub mouse: [f32; 4],
     /// Pixel offset of every sample, for accumulating jittered frames.
@@ -113,4 +125,19 @@ pub struct FrameUniforms {
     pub padding_end: [f32; 2],
     /// The continuous options.
     pub options: LiveUniforms,
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_frame_traced_at_a_rounded_size_keeps_its_targets_aspect() {
+        let target = FrameInputs::new(1.0, (1000, 563), [0.0; 4]);
+        // RENDER_SCALE 1.22: 1220 × 687 pixels, 0.02 % wider than 1000 × 563.
+        let traced = target.traced_at((1220, 687)).uniforms(&LiveUniforms::of(&Options::default()));
+        assert_eq!(traced.resolution, [1220.0, 687.0]);
+        assert_eq!(traced.aspect, 1000.0 / 563.0);
+        assert_ne!(traced.aspect, 1220.0 / 687.0);
+    }
 }

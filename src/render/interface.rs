@@ -168,6 +168,7 @@ pub fn page_interface() -> serde_json::Value {
             "bytes": std::mem::size_of::<FrameUniforms>(),
             "resolution": std::mem::offset_of!(FrameUniforms, resolution),
             "time": std::mem::offset_of!(FrameUniforms, time),
+            "aspect": std::mem::offset_of!(FrameUniforms, aspect),
             "mouse": std::mem::offset_of!(FrameUniforms, mouse),
             "jitter": std::mem::offset_of!(FrameUniforms, jitter),
             // The live options: one f32 for each key that `reaches: Uniform`,

@@ -193,7 +193,7 @@ impl Tracer for Renderer {
             self.tracer.encode(queue, encoder, target, inputs, timestamps);
         } else {
             let traced = traced_size(inputs.size, self.options.render_scale);
-            let scaled = FrameInputs { size: traced, ..*inputs };
+            let scaled = inputs.traced_at(traced);
             self.tracer.encode(queue, encoder, self.scaler.target(traced), &scaled, timestamps);
             self.scaler.draw(queue, encoder, target, inputs.size);
         }

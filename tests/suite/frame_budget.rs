@@ -6,6 +6,7 @@
 //! holding a budget in `window_xvfb.rs`.)
 
 use std::process::Command;
+use std::sync::LazyLock;
 
 use crate::common::gpu;
 use spheres::budget::INSTANTS;
@@ -17,6 +18,11 @@ use spheres::render::OffscreenRenderer;
 
 /// The reference grid the shipped table was measured with (its header).
 const TABLE_REFERENCE_GRID: u32 = 12;
+
+/// The converged frame at the table's size and first instant, as the table
+/// was measured against (f64, seconds on a CPU): shared by the tests here.
+static FIRST_REFERENCE: LazyLock<image::RgbaImage> =
+    LazyLock::new(|| reference(ErrorTable::shipped().size, TABLE_REFERENCE_GRID, INSTANTS[0]));
 
 /// Rows of the shipped table measured again at its first instant (one f64
 /// reference, the table keeps each instant's error): a sharp one, a
@@ -32,7 +38,7 @@ fn the_shipped_error_table_holds_for_this_build() {
         table.provenance
     );
     let gpu = gpu();
-    let reference = reference(table.size, TABLE_REFERENCE_GRID, INSTANTS[0]);
+    let reference = &*FIRST_REFERENCE;
     for point in [
         Point { config: Config { samples: Samples::One, depth: 3 }, scale: 1.0 },
         Point { config: Config { samples: Samples::Grid, depth: 6 }, scale: 0.5 },
@@ -40,7 +46,7 @@ fn the_shipped_error_table_holds_for_this_build() {
         Point { config: Config { samples: Samples::Adaptive, depth: 8 }, scale: 1.0 },
     ] {
         let mut renderer = OffscreenRenderer::new(&gpu, &point.apply(&Options::default()), table.size).unwrap();
-        let measured = error_at(&gpu, &mut renderer, INSTANTS[0], &reference).unwrap();
+        let measured = error_at(&gpu, &mut renderer, INSTANTS[0], reference).unwrap();
         let shipped = table.row(point.config, point.scale).unwrap().flip_at_instants[0];
         eprintln!("{}: shipped FLIP {shipped:.5}, measured {measured:.5}", point.describe());
         assert!(
@@ -48,6 +54,40 @@ fn the_shipped_error_table_holds_for_this_build() {
             "{}: the table says {shipped:.5}, this build measures {measured:.5}",
             point.describe()
         );
+    }
+}
+
+/// `RENDER_SCALE` above 1 is a supersampling at every scale, not only at 2:
+/// one sample a pixel at `DEPTH` 16 comes closer to the converged frame at
+/// each scale from 1.15 to 2, and each is closer than at 1. Two bugs made
+/// this fail: a filter that averaged the traced pixels whose centres fall
+/// inside a pixel, off its centre between whole scales (1.15 and 1.5 drew
+/// FLIP 0.0256 and 0.0253 against 0.0150 at 1), and a traced frame that
+/// took its rounded sides' aspect (at 1.22, 390 × 220 for 320 × 180: a
+/// picture 0.3 % wider, FLIP 0.0197, where the table's scales round
+/// exactly). This is what lets the budget spend a time between one sample
+/// and four on a scale.
+#[test]
+fn one_sample_a_pixel_comes_closer_to_converged_with_every_scale_above_one() {
+    let gpu = gpu();
+    let config = Config { samples: Samples::One, depth: 16 };
+    let mut renderer = OffscreenRenderer::new(
+        &gpu,
+        &Point { config, scale: 1.0 }.apply(&Options::default()),
+        ErrorTable::shipped().size,
+    )
+    .unwrap();
+    let mut error_at_scale = |scale: f64| {
+        renderer.set_options(&Point { config, scale }.apply(&Options::default()));
+        error_at(&gpu, &mut renderer, INSTANTS[0], &FIRST_REFERENCE).unwrap()
+    };
+    let unscaled = error_at_scale(1.0);
+    let mut previous = unscaled;
+    for scale in [1.15, 1.22, 1.3, 1.5, 1.75, 2.0] {
+        let error = error_at_scale(scale);
+        eprintln!("1 spp, DEPTH 16 at scale {scale}: FLIP {error:.5} (at 1: {unscaled:.5})");
+        assert!(error < previous, "scale {scale}: FLIP {error:.5}, not below {previous:.5} of the scale before");
+        previous = error;
     }
 }
 

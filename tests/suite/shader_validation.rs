@@ -117,7 +117,7 @@ fn uniform_block_layout_matches_the_rust_struct() {
     let rust_offsets = [
         ("resolution", std::mem::offset_of!(FrameUniforms, resolution)),
         ("time", std::mem::offset_of!(FrameUniforms, time)),
-        ("padding", std::mem::offset_of!(FrameUniforms, padding)),
+        ("aspect", std::mem::offset_of!(FrameUniforms, aspect)),
         ("mouse", std::mem::offset_of!(FrameUniforms, mouse)),
         ("jitter", std::mem::offset_of!(FrameUniforms, jitter)),
         ("padding_end", std::mem::offset_of!(FrameUniforms, padding_end)),
