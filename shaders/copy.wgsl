@@ -28,9 +28,9 @@ fn vs_main(@builtin(vertex_index) vertex_index: u32) -> @builtin(position) vec4<
 /// (`overlap`), so that the mean is centred on the pixel at every scale, not
 /// only at whole ones: at 2 exactly the four inside it, which is how the
 /// shader averages a pixel's own samples, and between 1 and 2 two or three a
-/// side. Smaller: bilinear samples at the pixel's four quarter points,
-/// averaged, so that a frame traced at a fraction of the size is stretched
-/// smoothly.
+/// side, read as two bilinear samples a side (`area_taps`). Smaller:
+/// bilinear samples at the pixel's four quarter points, averaged, so that a
+/// frame traced at a fraction of the size is stretched smoothly.
 @fragment
 fn fs_copy(@builtin(position) position: vec4<f32>) -> @location(0) vec4<f32> {
     let traced_size = vec2<f32>(textureDimensions(traced));
@@ -43,14 +43,14 @@ fn fs_copy(@builtin(position) position: vec4<f32>) -> @location(0) vec4<f32> {
         // pixels; traced pixel i spans [i, i + 1).
         let low = floor(position.xy) * ratio;
         let high = min(low + ratio, traced_size);
-        let first = vec2<i32>(floor(low));
-        let end = vec2<i32>(ceil(high));
+        let x = area_taps(low.x, high.x);
+        let y = area_taps(low.y, high.y);
         var sum = vec4<f32>(0.0);
-        for (var y = first.y; y < end.y; y++) {
-            let height = overlap(f32(y), low.y, high.y);
-            for (var x = first.x; x < end.x; x++) {
-                sum += textureLoad(traced, vec2<i32>(x, y), 0) * (overlap(f32(x), low.x, high.x) * height);
-            }
+        for (var i = 0u; i < 4u; i++) {
+            let tap_x = select(x.xy, x.zw, (i & 1u) == 1u);
+            let tap_y = select(y.xy, y.zw, (i & 2u) == 2u);
+            let at = vec2<f32>(tap_x.x, tap_y.x) / traced_size;
+            sum += textureSampleLevel(traced, filtered, at, 0.0) * (tap_x.y * tap_y.y);
         }
         return sum / ((high.x - low.x) * (high.y - low.y));
     }
@@ -60,6 +60,26 @@ fn fs_copy(@builtin(position) position: vec4<f32>) -> @location(0) vec4<f32> {
         sum += textureSampleLevel(traced, filtered, (position.xy + quarter) / copy.target_size, 0.0);
     }
     return sum / 4.0;
+}
+
+/// Along one axis, the span [low, high) of at most two traced pixels
+/// (`RENDER_SCALE` up to 2) meets three of them at most, from the one at
+/// `floor(low)`, with the weights w0, w1, w2 their overlaps give; w1 is
+/// never 0, since the span is longer than a pixel. Two bilinear samples
+/// read the same weighted sum, with fixed work where a loop over the
+/// pixels met would run as long as the longest in a SIMD lane group: one
+/// between the first two centres carrying w0 and half of w1, one between
+/// the last two carrying the other half and w2. Returns each one's
+/// position (in traced pixels) and weight: (position, weight, position,
+/// weight).
+fn area_taps(low: f32, high: f32) -> vec4<f32> {
+    let first = floor(low);
+    let w0 = overlap(first, low, high);
+    let w1 = overlap(first + 1.0, low, high);
+    let w2 = overlap(first + 2.0, low, high);
+    let a = w0 + 0.5 * w1;
+    let b = 0.5 * w1 + w2;
+    return vec4<f32>(first + 0.5 + 0.5 * w1 / a, a, first + 1.5 + w2 / b, b);
 }
 
 /// How much of the traced pixel [i, i + 1) lies in [low, high).

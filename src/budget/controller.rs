@@ -16,7 +16,10 @@
 //! configuration corrects its cost relative to the rest, which the table's
 //! times only seed. A frame's fixed cost (on a CPU adapter the submission
 //! and the wait take milliseconds whatever the pixels) is learned from two
-//! scales of one configuration and kept out of the cost per pixel.
+//! scales of one configuration and kept out of the cost per pixel, and so
+//! is what a frame traced at a scale other than 1 costs beyond its pixels
+//! (its own texture and the filter onto the target: a step at 1 that the
+//! pixels alone do not predict), learned where the scale crosses 1.
 
 use std::collections::{BTreeMap, BTreeSet};
 
@@ -80,11 +83,19 @@ pub struct BudgetController {
     /// A scale of the configuration in force whose frames took more than
     /// the budget, and for how many more evaluations it caps increases.
     ceiling: Option<(f64, u32)>,
-    /// What a frame costs whatever its pixels (submission, waiting, the
-    /// copy onto the target), learned; 0 until two scales were measured.
+    /// What a frame costs whatever its pixels (submission, waiting),
+    /// learned from two evaluations of one configuration at two scales
+    /// other than 1; 0 until then.
     fixed_ms: f64,
     fixed_estimates: u32,
-    /// The last evaluation: configuration, traced pixels, median ms.
+    /// What a frame traced at a scale other than 1 costs beyond that and
+    /// its pixels (its own texture and the filter onto the target; on
+    /// lavapipe at 1000×563 over 10 ms), learned from an evaluation at 1 and
+    /// one at another scale of one configuration; 0 until then. Until the
+    /// fixed cost is known, such a pair's difference is taken for this.
+    scaled_ms: f64,
+    scaled_estimates: u32,
+    /// The last evaluation: configuration, scale, median ms.
     last_sample: Option<(Config, f64, f64)>,
 }
 
@@ -111,6 +122,8 @@ impl BudgetController {
             ceiling: None,
             fixed_ms: 0.0,
             fixed_estimates: 0,
+            scaled_ms: 0.0,
+            scaled_estimates: 0,
             last_sample: None,
         }
     }
@@ -189,35 +202,60 @@ impl BudgetController {
         f64::from(self.size.0) * f64::from(self.size.1) * scale * scale
     }
 
-    /// The largest scale at which `config` is predicted to take `AIM` of the
-    /// budget, within the limits, and whether it fits the budget there.
-    fn affordable_scale(&self, unit: f64, config: Config) -> (f64, bool) {
-        let per_scale_squared = unit * self.relative_cost(config) * self.pixels(1.0);
-        let left = (AIM * self.budget_ms - self.fixed_ms).max(0.0);
-        let scale = (left / per_scale_squared).sqrt();
-        let scale = ((scale.clamp(SCALE_LIMITS.0, SCALE_LIMITS.1) * 100.0).floor() / 100.0).max(SCALE_LIMITS.0);
-        (scale, self.fixed_ms + per_scale_squared * scale * scale <= OVER * self.budget_ms)
+    /// What a frame costs beyond its traced pixels at `scale`.
+    fn overhead_ms(&self, scale: f64) -> f64 {
+        self.fixed_ms + if scale == 1.0 { 0.0 } else { self.scaled_ms }
     }
 
-    /// Learns the frame's fixed cost from two evaluations of one
-    /// configuration at different scales: the time the line through them
-    /// gives for no pixels, within what the two allow.
+    /// The predicted time of a frame of `config` at `scale`.
+    fn predicted_ms(&self, unit: f64, config: Config, scale: f64) -> f64 {
+        self.overhead_ms(scale) + unit * self.relative_cost(config) * self.pixels(scale)
+    }
+
+    /// The largest scale other than 1 at which `config` is predicted to take
+    /// `AIM` of the budget, within the limits.
+    fn affordable_scale(&self, unit: f64, config: Config) -> f64 {
+        let per_scale_squared = unit * self.relative_cost(config) * self.pixels(1.0);
+        let left = (AIM * self.budget_ms - self.overhead_ms(0.0)).max(0.0);
+        let scale = (left / per_scale_squared).sqrt();
+        ((scale.clamp(SCALE_LIMITS.0, SCALE_LIMITS.1) * 100.0).floor() / 100.0).max(SCALE_LIMITS.0)
+    }
+
+    /// Learns what a frame costs beyond its pixels from two evaluations of
+    /// one configuration at different scales. Both other than 1: the fixed
+    /// cost, the time the line through them gives for no pixels (less the
+    /// scaled frames' extra), within what the two allow. One of them at 1:
+    /// the scaled frames' extra, what the other took beyond the fixed cost
+    /// and the pixels the one at 1 says it traces.
     fn learn_fixed_cost(&mut self, median_ms: f64) {
-        let sample = (self.point.config, self.pixels(self.point.scale), median_ms);
-        if let Some((config, pixels, ms)) = self.last_sample.replace(sample) {
-            let (now_pixels, now_ms) = (sample.1, sample.2);
-            // More pixels must have taken longer, else the two differ by
-            // noise more than by pixels and tell nothing.
-            let apart = (now_pixels / pixels).max(pixels / now_pixels) >= FIXED_COST_PIXEL_RATIO;
-            let consistent = (now_ms - ms) * (now_pixels - pixels) > 0.0;
-            if config == sample.0 && apart && consistent {
-                let estimate = (ms * now_pixels - now_ms * pixels) / (now_pixels - pixels);
-                let estimate = estimate.clamp(0.0, 0.7 * ms.min(now_ms));
-                // The first estimate as it is, later ones averaged in.
-                let weight = if self.fixed_estimates == 0 { 1.0 } else { 0.5 };
-                self.fixed_ms += weight * (estimate - self.fixed_ms);
-                self.fixed_estimates += 1;
-            }
+        let sample = (self.point.config, self.point.scale, median_ms);
+        let Some((config, scale, ms)) = self.last_sample.replace(sample) else { return };
+        let (now_scale, now_ms) = (sample.1, sample.2);
+        if config != sample.0 || scale == now_scale {
+            return;
+        }
+        // The first estimate as it is, later ones averaged in.
+        let averaged = |estimates: u32| if estimates == 0 { 1.0 } else { 0.5 };
+        if scale == 1.0 || now_scale == 1.0 {
+            let (one_ms, (other_ms, other_scale)) =
+                if scale == 1.0 { (ms, (now_ms, now_scale)) } else { (now_ms, (ms, scale)) };
+            let per_pixel = (one_ms - self.fixed_ms).max(0.0) / self.pixels(1.0);
+            let estimate = other_ms - self.fixed_ms - per_pixel * self.pixels(other_scale);
+            let estimate = estimate.clamp(0.0, 0.7 * other_ms);
+            self.scaled_ms += averaged(self.scaled_estimates) * (estimate - self.scaled_ms);
+            self.scaled_estimates += 1;
+            return;
+        }
+        let (pixels, now_pixels) = (self.pixels(scale), self.pixels(now_scale));
+        // More pixels must have taken longer, else the two differ by noise
+        // more than by pixels and tell nothing.
+        let apart = (now_pixels / pixels).max(pixels / now_pixels) >= FIXED_COST_PIXEL_RATIO;
+        let consistent = (now_ms - ms) * (now_pixels - pixels) > 0.0;
+        if apart && consistent {
+            let estimate = (ms * now_pixels - now_ms * pixels) / (now_pixels - pixels) - self.scaled_ms;
+            let estimate = estimate.clamp(0.0, 0.7 * ms.min(now_ms));
+            self.fixed_ms += averaged(self.fixed_estimates) * (estimate - self.fixed_ms);
+            self.fixed_estimates += 1;
         }
     }
 
@@ -227,25 +265,28 @@ impl BudgetController {
     /// configurations than any scale short of 2, docs/tradeoff.md). With
     /// whether it fits and its error.
     fn best_scale(&self, unit: f64, config: Config) -> (f64, bool, f64) {
-        let (affordable, fits) = self.affordable_scale(unit, config);
+        let affordable = self.affordable_scale(unit, config);
+        // Scale 1 draws without the scaled frame's extra cost, so it may fit
+        // where the scales just below it do not.
+        let unscaled = self.predicted_ms(unit, config, 1.0) <= AIM * self.budget_ms;
         let error = |scale: f64| self.table.error(config, scale).unwrap_or(f64::INFINITY);
         let best = self
             .table
             .scales(config)
-            .filter(|&scale| scale < affordable)
+            .filter(|&scale| scale < affordable || (scale == 1.0 && unscaled))
             .chain([affordable])
             // Of two as exact, the larger: the table claims no more for it,
             // and more traced pixels are never less exact below 1.
             .min_by(|&a, &b| error(a).total_cmp(&error(b)).then(b.total_cmp(&a)))
             .unwrap_or(affordable);
-        (best, fits, error(best))
+        (best, self.predicted_ms(unit, config, best) <= OVER * self.budget_ms, error(best))
     }
 
     /// The point to move to after a median frame time of `median_ms`.
     fn evaluate(&mut self, median_ms: f64) -> Option<Point> {
         let current = self.point.config;
         self.learn_fixed_cost(median_ms);
-        let traced_ms = (median_ms - self.fixed_ms).max(0.1 * median_ms);
+        let traced_ms = (median_ms - self.overhead_ms(self.point.scale)).max(0.1 * median_ms);
         let observed = traced_ms / (self.pixels(self.point.scale) * self.relative_cost(current));
         let unit = match (self.unit, self.unit_before_switch.take()) {
             // The first frames of a configuration not measured before: what
@@ -325,8 +366,12 @@ impl BudgetController {
             let step = own_scale.min(cap).min(scale * MAX_GROWTH.sqrt());
             if error(step) <= error(scale) {
                 step
-            } else {
+            } else if error(own_scale.min(cap)) < error(scale) {
                 own_scale.min(cap)
+            } else {
+                // Never up to a less exact scale (just above 1), which the
+                // next evaluation would leave again.
+                scale
             }
         } else {
             scale
@@ -486,7 +531,54 @@ mod tests {
         assert_eq!(controller.changes(), settled, "steady: {:?}", controller.point());
         let ms = times[0];
         assert!((4.8..=6.3).contains(&ms), "{ms} ms for a 6 ms budget at {:?}", controller.point());
-        assert!((controller.fixed_ms - 2.5).abs() < 0.3, "learned {} ms of fixed cost", controller.fixed_ms);
+        // Frames at 1 and one other scale cannot tell a fixed cost from the
+        // extra of scaled frames; what a scaled frame costs beyond its
+        // pixels, the two together, is what it learns.
+        let learned = controller.overhead_ms(0.5);
+        assert!((learned - 2.5).abs() < 0.3, "learned {learned} ms beyond the pixels of a scaled frame");
+    }
+
+    /// A frame traced at a scale other than 1 costs `extra_ms` more (its
+    /// own texture and the filter), and the error is lowest at 1 among
+    /// the scales near it, as in the shipped table: with a large extra
+    /// the controller keeps scale 1 and does not go back and forth across
+    /// it; with a small one it settles on a supersampling that fits.
+    #[test]
+    fn the_extra_cost_of_a_scaled_frame_is_learned_without_going_back_and_forth() {
+        let one = config(Samples::One, 16);
+        let mut text = format!("# size: 100x100\n{}\n", super::super::errors::HEADER);
+        let errors = [(0.5, 0.033), (0.95, 0.0177), (1.0, 0.0148), (1.05, 0.016), (1.15, 0.0146)];
+        for (scale, flip) in errors.into_iter().chain([(1.3, 0.0131), (1.5, 0.0119), (2.0, 0.0095)]) {
+            text.push_str(&format!("1,16,{scale},{flip},{},{flip},{flip},{flip}\n", 30.0 * scale * scale));
+        }
+        let table = ErrorTable::parse(&text).unwrap();
+        for (extra_ms, scaled_fits) in [(25.0, false), (5.0, true)] {
+            let machine =
+                |point: Point| 2.5 + if point.scale == 1.0 { 0.0 } else { extra_ms } + 30.0 * point.scale * point.scale;
+            let start = Point { config: one, scale: 1.0 };
+            let mut controller = BudgetController::new(60.0, &table, start, (100, 100));
+            for _ in 0..200 {
+                controller.frame(machine(controller.point()));
+            }
+            let settled = controller.changes();
+            let mut drawn = Vec::new();
+            for _ in 0..400 {
+                drawn.push(controller.point());
+                controller.frame(machine(controller.point()));
+            }
+            let point = controller.point();
+            assert!(
+                controller.changes() <= settled + 1,
+                "extra {extra_ms} ms: {settled} → {}: {drawn:?}",
+                controller.changes()
+            );
+            assert!(machine(point) <= 63.0, "extra {extra_ms} ms: {point:?} takes {} ms", machine(point));
+            if scaled_fits {
+                assert!((1.15..=1.3).contains(&point.scale), "extra {extra_ms} ms: {point:?}");
+            } else {
+                assert_eq!(point.scale, 1.0, "extra {extra_ms} ms: nothing more exact fits");
+            }
+        }
     }
 
     #[test]
