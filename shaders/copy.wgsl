@@ -2,8 +2,7 @@
 //! pixel for pixel where the two have the same size (the last step of
 //! `PASS = "compute"` where the target is no storage texture it can write:
 //! the window's BGRA surface, so that a texture copy cannot do it either),
-//! filtered where they differ (`RENDER_SCALE`, from half floats). One
-//! pipeline does both (`src/render/copy_pass.rs`).
+//! filtered where they differ (`RENDER_SCALE`, from half floats).
 
 @group(0) @binding(0) var traced: texture_2d<f32>;
 @group(0) @binding(1) var filtered: sampler;
@@ -22,38 +21,50 @@ fn vs_main(@builtin(vertex_index) vertex_index: u32) -> @builtin(position) vec4<
     return vec4<f32>(corner * 2.0 - 1.0, 0.0, 1.0);
 }
 
+// Three entry points, one for each relation of the two sizes, each its own
+// pipeline (`src/render/copy_pass.rs` picks by the sizes): on a CPU adapter
+// the code of a branch not taken still costs (lavapipe ran the stretching
+// copy at 17 to 19.5 ms at 1000×563 in one shader with the supersampling
+// one beside it, 11 ms without).
+
 /// The same size: the traced pixel as it is (both textures have the same
-/// top-left origin). Larger (`RENDER_SCALE` above 1): the traced pixels
-/// this pixel overlaps, each weighted by the share of this pixel it covers
+/// top-left origin).
+@fragment
+fn fs_copy(@builtin(position) position: vec4<f32>) -> @location(0) vec4<f32> {
+    return textureLoad(traced, vec2<u32>(position.xy), 0);
+}
+
+/// Traced larger (`RENDER_SCALE` above 1): the traced pixels this pixel
+/// overlaps, each weighted by the share of this pixel it covers
 /// (`overlap`), so that the mean is centred on the pixel at every scale, not
 /// only at whole ones: at 2 exactly the four inside it, which is how the
 /// shader averages a pixel's own samples, and between 1 and 2 two or three a
-/// side, read as two bilinear samples a side (`area_taps`). Smaller:
-/// bilinear samples at the pixel's four quarter points, averaged, so that a
-/// frame traced at a fraction of the size is stretched smoothly.
+/// side, read as two bilinear samples a side (`area_taps`).
 @fragment
-fn fs_copy(@builtin(position) position: vec4<f32>) -> @location(0) vec4<f32> {
+fn fs_supersampled(@builtin(position) position: vec4<f32>) -> @location(0) vec4<f32> {
     let traced_size = vec2<f32>(textureDimensions(traced));
-    if all(traced_size == copy.target_size) {
-        return textureLoad(traced, vec2<u32>(position.xy), 0);
-    }
     let ratio = traced_size / copy.target_size;
-    if all(ratio > vec2<f32>(1.0)) {
-        // This pixel spans [pixel × ratio, (pixel + 1) × ratio) in traced
-        // pixels; traced pixel i spans [i, i + 1).
-        let low = floor(position.xy) * ratio;
-        let high = min(low + ratio, traced_size);
-        let x = area_taps(low.x, high.x);
-        let y = area_taps(low.y, high.y);
-        var sum = vec4<f32>(0.0);
-        for (var i = 0u; i < 4u; i++) {
-            let tap_x = select(x.xy, x.zw, (i & 1u) == 1u);
-            let tap_y = select(y.xy, y.zw, (i & 2u) == 2u);
-            let at = vec2<f32>(tap_x.x, tap_y.x) / traced_size;
-            sum += textureSampleLevel(traced, filtered, at, 0.0) * (tap_x.y * tap_y.y);
-        }
-        return sum / ((high.x - low.x) * (high.y - low.y));
+    // This pixel spans [pixel × ratio, (pixel + 1) × ratio) in traced
+    // pixels; traced pixel i spans [i, i + 1).
+    let low = floor(position.xy) * ratio;
+    let high = min(low + ratio, traced_size);
+    let x = area_taps(low.x, high.x);
+    let y = area_taps(low.y, high.y);
+    var sum = vec4<f32>(0.0);
+    for (var i = 0u; i < 4u; i++) {
+        let tap_x = select(x.xy, x.zw, (i & 1u) == 1u);
+        let tap_y = select(y.xy, y.zw, (i & 2u) == 2u);
+        let at = vec2<f32>(tap_x.x, tap_y.x) / traced_size;
+        sum += textureSampleLevel(traced, filtered, at, 0.0) * (tap_x.y * tap_y.y);
     }
+    return sum / ((high.x - low.x) * (high.y - low.y));
+}
+
+/// Traced smaller (or smaller along one side): bilinear samples at the
+/// pixel's four quarter points, averaged, so that a frame traced at a
+/// fraction of the size is stretched smoothly.
+@fragment
+fn fs_stretched(@builtin(position) position: vec4<f32>) -> @location(0) vec4<f32> {
     var sum = vec4<f32>(0.0);
     for (var i = 0u; i < 4u; i++) {
         let quarter = vec2<f32>(f32(i & 1u), f32(i >> 1u)) * 0.5 - 0.25;

@@ -62,7 +62,8 @@ impl Tracer for ComputeCopyTracer {
         let traced = &self.traced;
         self.tracer.encode(queue, encoder, &traced.view, inputs, timestamps.map(PassTimestamps::first_half));
         let copy_timestamps = timestamps.map(|t| t.second_half().render_pass());
-        self.copy.draw(queue, encoder, &traced.copy_bind_group, target, inputs.size, copy_timestamps);
+        let size = inputs.size;
+        self.copy.draw(queue, encoder, &traced.copy_bind_group, size, target, size, copy_timestamps);
     }
 }
 

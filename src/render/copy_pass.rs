@@ -1,14 +1,19 @@
 //! Copying a traced frame onto a target of another format or size, through
-//! one full-screen pipeline over `shaders/copy.wgsl`: pixel for pixel where
-//! the sizes match (the compute pass's frame onto the window or a PNG's
-//! target), filtered where they differ (the window's `RENDER_SCALE`).
+//! a full-screen pipeline over `shaders/copy.wgsl` for each relation of the
+//! two sizes: pixel for pixel where they match (the compute pass's frame
+//! onto the window or a PNG's target), filtered where they differ (the
+//! window's `RENDER_SCALE`: supersampled above 1, stretched below).
 
 use super::full_screen::{draw_full_screen, full_screen_pipeline};
 use super::shader::COPY_WGSL;
 
-/// The copy pipeline for targets of one format.
+/// The copy pipelines for targets of one format.
 pub struct CopyPass {
-    pipeline: wgpu::RenderPipeline,
+    /// `fs_copy`, `fs_supersampled` and `fs_stretched`: one shader with
+    /// all three costs a CPU adapter every branch (`shaders/copy.wgsl`).
+    same_size: wgpu::RenderPipeline,
+    supersampled: wgpu::RenderPipeline,
+    stretched: wgpu::RenderPipeline,
     layout: wgpu::BindGroupLayout,
     sampler: wgpu::Sampler,
     /// The target's size, written before each draw.
@@ -64,14 +69,11 @@ impl CopyPass {
             bind_group_layouts: &[Some(&layout)],
             immediate_size: 0,
         });
-        let pipeline = full_screen_pipeline(
-            device,
-            &pipeline_layout,
-            (&module, "vs_main"),
-            (&module, "fs_copy"),
-            &[],
-            target_format,
-        );
+        let pipeline = |entry: &str| {
+            full_screen_pipeline(device, &pipeline_layout, (&module, "vs_main"), (&module, entry), &[], target_format)
+        };
+        let (same_size, supersampled, stretched) =
+            (pipeline("fs_copy"), pipeline("fs_supersampled"), pipeline("fs_stretched"));
         let sampler = device.create_sampler(&wgpu::SamplerDescriptor {
             label: Some("copy of a traced frame"),
             mag_filter: wgpu::FilterMode::Linear,
@@ -84,7 +86,7 @@ impl CopyPass {
             usage: wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
             mapped_at_creation: false,
         });
-        Self { pipeline, layout, sampler, uniforms }
+        Self { same_size, supersampled, stretched, layout, sampler, uniforms }
     }
 
     /// The bind group that copies from `traced`, a view of a texture with
@@ -101,20 +103,30 @@ impl CopyPass {
         })
     }
 
-    /// Copies the texture of `bind_group` onto `target`, of `target_size`.
-    /// The size is written through `queue`: submit `encoder` before the next
-    /// draw of this pass onto a target of another size.
+    /// Copies the texture of `bind_group`, of `traced_size`, onto `target`,
+    /// of `target_size`. The size is written through `queue`: submit
+    /// `encoder` before the next draw of this pass onto a target of another
+    /// size.
+    #[allow(clippy::too_many_arguments)]
     pub fn draw(
         &self,
         queue: &wgpu::Queue,
         encoder: &mut wgpu::CommandEncoder,
         bind_group: &wgpu::BindGroup,
+        traced_size: (u32, u32),
         target: &wgpu::TextureView,
         target_size: (u32, u32),
         timestamp_writes: Option<wgpu::RenderPassTimestampWrites<'_>>,
     ) {
         let size = [target_size.0 as f32, target_size.1 as f32, 0.0, 0.0];
         queue.write_buffer(&self.uniforms, 0, bytemuck::cast_slice(&size));
-        draw_full_screen(encoder, target, &self.pipeline, bind_group, timestamp_writes);
+        let pipeline = if traced_size == target_size {
+            &self.same_size
+        } else if traced_size.0 > target_size.0 && traced_size.1 > target_size.1 {
+            &self.supersampled
+        } else {
+            &self.stretched
+        };
+        draw_full_screen(encoder, target, pipeline, bind_group, timestamp_writes);
     }
 }

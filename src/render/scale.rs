@@ -1,7 +1,7 @@
 //! `RENDER_SCALE`: the frame traced at a fraction (or a multiple) of the
 //! target's pixels into a half-float texture of its own ([`SCALED_FORMAT`]),
-//! then filtered onto the target by the copy pass ([`CopyPass`], `fs_copy`
-//! in `shaders/copy.wgsl`). The [`super::Renderer`] does it, so the window,
+//! then filtered onto the target by the copy pass ([`CopyPass`],
+//! `fs_supersampled` or `fs_stretched` in `shaders/copy.wgsl`). The [`super::Renderer`] does it, so the window,
 //! `render`, `record` and `bench` all draw a scaled frame the same way.
 
 use super::copy_pass::CopyPass;
@@ -58,7 +58,7 @@ impl Scaler {
         target_size: (u32, u32),
     ) {
         let Some(traced) = &self.traced else { return };
-        self.copy.draw(queue, encoder, &traced.bind_group, target, target_size, None);
+        self.copy.draw(queue, encoder, &traced.bind_group, traced.size, target, target_size, None);
     }
 }
 
