@@ -204,7 +204,16 @@ impl BudgetController {
 
     /// What a frame costs beyond its traced pixels at `scale`.
     fn overhead_ms(&self, scale: f64) -> f64 {
-        self.fixed_ms + if scale == 1.0 { 0.0 } else { self.scaled_ms }
+        if scale == 1.0 {
+            self.fixed_ms
+        } else {
+            self.scaled_overhead_ms()
+        }
+    }
+
+    /// What a frame traced at a scale other than 1 costs beyond its pixels.
+    fn scaled_overhead_ms(&self) -> f64 {
+        self.fixed_ms + self.scaled_ms
     }
 
     /// The predicted time of a frame of `config` at `scale`.
@@ -216,7 +225,7 @@ impl BudgetController {
     /// `AIM` of the budget, within the limits.
     fn affordable_scale(&self, unit: f64, config: Config) -> f64 {
         let per_scale_squared = unit * self.relative_cost(config) * self.pixels(1.0);
-        let left = (AIM * self.budget_ms - self.overhead_ms(0.0)).max(0.0);
+        let left = (AIM * self.budget_ms - self.scaled_overhead_ms()).max(0.0);
         let scale = (left / per_scale_squared).sqrt();
         ((scale.clamp(SCALE_LIMITS.0, SCALE_LIMITS.1) * 100.0).floor() / 100.0).max(SCALE_LIMITS.0)
     }
@@ -227,7 +236,7 @@ impl BudgetController {
     /// scaled frames' extra), within what the two allow. One of them at 1:
     /// the scaled frames' extra, what the other took beyond the fixed cost
     /// and the pixels the one at 1 says it traces.
-    fn learn_fixed_cost(&mut self, median_ms: f64) {
+    fn learn_overheads(&mut self, median_ms: f64) {
         let sample = (self.point.config, self.point.scale, median_ms);
         let Some((config, scale, ms)) = self.last_sample.replace(sample) else { return };
         let (now_scale, now_ms) = (sample.1, sample.2);
@@ -285,7 +294,7 @@ impl BudgetController {
     /// The point to move to after a median frame time of `median_ms`.
     fn evaluate(&mut self, median_ms: f64) -> Option<Point> {
         let current = self.point.config;
-        self.learn_fixed_cost(median_ms);
+        self.learn_overheads(median_ms);
         let traced_ms = (median_ms - self.overhead_ms(self.point.scale)).max(0.1 * median_ms);
         let observed = traced_ms / (self.pixels(self.point.scale) * self.relative_cost(current));
         let unit = match (self.unit, self.unit_before_switch.take()) {
@@ -363,11 +372,12 @@ impl BudgetController {
         } else if own_scale < scale && own_error < SCALE_GAIN * error(scale) {
             own_scale
         } else if median_ms < UNDER * self.budget_ms && own_scale.min(cap) > scale {
-            let step = own_scale.min(cap).min(scale * MAX_GROWTH.sqrt());
+            let reachable = own_scale.min(cap);
+            let step = reachable.min(scale * MAX_GROWTH.sqrt());
             if error(step) <= error(scale) {
                 step
-            } else if error(own_scale.min(cap)) < error(scale) {
-                own_scale.min(cap)
+            } else if error(reachable) < error(scale) {
+                reachable
             } else {
                 // Never up to a less exact scale (just above 1), which the
                 // next evaluation would leave again.
@@ -534,7 +544,7 @@ mod tests {
         // Frames at 1 and one other scale cannot tell a fixed cost from the
         // extra of scaled frames; what a scaled frame costs beyond its
         // pixels, the two together, is what it learns.
-        let learned = controller.overhead_ms(0.5);
+        let learned = controller.scaled_overhead_ms();
         assert!((learned - 2.5).abs() < 0.3, "learned {learned} ms beyond the pixels of a scaled frame");
     }
 

@@ -9,7 +9,7 @@
 //! than compute shaders.
 
 use super::compute::COMPUTE_FORMAT;
-use super::copy_pass::CopyPass;
+use super::copy_pass::{CopyPass, CopySource};
 use super::texture::create_frame_view;
 use super::tracer::{PassTimestamps, Tracer};
 use super::{FrameInputs, LiveUniforms};
@@ -26,9 +26,8 @@ pub struct ComputeCopyTracer {
 
 /// The storage texture the compute tracer writes, and the copy's view of it.
 struct TracedTexture {
-    size: (u32, u32),
     view: wgpu::TextureView,
-    copy_bind_group: wgpu::BindGroup,
+    source: CopySource,
 }
 
 impl ComputeCopyTracer {
@@ -56,14 +55,13 @@ impl Tracer for ComputeCopyTracer {
         inputs: &FrameInputs,
         timestamps: Option<PassTimestamps<'_>>,
     ) {
-        if self.traced.size != inputs.size {
+        if self.traced.source.size != inputs.size {
             self.traced = create_traced_texture(&self.device, &self.copy, inputs.size);
         }
         let traced = &self.traced;
         self.tracer.encode(queue, encoder, &traced.view, inputs, timestamps.map(PassTimestamps::first_half));
         let copy_timestamps = timestamps.map(|t| t.second_half().render_pass());
-        let size = inputs.size;
-        self.copy.draw(queue, encoder, &traced.copy_bind_group, size, target, size, copy_timestamps);
+        self.copy.draw(queue, encoder, &traced.source, target, inputs.size, copy_timestamps);
     }
 }
 
@@ -75,6 +73,6 @@ fn create_traced_texture(device: &wgpu::Device, copy: &CopyPass, size: (u32, u32
         COMPUTE_FORMAT,
         wgpu::TextureUsages::STORAGE_BINDING | wgpu::TextureUsages::TEXTURE_BINDING,
     );
-    let copy_bind_group = copy.bind(device, &view);
-    TracedTexture { size, view, copy_bind_group }
+    let source = copy.bind(device, &view, size);
+    TracedTexture { view, source }
 }

@@ -20,6 +20,13 @@ pub struct CopyPass {
     uniforms: wgpu::Buffer,
 }
 
+/// A traced frame to copy from: the bind group that reads it, and its size,
+/// which chooses the pipeline.
+pub struct CopySource {
+    bind_group: wgpu::BindGroup,
+    pub size: (u32, u32),
+}
+
 /// Bytes of `CopyUniforms` in the shader: the target's size and padding.
 const UNIFORM_BYTES: u64 = 16;
 
@@ -89,10 +96,10 @@ impl CopyPass {
         Self { same_size, supersampled, stretched, layout, sampler, uniforms }
     }
 
-    /// The bind group that copies from `traced`, a view of a texture with
-    /// `TEXTURE_BINDING` usage.
-    pub fn bind(&self, device: &wgpu::Device, traced: &wgpu::TextureView) -> wgpu::BindGroup {
-        device.create_bind_group(&wgpu::BindGroupDescriptor {
+    /// The source that copies from `traced`, a view of a texture of `size`
+    /// with `TEXTURE_BINDING` usage.
+    pub fn bind(&self, device: &wgpu::Device, traced: &wgpu::TextureView, size: (u32, u32)) -> CopySource {
+        let bind_group = device.create_bind_group(&wgpu::BindGroupDescriptor {
             label: Some("copy of a traced frame"),
             layout: &self.layout,
             entries: &[
@@ -100,26 +107,25 @@ impl CopyPass {
                 wgpu::BindGroupEntry { binding: 1, resource: wgpu::BindingResource::Sampler(&self.sampler) },
                 wgpu::BindGroupEntry { binding: 2, resource: self.uniforms.as_entire_binding() },
             ],
-        })
+        });
+        CopySource { bind_group, size }
     }
 
-    /// Copies the texture of `bind_group`, of `traced_size`, onto `target`,
-    /// of `target_size`. The size is written through `queue`: submit
-    /// `encoder` before the next draw of this pass onto a target of another
-    /// size.
-    #[allow(clippy::too_many_arguments)]
+    /// Copies `source` onto `target`, of `target_size`. The size is written
+    /// through `queue`: submit `encoder` before the next draw of this pass
+    /// onto a target of another size.
     pub fn draw(
         &self,
         queue: &wgpu::Queue,
         encoder: &mut wgpu::CommandEncoder,
-        bind_group: &wgpu::BindGroup,
-        traced_size: (u32, u32),
+        source: &CopySource,
         target: &wgpu::TextureView,
         target_size: (u32, u32),
         timestamp_writes: Option<wgpu::RenderPassTimestampWrites<'_>>,
     ) {
         let size = [target_size.0 as f32, target_size.1 as f32, 0.0, 0.0];
         queue.write_buffer(&self.uniforms, 0, bytemuck::cast_slice(&size));
+        let traced_size = source.size;
         let pipeline = if traced_size == target_size {
             &self.same_size
         } else if traced_size.0 > target_size.0 && traced_size.1 > target_size.1 {
@@ -127,6 +133,6 @@ impl CopyPass {
         } else {
             &self.stretched
         };
-        draw_full_screen(encoder, target, pipeline, bind_group, timestamp_writes);
+        draw_full_screen(encoder, target, pipeline, &source.bind_group, timestamp_writes);
     }
 }

@@ -4,7 +4,7 @@
 //! `fs_supersampled` or `fs_stretched` in `shaders/copy.wgsl`). The [`super::Renderer`] does it, so the window,
 //! `render`, `record` and `bench` all draw a scaled frame the same way.
 
-use super::copy_pass::CopyPass;
+use super::copy_pass::{CopyPass, CopySource};
 use super::interface::SCALED_FORMAT;
 use super::texture::create_frame_view;
 
@@ -21,11 +21,10 @@ pub struct Scaler {
     traced: Option<Traced>,
 }
 
-/// The texture the frame is traced into, and the bind group that reads it.
+/// The texture the frame is traced into, and the copy's source that reads it.
 struct Traced {
-    size: (u32, u32),
     view: wgpu::TextureView,
-    bind_group: wgpu::BindGroup,
+    source: CopySource,
 }
 
 impl Scaler {
@@ -37,14 +36,14 @@ impl Scaler {
     /// The texture to trace a frame of `size` into (made again when the size
     /// changes).
     pub fn target(&mut self, size: (u32, u32)) -> &wgpu::TextureView {
-        if self.traced.as_ref().is_none_or(|traced| traced.size != size) {
+        if self.traced.as_ref().is_none_or(|traced| traced.source.size != size) {
             // Drawn by the fragment pass or written by the compute pass.
             let usage = wgpu::TextureUsages::RENDER_ATTACHMENT
                 | wgpu::TextureUsages::STORAGE_BINDING
                 | wgpu::TextureUsages::TEXTURE_BINDING;
             let view = create_frame_view(&self.device, "traced at render scale", size, SCALED_FORMAT, usage);
-            let bind_group = self.copy.bind(&self.device, &view);
-            self.traced = Some(Traced { size, view, bind_group });
+            let source = self.copy.bind(&self.device, &view, size);
+            self.traced = Some(Traced { view, source });
         }
         &self.traced.as_ref().expect("made above").view
     }
@@ -58,7 +57,7 @@ impl Scaler {
         target_size: (u32, u32),
     ) {
         let Some(traced) = &self.traced else { return };
-        self.copy.draw(queue, encoder, &traced.bind_group, traced.size, target, target_size, None);
+        self.copy.draw(queue, encoder, &traced.source, target, target_size, None);
     }
 }
 
