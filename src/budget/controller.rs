@@ -10,9 +10,11 @@
 //! only when the better one has been proposed twice in a row, promises
 //! clearly less error than the one in force, and the last such change is a
 //! while ago, or at once where the one in force went over the budget and
-//! another that fits is clearly more exact than it is at a smaller scale. Costs are learned, not assumed: one number follows what the
+//! another that fits is clearly more exact than it is at a smaller scale.
+//! Costs are learned, not assumed: one number follows what the
 //! configuration in force costs per traced pixel (so a costlier scene or a
-//! busier machine moves it), and the first measurement of each other
+//! busier machine moves it; within a noise band averaged over evaluations,
+//! beyond it taken at once), and the first measurement of each other
 //! configuration corrects its cost relative to the rest, which the table's
 //! times only seed. A frame's fixed cost (on a CPU adapter the submission
 //! and the wait take milliseconds whatever the pixels) is learned from two
@@ -51,10 +53,17 @@ const SCALE_GAIN: f64 = 0.98;
 /// After a median over the budget, the scale stays under the one that
 /// caused it for this many evaluations (then it may try again, in case the
 /// machine got faster).
-const CEILING_EVALUATIONS: u32 = 30;
+const CEILING_EVALUATIONS: u32 = 15;
 /// Two evaluations whose traced pixels differ by at least this factor
 /// tell the frame's fixed cost.
 const FIXED_COST_PIXEL_RATIO: f64 = 1.5;
+/// Within this factor of the cost per pixel learned so far, an
+/// evaluation's is taken for noise (a median of four frames on lavapipe
+/// strays by a tenth or two) and averaged in with [`SMOOTHING`]; beyond it,
+/// for a change (a costlier scene, a busier machine) and taken at once.
+const NOISE_BAND: f64 = 1.35;
+/// The weight of one evaluation in that average.
+const SMOOTHING: f64 = 0.3;
 /// Scale changes smaller than this fraction are not made.
 const SCALE_DEAD_BAND: f64 = 0.02;
 
@@ -310,6 +319,11 @@ impl BudgetController {
                     }
                 }
                 unit
+            }
+            // Within the noise band the same cost measured again: averaged
+            // in, so that the scale does not chase the noise of one median.
+            (Some(unit), None) if (observed / unit).max(unit / observed) < NOISE_BAND => {
+                unit + SMOOTHING * (observed - unit)
             }
             _ => observed,
         };
@@ -589,6 +603,67 @@ mod tests {
                 assert_eq!(point.scale, 1.0, "extra {extra_ms} ms: nothing more exact fits");
             }
         }
+    }
+
+    /// The shipped table on a noisy machine shaped like lavapipe at
+    /// 1000×563 for a 20 ms budget (a fixed and a scaled frame's extra
+    /// cost, each configuration dearer or cheaper than the table says,
+    /// frame times scattered by up to 30 % either way, every 23rd frame a
+    /// spike, the machine's speed drifting):
+    /// once settled, the configuration changes rarely, and the frames
+    /// hold the budget.
+    #[test]
+    fn on_a_noisy_machine_the_configuration_changes_rarely() {
+        let table = ErrorTable::shipped();
+        let size = (1000, 563);
+        // A deterministic scatter (xorshift), log-uniform within a factor
+        // of e^±0.3.
+        let mut state = 0x9e37_79b9_7f4a_7c15_u64;
+        let mut noise = move || {
+            state ^= state << 13;
+            state ^= state >> 7;
+            state ^= state << 17;
+            let unit = (state >> 11) as f64 / (1u64 << 53) as f64;
+            (0.3 * (2.0 * unit - 1.0)).exp()
+        };
+        let start = Point { config: Config { samples: Samples::One, depth: 16 }, scale: 1.0 };
+        let one_16 = table.relative_cost(start.config);
+        let machine = |point: Point| {
+            let off = 1.0 + 0.2 * (f64::from(point.config.depth) * 0.7).sin();
+            let pixels = f64::from(size.0) * f64::from(size.1) * point.scale * point.scale;
+            let extra = if point.scale == 1.0 { 0.0 } else { 3.0 };
+            // One sample a pixel at DEPTH 16 and scale 1 takes 30 ms.
+            2.5 + extra + 27.5 * table.relative_cost(point.config) / one_16 * off * pixels / (1000.0 * 563.0)
+        };
+        let mut controller = BudgetController::new(20.0, table, start, size);
+        let mut frame = |controller: &mut BudgetController, index: usize| {
+            let spike = if index.is_multiple_of(23) { 1.6 } else { 1.0 };
+            // The machine's speed drifts by a fifth over ten seconds.
+            let drift = 1.0 + 0.2 * (index as f64 * std::f64::consts::TAU / 500.0).sin();
+            let ms = machine(controller.point()) * noise() * spike * drift;
+            controller.frame(ms);
+            ms
+        };
+        for index in 0..500 {
+            frame(&mut controller, index);
+        }
+        // A minute of 20 ms frames.
+        let (mut configs, mut times) = (vec![controller.point().config], Vec::new());
+        for index in 500..3500 {
+            times.push(frame(&mut controller, index));
+            if configs.last() != Some(&controller.point().config) {
+                configs.push(controller.point().config);
+            }
+        }
+        // Before the table's errors were interpolated between its scales,
+        // DEPTH 4 and 16 took turns every second here, each ahead when
+        // the noise put its scale just above 0.7 and the other's below.
+        assert!(configs.len() <= 3, "{} configurations in a minute: {configs:?}", configs.len());
+        times.sort_by(f64::total_cmp);
+        let median = times[times.len() / 2];
+        // While the machine is fast the frame rests at scale 1 under the
+        // budget: the scales just above cost the scaled frame's 3 ms more.
+        assert!((15.0..=21.0).contains(&median), "median {median} ms for a 20 ms budget at {:?}", controller.point());
     }
 
     #[test]

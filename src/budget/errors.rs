@@ -32,6 +32,9 @@ pub const INSTANTS: [f64; 3] = [1.0, 3.9, 7.3];
 /// The CSV's header line (a unit test holds it to [`INSTANTS`]).
 pub const HEADER: &str = "samples,depth,scale,flip_mean,median_ms,flip_t1,flip_t3.9,flip_t7.3";
 
+/// The one `RENDER_SCALE` whose frame is not filtered onto the target.
+const UNFILTERED: f64 = 1.0;
+
 /// Errors and times of points, by configuration and scale.
 #[derive(Debug, Clone)]
 pub struct ErrorTable {
@@ -121,14 +124,20 @@ impl ErrorTable {
     }
 
     /// The FLIP mean of `config` at `scale`: the measured one at a measured
-    /// scale, else the larger of the two measured on either side (held
-    /// flat beyond the ends). Never the mean of the two: the error need not
-    /// change smoothly between them (scale 1 is sharp, 0.95 and 1.05 are
-    /// blurred), so only what was measured is claimed. `None` for a configuration the
-    /// table lacks.
+    /// scale, else interpolated between the two measured on either side
+    /// (held flat beyond the ends), except next to scale 1. Only 1 is drawn
+    /// without a filter; every other scale's frame is filtered onto the
+    /// target (stretched below 1, supersampled above) and blurred as its
+    /// neighbour on its own side is, so between 1 and its neighbour the
+    /// neighbour's error holds. On either side the error moves smoothly
+    /// with the scale (320×180 at 1.6, 1 sample, `DEPTH` 6: 0.0123 measured,
+    /// 0.0124 interpolated between 1.5 and 1.75), and a step between two
+    /// measured scales would make the controller's choice between two
+    /// configurations hinge on a scale crossing it. `None` for a
+    /// configuration the table lacks.
     pub fn error(&self, config: Config, scale: f64) -> Option<f64> {
         let points = self.rows.get(&config)?;
-        Some(worse_neighbour(points.iter().map(|row| (row.scale, row.flip_mean)), scale))
+        Some(interpolated(points.iter().map(|row| (row.scale, row.flip_mean)), scale))
     }
 
     /// The table's time of `config` per traced pixel against the cheapest
@@ -159,15 +168,19 @@ fn per_pixel_cost(points: &[TableRow]) -> Option<f64> {
     (variance > 0.0).then(|| covariance / variance).filter(|slope| *slope > 0.0)
 }
 
-/// At `x`: the value of the point there, else the larger value of the
-/// points on either side of it, or of the nearest end (`points` by rising x).
-fn worse_neighbour(points: impl Iterator<Item = (f64, f64)>, x: f64) -> f64 {
+/// At `x`: the value of the point there, else the straight line between
+/// the points on either side of it, or the value of the nearest end
+/// (`points` by rising x); next to a point at [`UNFILTERED`] the other
+/// point's value.
+fn interpolated(points: impl Iterator<Item = (f64, f64)>, x: f64) -> f64 {
     let points: Vec<(f64, f64)> = points.collect();
     let below = points.iter().rev().find(|point| point.0 <= x);
     let above = points.iter().find(|point| point.0 >= x);
     match (below, above) {
         (Some(below), _) if below.0 == x => below.1,
-        (Some(below), Some(above)) => below.1.max(above.1),
+        (Some(below), Some(above)) if below.0 == UNFILTERED => above.1,
+        (Some(below), Some(above)) if above.0 == UNFILTERED => below.1,
+        (Some(below), Some(above)) => below.1 + (above.1 - below.1) * (x - below.0) / (above.0 - below.0),
         (Some(end), None) | (None, Some(end)) => end.1,
         (None, None) => unreachable!("a configuration has at least one row"),
     }
@@ -211,7 +224,7 @@ mod tests {
     use super::*;
 
     fn small() -> String {
-        let rows = "1,3,0.5,0.20,1.0\n1,3,1,0.10,4.0\n1,3,2,0.05,16.0\ngrid,3,0.5,0.08,6.0\ngrid,3,1,0.04,21.0\n";
+        let rows = "1,3,0.5,0.20,1.0\n1,3,0.95,0.12,3.61\n1,3,1,0.10,4.0\n1,3,2,0.05,16.0\ngrid,3,0.5,0.08,6.0\ngrid,3,1,0.04,21.0\n";
         let rows: String = rows.lines().map(|row| format!("{row},0,0,0\n")).collect();
         format!("# made by hand for the tests\n# size: 320x180\n{HEADER}\n{rows}")
     }
@@ -226,13 +239,16 @@ mod tests {
     }
 
     #[test]
-    fn errors_between_measured_scales_are_the_worse_neighbours_and_hold_at_the_ends() {
+    fn errors_between_measured_scales_are_interpolated_except_next_to_1_and_hold_at_the_ends() {
         let table = ErrorTable::parse(&small()).unwrap();
         let one = Config { samples: Samples::One, depth: 3 };
         assert_eq!(table.size, (320, 180));
         assert_eq!(table.error(one, 1.0), Some(0.10));
-        assert_eq!(table.error(one, 1.5), Some(0.10), "between 1 (0.10) and 2 (0.05)");
-        assert_eq!(table.error(one, 0.7), Some(0.20), "between 0.5 (0.20) and 1 (0.10)");
+        assert_eq!(table.error(one, 0.5), Some(0.20));
+        let between = table.error(one, 0.725).unwrap();
+        assert!((between - 0.16).abs() < 1e-12, "{between}: halfway between 0.5 (0.20) and 0.95 (0.12)");
+        assert_eq!(table.error(one, 0.97), Some(0.12), "between 0.95 and 1: filtered as 0.95 is");
+        assert_eq!(table.error(one, 1.5), Some(0.05), "between 1 and 2: filtered as 2 is");
         assert_eq!(table.error(one, 0.25), Some(0.20), "below the smallest scale: held");
         assert_eq!(table.error(one, 3.0), Some(0.05));
         assert_eq!(table.error(Config { samples: Samples::Grid, depth: 8 }, 1.0), None);
