@@ -14,7 +14,8 @@
 //! Costs are learned, not assumed: one number follows what the
 //! configuration in force costs per traced pixel (so a costlier scene or a
 //! busier machine moves it; within a noise band averaged over evaluations,
-//! beyond it taken at once), and the first measurement of each other
+//! beyond it taken at once, and the scale's moves rest on the time it
+//! predicts, not on the last median), and the first measurement of each other
 //! configuration corrects its cost relative to the rest, which the table's
 //! times only seed. A frame's fixed cost (on a CPU adapter the submission
 //! and the wait take milliseconds whatever the pixels) is learned from two
@@ -344,7 +345,12 @@ impl BudgetController {
             .copied()?;
         let (own_scale, own_fits, own_error) = self.best_scale(unit, current);
 
-        let over = median_ms > OVER * self.budget_ms;
+        // What the point in force takes by the costs learned: the median,
+        // averaged with the ones before where they differ by noise alone.
+        // Decisions rest on it, so that one median of four does not move
+        // the scale up and down.
+        let smoothed_ms = self.predicted_ms(unit, current, self.point.scale);
+        let over = smoothed_ms > OVER * self.budget_ms;
         if over {
             self.ceiling = Some((self.point.scale, CEILING_EVALUATIONS));
         } else if let Some((scale, left)) = self.ceiling {
@@ -385,7 +391,7 @@ impl BudgetController {
             own_scale.min(scale)
         } else if own_scale < scale && own_error < SCALE_GAIN * error(scale) {
             own_scale
-        } else if median_ms < UNDER * self.budget_ms && own_scale.min(cap) > scale {
+        } else if smoothed_ms < UNDER * self.budget_ms && own_scale.min(cap) > scale {
             let reachable = own_scale.min(cap);
             let step = reachable.min(scale * MAX_GROWTH.sqrt());
             if error(step) <= error(scale) {
@@ -649,6 +655,7 @@ mod tests {
         }
         // A minute of 20 ms frames.
         let (mut configs, mut times) = (vec![controller.point().config], Vec::new());
+        let settled = controller.changes();
         for index in 500..3500 {
             times.push(frame(&mut controller, index));
             if configs.last() != Some(&controller.point().config) {
@@ -659,6 +666,12 @@ mod tests {
         // DEPTH 4 and 16 took turns every second here, each ahead when
         // the noise put its scale just above 0.7 and the other's below.
         assert!(configs.len() <= 3, "{} configurations in a minute: {configs:?}", configs.len());
+        // Following the drift takes a change of scale every second or so
+        // (a tenth of the scale each way over five seconds, in steps of 2 %
+        // or more); before decisions rested on the averaged cost, one
+        // median's noise made 105 changes here.
+        let changes = controller.changes() - settled;
+        assert!(changes <= 90, "{changes} changes in a minute");
         times.sort_by(f64::total_cmp);
         let median = times[times.len() / 2];
         // While the machine is fast the frame rests at scale 1 under the
