@@ -27,7 +27,7 @@
 use std::collections::{BTreeMap, BTreeSet};
 
 use super::errors::ErrorTable;
-use super::point::{Config, Point, SCALE_LIMITS};
+use super::point::{Config, Point, SCALE_LIMITS, UNSCALED};
 
 /// Frames whose median makes one evaluation.
 const EVALUATION_FRAMES: usize = 4;
@@ -214,7 +214,7 @@ impl BudgetController {
 
     /// What a frame costs beyond its traced pixels at `scale`.
     fn overhead_ms(&self, scale: f64) -> f64 {
-        if scale == 1.0 {
+        if scale == UNSCALED {
             self.fixed_ms
         } else {
             self.scaled_overhead_ms()
@@ -255,10 +255,10 @@ impl BudgetController {
         }
         // The first estimate as it is, later ones averaged in.
         let averaged = |estimates: u32| if estimates == 0 { 1.0 } else { 0.5 };
-        if scale == 1.0 || now_scale == 1.0 {
+        if scale == UNSCALED || now_scale == UNSCALED {
             let (one_ms, (other_ms, other_scale)) =
-                if scale == 1.0 { (ms, (now_ms, now_scale)) } else { (now_ms, (ms, scale)) };
-            let per_pixel = (one_ms - self.fixed_ms).max(0.0) / self.pixels(1.0);
+                if scale == UNSCALED { (ms, (now_ms, now_scale)) } else { (now_ms, (ms, scale)) };
+            let per_pixel = (one_ms - self.fixed_ms).max(0.0) / self.pixels(UNSCALED);
             let estimate = other_ms - self.fixed_ms - per_pixel * self.pixels(other_scale);
             let estimate = estimate.clamp(0.0, 0.7 * other_ms);
             self.scaled_ms += averaged(self.scaled_estimates) * (estimate - self.scaled_ms);
@@ -287,12 +287,12 @@ impl BudgetController {
         let affordable = self.affordable_scale(unit, config);
         // Scale 1 draws without the scaled frame's extra cost, so it may fit
         // where the scales just below it do not.
-        let unscaled = self.predicted_ms(unit, config, 1.0) <= AIM * self.budget_ms;
+        let unscaled = self.predicted_ms(unit, config, UNSCALED) <= AIM * self.budget_ms;
         let error = |scale: f64| self.table.error(config, scale).unwrap_or(f64::INFINITY);
         let best = self
             .table
             .scales(config)
-            .filter(|&scale| scale < affordable || (scale == 1.0 && unscaled))
+            .filter(|&scale| scale < affordable || (scale == UNSCALED && unscaled))
             .chain([affordable])
             // Of two as exact, the larger: the table claims no more for it,
             // and more traced pixels are never less exact below 1.

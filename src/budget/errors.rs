@@ -20,7 +20,7 @@
 use std::collections::BTreeMap;
 use std::sync::OnceLock;
 
-use super::point::{Config, Samples};
+use super::point::{Config, Samples, UNSCALED};
 
 /// The shipped table, measured by the command in its header.
 pub const SHIPPED_TABLE: &str = include_str!("error_table.csv");
@@ -31,9 +31,6 @@ pub const INSTANTS: [f64; 3] = [1.0, 3.9, 7.3];
 
 /// The CSV's header line (a unit test holds it to [`INSTANTS`]).
 pub const HEADER: &str = "samples,depth,scale,flip_mean,median_ms,flip_t1,flip_t3.9,flip_t7.3";
-
-/// The one `RENDER_SCALE` whose frame is not filtered onto the target.
-const UNFILTERED: f64 = 1.0;
 
 /// Errors and times of points, by configuration and scale.
 #[derive(Debug, Clone)]
@@ -170,7 +167,7 @@ fn per_pixel_cost(points: &[TableRow]) -> Option<f64> {
 
 /// At `x`: the value of the point there, else the straight line between
 /// the points on either side of it, or the value of the nearest end
-/// (`points` by rising x); next to a point at [`UNFILTERED`] the other
+/// (`points` by rising x); next to a point at [`UNSCALED`] the other
 /// point's value.
 fn interpolated(points: impl Iterator<Item = (f64, f64)>, x: f64) -> f64 {
     let points: Vec<(f64, f64)> = points.collect();
@@ -178,8 +175,8 @@ fn interpolated(points: impl Iterator<Item = (f64, f64)>, x: f64) -> f64 {
     let above = points.iter().find(|point| point.0 >= x);
     match (below, above) {
         (Some(below), _) if below.0 == x => below.1,
-        (Some(below), Some(above)) if below.0 == UNFILTERED => above.1,
-        (Some(below), Some(above)) if above.0 == UNFILTERED => below.1,
+        (Some(below), Some(above)) if below.0 == UNSCALED => above.1,
+        (Some(below), Some(above)) if above.0 == UNSCALED => below.1,
         (Some(below), Some(above)) => below.1 + (above.1 - below.1) * (x - below.0) / (above.0 - below.0),
         (Some(end), None) | (None, Some(end)) => end.1,
         (None, None) => unreachable!("a configuration has at least one row"),

@@ -102,6 +102,11 @@ pub struct Point {
     pub scale: f64,
 }
 
+/// The `RENDER_SCALE` traced straight onto the target: every other scale
+/// has a texture of its own and a filter onto the target (the renderer's
+/// `frame_target`), which blur its picture and cost a step in time.
+pub const UNSCALED: f64 = 1.0;
+
 /// The range of `RENDER_SCALE`, as the option table declares it.
 pub static SCALE_LIMITS: std::sync::LazyLock<(f64, f64)> = std::sync::LazyLock::new(|| {
     let spec = crate::config::OPTION_SPECS.iter().find(|spec| spec.key == "RENDER_SCALE");

@@ -13,8 +13,8 @@ use crate::config::Options;
 use crate::gpu::Gpu;
 use crate::render::{OffscreenRenderer, WgslSource};
 
-/// The render scales measured; the controller takes the worse of the two
-/// around a scale between them, so they bracket where the error turns:
+/// The render scales measured; between two of them the table interpolates
+/// (`ErrorTable::error` says how), so they bracket where the error turns:
 /// 1 is sharp and both 0.95 and 1.05 are blurred (one sample a pixel at
 /// `DEPTH` 16 has FLIP 0.0150 at 1, 0.0160 at 1.05 and 0.0145 at 1.15 at
 /// iTime 1), and from 1.05 up and 1 down the error changes monotonically.

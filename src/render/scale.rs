@@ -1,8 +1,9 @@
 //! `RENDER_SCALE`: the frame traced at a fraction (or a multiple) of the
 //! target's pixels into a half-float texture of its own ([`SCALED_FORMAT`]),
 //! then filtered onto the target by the copy pass ([`CopyPass`],
-//! `fs_supersampled` or `fs_stretched` in `shaders/copy.wgsl`). The [`super::Renderer`] does it, so the window,
-//! `render`, `record` and `bench` all draw a scaled frame the same way.
+//! `fs_supersampled` or `fs_stretched` in `shaders/copy.wgsl`). The
+//! [`super::Renderer`] does it, so the window, `render`, `record` and
+//! `bench` all draw a scaled frame the same way.
 
 use super::copy_pass::{CopyPass, CopySource};
 use super::interface::SCALED_FORMAT;

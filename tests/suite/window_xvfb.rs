@@ -752,10 +752,10 @@ fn dragging_a_continuous_slider_in_the_panel_keeps_the_frame_rate() {
 /// scale below 1, where the front is a continuum) the title's median after
 /// ten seconds of settling lies within −20 % and +15 % of it; T switches
 /// the budget off (the seed's frame again) and on. (60 ms, the issue's
-/// bar, depends on this VM's speed of the moment: docs/tradeoff.md.) Timed, so it
-/// needs the machine to itself: beside the other tests on two cores the
-/// title swung from 34 to 78 ms. `scripts/test.sh` runs it alone after the
-/// rest (`cargo test --test suite -- --ignored`).
+/// bar, depends on this VM's speed of the moment: docs/tradeoff.md.)
+/// Timed, so it needs the machine to itself: beside the other tests on two
+/// cores the title swung from 34 to 78 ms. `scripts/test.sh` runs it alone
+/// after the rest (`cargo test --test suite -- --ignored`).
 #[test]
 #[ignore = "timed: needs the machine to itself; scripts/test.sh runs it alone after the rest"]
 fn the_window_holds_a_frame_budget_and_t_switches_it() {
