@@ -25,6 +25,11 @@ const MEASURED: &[(&str, TracePass, &str)] = &[
         TracePass::Compute,
         "measured on an H100: fragment 26.5 ms, compute 0.839 ms at 1920×1080 (docs/speed.md)",
     ),
+    (
+        "NVIDIA H200",
+        TracePass::Compute,
+        "measured on an H200: fragment 26.5 ms, compute 0.825 ms at 1920×1080 (docs/speed.md)",
+    ),
 ];
 
 /// The size and number of the frames timed at start-up (after the warm-up

@@ -14,7 +14,7 @@ use crate::reference_match::check_against_reference;
 use spheres::measure::compare;
 
 /// The adapters whose frames are kept, as folder names.
-const ADAPTERS: [&str; 1] = ["nvidia-h100"];
+const ADAPTERS: [&str; 2] = ["nvidia-h100", "nvidia-h200"];
 const PASSES: [&str; 2] = ["fragment", "compute"];
 /// The golden cases also drawn in adaptive mode.
 const ADAPTIVE: [&str; 3] = ["t0_aa_depth3", "t1_aa_depth3", "t3.9_m0_aa_depth3"];
