@@ -237,6 +237,10 @@ struct BenchArgs {
     /// The folder for the sweep's results.
     #[arg(long, value_name = "DIR")]
     out: Option<PathBuf>,
+    /// With --sweep: measure nothing, draw DIR/tradeoff.png again from the DIR/results.csv and
+    /// DIR/results.md an earlier sweep wrote (after a change to the chart).
+    #[arg(long, requires = "sweep")]
+    chart_only: bool,
     /// Measure the frame budget's error table into FILE: every configuration FRAME_BUDGET_MS chooses
     /// from at render scales 0.25 to 2, FLIP against the converged reference at three instants, and
     /// its time at --size (the shipped table is src/budget/error_table.csv, at 320x180).
@@ -327,6 +331,9 @@ fn run_bench(args: &BenchArgs) -> anyhow::Result<()> {
             "--sweep sets the options itself; leave out --set and --config"
         );
         let out = args.out.as_deref().expect("clap requires --out with --sweep");
+        if args.chart_only {
+            return spheres::commands::bench::redraw_sweep_chart(out);
+        }
         return spheres::commands::bench::sweep(args.size, args.frames, args.reference_grid, out);
     }
     if let Some(path) = &args.error_table {

@@ -10,7 +10,7 @@ use super::progress_bar;
 use crate::config::Options;
 use crate::gpu::Gpu;
 use crate::measure::bench::{self, Entry, NamedTracer};
-use crate::measure::{budget_run, error_table, sweep};
+use crate::measure::{budget_run, error_table, sweep, sweep_results};
 use crate::render::resolve_pass;
 use crate::render::WgslSource;
 
@@ -111,6 +111,14 @@ fn run_budget(gpu: &Gpu, options: &Options, request: &BenchRequest, pass: &str) 
     }
     println!("last half median_ms: {:.3}", run.last_half_median_ms());
     println!("median_ms_per_frame: {:.3}", run.median_ms());
+    Ok(())
+}
+
+/// `bench --sweep --chart-only`: the chart in `out` drawn again from the
+/// results a sweep wrote there.
+pub fn redraw_sweep_chart(out: &Path) -> anyhow::Result<()> {
+    let chart = sweep_results::redraw_chart(out)?;
+    eprintln!("wrote {}", chart.display());
     Ok(())
 }
 

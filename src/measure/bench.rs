@@ -172,6 +172,8 @@ pub enum MeasureError {
     Write { path: String, reason: std::io::Error },
     #[error("cannot draw the chart {path}: {message}")]
     Chart { path: String, message: String },
+    #[error("cannot read {path}: {reason} (a sweep writes it: spheres bench --sweep --out DIR)")]
+    Read { path: String, reason: String },
 }
 
 pub use crate::render::WARM_UP_FRAMES;

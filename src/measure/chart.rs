@@ -153,19 +153,29 @@ const LABEL_LINE: i32 = 14;
 const LABEL_CHAR_WIDTH: i32 = 7;
 /// A label's top beside its dot, in pixels from the dot's centre.
 const LABEL_BESIDE: i32 = -5;
+/// The radius of the largest dot drawn (a chosen point's), which no label
+/// may cover.
+const DOT_RADIUS: i32 = 8;
 
 /// Where each label goes, as its top's offset in pixels from its dot, for
 /// dots at pixel `(x, y)` with labels `width` pixels wide: beside the dot,
-/// or, where that would cover a label placed before, as many lines up as
-/// it takes to be free.
+/// or, where that would cover a label placed before or another dot, as
+/// many lines up as it takes to be free.
 fn place_labels(anchors: &[(i32, i32, i32)]) -> Vec<i32> {
+    let dots: Vec<(i32, i32, i32, i32)> =
+        anchors.iter().map(|&(x, y, _)| (x - DOT_RADIUS, y - DOT_RADIUS, x + DOT_RADIUS, y + DOT_RADIUS)).collect();
     let mut placed: Vec<(i32, i32, i32, i32)> = Vec::new();
     anchors
         .iter()
-        .map(|&(x, y, width)| {
+        .enumerate()
+        .map(|(index, &(x, y, width))| {
             let left = x + 8;
+            let meets = |&(l, t, r, b): &(i32, i32, i32, i32), top: i32| {
+                left < r && left + width > l && top < b && top + LABEL_LINE > t
+            };
             let covers = |top: i32| {
-                placed.iter().any(|&(l, t, r, b)| left < r && left + width > l && top < b && top + LABEL_LINE > t)
+                placed.iter().any(|other| meets(other, top))
+                    || dots.iter().enumerate().any(|(dot, other)| dot != index && meets(other, top))
             };
             let mut offset = LABEL_BESIDE;
             while covers(y + offset) && offset > -20 * LABEL_LINE {
@@ -204,7 +214,7 @@ mod tests {
 
     /// Dots that crowd each other (the sweep's adaptive points sit at the
     /// grid's error a few pixels apart) get labels that cover none of the
-    /// others; a lone dot keeps its label beside it.
+    /// other labels and dots; a lone dot keeps its label beside it.
     #[test]
     fn crowded_labels_do_not_cover_each_other() {
         let anchors = [(400, 300, 210), (404, 301, 190), (430, 299, 250), (700, 302, 120), (100, 100, 80)];
@@ -219,9 +229,13 @@ mod tests {
                 let overlap = a.0 < b.2 && a.2 > b.0 && a.1 < b.3 && a.3 > b.1;
                 assert!(!overlap, "{a:?} and {b:?} overlap (offsets {offsets:?})");
             }
+            for (j, &(x, y, _)) in anchors.iter().enumerate().filter(|(j, _)| *j != i) {
+                let covered =
+                    a.0 < x + DOT_RADIUS && a.2 > x - DOT_RADIUS && a.1 < y + DOT_RADIUS && a.3 > y - DOT_RADIUS;
+                assert!(!covered, "label {i} {a:?} covers dot {j} (offsets {offsets:?})");
+            }
         }
-        assert_eq!(offsets[0], LABEL_BESIDE);
-        assert_eq!(offsets[4], LABEL_BESIDE);
-        assert!(offsets[1] < LABEL_BESIDE && offsets[2] < LABEL_BESIDE, "{offsets:?}");
+        assert_eq!((offsets[3], offsets[4]), (LABEL_BESIDE, LABEL_BESIDE), "the lone dots' labels stay beside");
+        assert!(offsets[..3].iter().filter(|&&offset| offset < LABEL_BESIDE).count() >= 2, "{offsets:?}");
     }
 }

@@ -10,3 +10,4 @@ pub mod compare;
 pub mod error_table;
 pub mod reference;
 pub mod sweep;
+pub mod sweep_results;

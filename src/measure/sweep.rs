@@ -215,12 +215,19 @@ pub fn write_outputs(
     std::fs::create_dir_all(dir).map_err(failed(dir))?;
     let markdown = dir.join("results.md");
     let csv = dir.join("results.csv");
-    let chart_path = dir.join("tradeoff.png");
     std::fs::write(&markdown, markdown_table(rows, device, reference_grid)).map_err(failed(&markdown))?;
     std::fs::write(&csv, csv_text(rows)).map_err(failed(&csv))?;
-    chart::draw(&chart_path, &chart_points(rows), &format!("Speed against accuracy — {device}"))
-        .map_err(|error| MeasureError::Chart { path: chart_path.display().to_string(), message: error.to_string() })?;
+    let chart_path = draw_chart(dir, &chart_points(rows), device)?;
     Ok(vec![markdown, csv, chart_path])
+}
+
+/// Draws `points`, measured on `device`, into `dir/tradeoff.png`; returns
+/// its path.
+pub fn draw_chart(dir: &Path, points: &[ChartPoint], device: &str) -> Result<PathBuf, MeasureError> {
+    let path = dir.join("tradeoff.png");
+    chart::draw(&path, points, &format!("Speed against accuracy — {device}"))
+        .map_err(|error| MeasureError::Chart { path: path.display().to_string(), message: error.to_string() })?;
+    Ok(path)
 }
 
 /// The rows with a measured error, as the chart draws them.
@@ -315,10 +322,12 @@ pub fn csv_text(rows: &[SweepRow]) -> String {
 }
 
 #[cfg(test)]
-mod tests {
+pub(crate) mod tests {
     use super::*;
 
-    fn row(name: &str, median_ms: f64, flip_mean: Option<f32>) -> SweepRow {
+    /// A row of `name` timed at `median_ms`, with `flip_mean` as its error
+    /// where one was measured.
+    pub(crate) fn row(name: &str, median_ms: f64, flip_mean: Option<f32>) -> SweepRow {
         SweepRow {
             case: SweepCase {
                 name: name.to_string(),

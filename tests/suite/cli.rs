@@ -341,9 +341,27 @@ fn bench_sweep_writes_table_csv_and_chart() {
     let rows: Vec<&str> = csv.lines().collect();
     assert!(rows[0].starts_with("group,name,width,height,samples_per_pixel"), "{csv}");
     assert_eq!(rows.len() - 1, spheres::measure::sweep::default_cases((16, 9)).len(), "one CSV row per case");
-    let chart = image::open(dir.join("tradeoff.png")).unwrap();
+    let chart = image::open(dir.join("tradeoff.png")).unwrap().to_rgb8();
     assert!(chart.width() >= 800 && chart.height() >= 500);
-    std::fs::remove_dir_all(dir).ok();
+
+    // --chart-only draws the same chart again from the files, measuring nothing.
+    std::fs::remove_file(dir.join("tradeoff.png")).unwrap();
+    let output = spheres(&["bench", "--sweep", "--out", dir.to_str().unwrap(), "--chart-only"]);
+    assert!(output.status.success(), "{}", stderr(&output));
+    let redrawn = image::open(dir.join("tradeoff.png")).unwrap().to_rgb8();
+    let drawn = chart.pixels().filter(|pixel| pixel.0 != [255, 255, 255]).count();
+    let differing = chart.pixels().zip(redrawn.pixels()).filter(|(a, b)| a != b).count();
+    // The CSV keeps times to 4 decimals, coarse for frames of 16×9 pixels:
+    // their dots move by a few pixels, and the labels with them.
+    assert!(differing * 10 < drawn, "{differing} of the {drawn} drawn pixels differ from the sweep's own chart");
+    std::fs::remove_dir_all(&dir).ok();
+    let output = spheres(&["bench", "--sweep", "--out", dir.to_str().unwrap(), "--chart-only"]);
+    assert!(!output.status.success());
+    assert!(
+        stderr(&output).contains("results.csv") && stderr(&output).contains("spheres bench --sweep --out DIR"),
+        "{}",
+        stderr(&output)
+    );
 }
 
 #[test]
