@@ -153,6 +153,30 @@ impl BudgetController {
         self.table.error(self.point.config, self.point.scale)
     }
 
+    /// What a larger budget would buy next: of the table's points clearly
+    /// more exact than the one in force (at most [`SWITCH_GAIN`] of its
+    /// error, as a change of configuration asks), the one predicted to take
+    /// the least time, with its error and that time in ms (by the costs
+    /// learned, so `None` before the first evaluation, and where nothing is
+    /// more exact). Where a budget is left unspent, this is why: the next
+    /// step costs more than the budget.
+    pub fn next_more_exact(&self) -> Option<(Point, f64, f64)> {
+        let (unit, error) = (self.unit?, self.error()?);
+        self.table
+            .rows()
+            .filter(|row| row.flip_mean < SWITCH_GAIN * error)
+            .map(|row| {
+                let point = Point { config: row.config, scale: row.scale };
+                (point, row.flip_mean, self.predicted_ms(unit, row.config, row.scale))
+            })
+            .min_by(|a, b| a.2.total_cmp(&b.2))
+    }
+
+    /// Whether a median has been evaluated yet (before, nothing is learned).
+    pub fn evaluated(&self) -> bool {
+        self.unit.is_some()
+    }
+
     /// How many times the point changed.
     pub fn changes(&self) -> usize {
         self.changes
@@ -494,6 +518,27 @@ mod tests {
             BudgetController::new(1.0e-6, &table(), Point { config: config(Samples::Grid, 8), ..start }, (100, 100));
         run(&mut poor, 200, 0.001);
         assert_eq!(poor.point(), Point { config: config(Samples::One, 1), scale: SCALE_LIMITS.0 });
+    }
+
+    /// Where a budget settles short of the most exact point, the next more
+    /// exact one is predicted not to fit (that is why it was not taken); at
+    /// the most exact point there is none.
+    #[test]
+    fn the_next_more_exact_point_is_what_the_budget_cannot_afford() {
+        let start = Point { config: config(Samples::One, 1), scale: 1.0 };
+        let mut controller = BudgetController::new(10.0, &table(), start, (100, 100));
+        assert_eq!(controller.next_more_exact(), None, "nothing learned before the first evaluation");
+        run(&mut controller, 200, 0.001);
+        let (next, error, predicted_ms) = controller.next_more_exact().expect("the table holds more exact points");
+        assert!(
+            error < SWITCH_GAIN * controller.error().unwrap(),
+            "{next:?} at {error} against {:?}",
+            controller.point()
+        );
+        assert!(predicted_ms > AIM * 10.0, "{next:?} predicted at {predicted_ms} ms would fit the 10 ms budget");
+        let mut rich = BudgetController::new(1.0e6, &table(), start, (100, 100));
+        run(&mut rich, 200, 0.001);
+        assert_eq!(rich.next_more_exact(), None, "{:?} is the most exact", rich.point());
     }
 
     #[test]

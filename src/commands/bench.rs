@@ -109,6 +109,14 @@ fn run_budget(gpu: &Gpu, options: &Options, request: &BenchRequest, pass: &str) 
         ),
         None => println!("error: not in the error table (a start outside the budget's choices)"),
     }
+    // Why a budget is left unspent: the next step costs more.
+    match run.next {
+        Some(Some((point, error, predicted_ms))) => {
+            println!("next: {}, FLIP {error:.4}, predicted {predicted_ms:.2} ms", point.describe())
+        }
+        Some(None) => println!("next: none (the chosen point is the error table's most exact)"),
+        None => println!("next: not known (no evaluation in so few frames)"),
+    }
     println!("last half median_ms: {:.3}", run.last_half_median_ms());
     println!("median_ms_per_frame: {:.3}", run.median_ms());
     Ok(())

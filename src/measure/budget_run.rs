@@ -32,6 +32,10 @@ pub struct BudgetRun {
     pub chosen: Point,
     /// The table's error of the chosen point.
     pub error: Option<f64>,
+    /// What a larger budget would buy next, as the controller predicts it
+    /// at the end ([`BudgetController::next_more_exact`]); `None` inside
+    /// when nothing is more exact, `None` outside before any evaluation.
+    pub next: Option<Option<(Point, f64, f64)>>,
     /// Every timed frame's time, in order.
     pub times_ms: Vec<f64>,
     pub source: TimingSource,
@@ -99,6 +103,7 @@ pub fn run(
         changes,
         chosen: controller.point(),
         error: controller.error(),
+        next: controller.evaluated().then(|| controller.next_more_exact()),
         times_ms,
         source: timer.source(),
     })

@@ -38,6 +38,8 @@ pub struct PanelView<'a> {
     pub watched: Option<&'a Path>,
     /// The frame budget and the point it chose, while one is in force.
     pub budget: Option<&'a str>,
+    /// What a larger budget would buy next, once the budget knows.
+    pub budget_next: Option<&'a str>,
 }
 
 pub struct Panel {
@@ -175,8 +177,8 @@ impl Panel {
             self.frame_time_graph(ui);
             ui.separator();
             // The keys scroll when the window is too low for all of them.
-            // (The budget's line below them keeps about 60 px of the height.)
-            egui::ScrollArea::vertical().max_height((height - 280.0).max(120.0)).show(ui, |ui| {
+            // (The budget's lines below them keep about 80 px of the height.)
+            egui::ScrollArea::vertical().max_height((height - 300.0).max(120.0)).show(ui, |ui| {
                 egui::Grid::new("keys").num_columns(2).striped(true).show(ui, |ui| {
                     for spec in OPTION_SPECS {
                         ui.label(spec.key).on_hover_text(format!(
@@ -212,12 +214,18 @@ impl Panel {
                     requests.push(PanelRequest::Act(Action::ToggleBudget));
                 }
                 match view.budget {
-                    Some(budget) => {
-                        ui.label(format!("{budget} (it sets ANTIALIASING_*, SAMPLE_GRID, DEPTH and RENDER_SCALE)"))
-                    }
+                    Some(budget) => ui
+                        .label(budget)
+                        .on_hover_text("The budget sets ANTIALIASING_*, SAMPLE_GRID, DEPTH and RENDER_SCALE."),
                     None => ui.label("FRAME_BUDGET_MS = 0: the frame as set"),
                 };
             });
+            if let Some(next) = view.budget_next {
+                ui.label(next).on_hover_text(
+                    "The cheapest point of the error table clearly more exact than the chosen one, and its time \
+                     as the costs learned here predict it: the budget is left unspent where that is over it.",
+                );
+            }
         });
     }
 

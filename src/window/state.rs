@@ -278,6 +278,13 @@ impl WindowState {
         Some(format!("budget {} ms: {}, {error}", budget.budget_ms(), budget.point().describe()))
     }
 
+    /// What a larger budget would buy next, in words: why a budget may be
+    /// left unspent.
+    fn budget_next_text(&self) -> Option<String> {
+        let (point, error, predicted_ms) = self.budget.as_ref()?.next_more_exact()?;
+        Some(format!("next more exact: {} (FLIP {error:.4}) at about {predicted_ms:.1} ms", point.describe()))
+    }
+
     /// Whether the panel or the help overlay wants this event for itself.
     pub fn panel_takes(&mut self, event: &winit::event::WindowEvent) -> bool {
         match self.panel.as_mut() {
@@ -500,7 +507,7 @@ impl WindowState {
             self.budget_frame(frame_ms, window_size);
         }
         let mut requests = Vec::new();
-        let budget_text = self.budget_text();
+        let (budget_text, budget_next) = (self.budget_text(), self.budget_next_text());
         if let Some(panel) = self.panel.as_mut().filter(|panel| panel.shown()) {
             let panel_view = PanelView {
                 options: &options,
@@ -509,6 +516,7 @@ impl WindowState {
                 paused: self.clock.is_paused(),
                 watched: self.watched.as_deref(),
                 budget: budget_text.as_deref(),
+                budget_next: budget_next.as_deref(),
             };
             let gpu = &self.parts.gpu;
             requests = panel.draw(&self.window, &gpu.device, &gpu.queue, &mut encoder, &view, window_size, &panel_view);

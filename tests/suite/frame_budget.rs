@@ -110,6 +110,7 @@ fn a_large_budget_prints_a_point_render_draws_closer_to_converged_than_the_seed(
     let median: f64 = line("median_ms_per_frame: ").trim().parse().unwrap();
     assert!(median <= 2000.0 * 1.15, "{median} ms against a 2000 ms budget");
     assert!(line("error: FLIP mean ").contains("error table"), "{report}");
+    assert_eq!(line("next: "), "none (the chosen point is the error table's most exact)", "{report}");
     let dir = std::env::temp_dir().join(format!("spheres-budget-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
     let draw = |name: &str, sets: &[&str]| {
