@@ -24,6 +24,11 @@ use crate::render::{linear_to_rgba8, OffscreenRenderer, LINEAR_FORMAT};
 /// The instant whose frame the errors are measured on.
 pub const ERROR_TIME: f64 = 1.0;
 
+/// How `results.md` names the device: its first line is this prefix, the
+/// device, this end and the rest (read back by [`super::sweep_results`]).
+pub const DEVICE_PREFIX: &str = "Device: ";
+pub const DEVICE_END: &str = ". Median of ";
+
 /// One configuration of the sweep.
 #[derive(Debug, Clone)]
 pub struct SweepCase {
@@ -258,7 +263,7 @@ pub fn markdown_table(rows: &[SweepRow], device: &str, reference_grid: u32) -> S
     let frames = rows.first().map_or(0, |row| row.timing.frames);
     let _ = writeln!(
         text,
-        "Device: {device}. Median of {frames} frames after {} warm-up, timed by {}. Error at iTime = {ERROR_TIME} \
+        "{DEVICE_PREFIX}{device}{DEVICE_END}{frames} frames after {} warm-up, timed by {}. Error at iTime = {ERROR_TIME} \
          against the f64 reference with {reference_grid}×{reference_grid} samples per pixel and DEPTH 16; \
          ★ marks the Pareto front.\n",
         bench::WARM_UP_FRAMES,

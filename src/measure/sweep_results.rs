@@ -7,12 +7,7 @@ use std::path::{Path, PathBuf};
 
 use super::bench::MeasureError;
 use super::chart::{ChartPoint, Marker};
-use super::sweep;
-
-/// What `results.md` begins with, before the device's name, and what follows
-/// the name.
-const DEVICE_PREFIX: &str = "Device: ";
-const DEVICE_END: &str = ". Median of ";
+use super::sweep::{self, DEVICE_END, DEVICE_PREFIX};
 
 /// Draws `dir/tradeoff.png` again from `dir/results.csv` and
 /// `dir/results.md`; returns the chart's path.
