@@ -2,10 +2,17 @@
 //! pixel for pixel where the two have the same size (the last step of
 //! `PASS = "compute"` where the target is no storage texture it can write:
 //! the window's BGRA surface, so that a texture copy cannot do it either),
-//! filtered where they differ (`RENDER_SCALE`, from half floats).
+//! filtered where they differ (`RENDER_SCALE`, from 32-bit floats).
+//!
+//! The filters load the traced pixels and weigh them here, in f32, rather
+//! than through a sampler: 32-bit float textures filter only where an
+//! adapter offers it (WebGPU's `float32-filterable`), and half floats,
+//! which filter everywhere, round a colour by up to a sixteenth of an 8-bit
+//! level, enough to move one pixel in ten by a level on the target; FLIP
+//! counts that (320×180, one sample at scale 2: 0.0096 from half floats,
+//! 0.0076 from these, the same bytes as `SAMPLE_GRID` 2 at scale 1).
 
 @group(0) @binding(0) var traced: texture_2d<f32>;
-@group(0) @binding(1) var filtered: sampler;
 
 struct CopyUniforms {
     /// The target's size in pixels.
@@ -13,7 +20,7 @@ struct CopyUniforms {
     padding: vec2<f32>,
 }
 
-@group(0) @binding(2) var<uniform> copy: CopyUniforms;
+@group(0) @binding(1) var<uniform> copy: CopyUniforms;
 
 @vertex
 fn vs_main(@builtin(vertex_index) vertex_index: u32) -> @builtin(position) vec4<f32> {
@@ -36,10 +43,10 @@ fn fs_copy(@builtin(position) position: vec4<f32>) -> @location(0) vec4<f32> {
 
 /// Traced larger (`RENDER_SCALE` above 1): the traced pixels this pixel
 /// overlaps, each weighted by the share of this pixel it covers
-/// (`overlap`), so that the mean is centred on the pixel at every scale, not
-/// only at whole ones: at 2 exactly the four inside it, which is how the
-/// shader averages a pixel's own samples, and between 1 and 2 two or three a
-/// side, read as two bilinear samples a side (`area_taps`).
+/// (`overlaps`), so that the mean is centred on the pixel at every scale,
+/// not only at whole ones: at 2 exactly the four inside it, which is how
+/// the shader averages a pixel's own samples, and between 1 and 2 two or
+/// three a side.
 @fragment
 fn fs_supersampled(@builtin(position) position: vec4<f32>) -> @location(0) vec4<f32> {
     let traced_size = vec2<f32>(textureDimensions(traced));
@@ -48,52 +55,58 @@ fn fs_supersampled(@builtin(position) position: vec4<f32>) -> @location(0) vec4<
     // pixels; traced pixel i spans [i, i + 1).
     let low = floor(position.xy) * ratio;
     let high = min(low + ratio, traced_size);
-    let x = area_taps(low.x, high.x);
-    let y = area_taps(low.y, high.y);
-    var sum = vec4<f32>(0.0);
-    for (var i = 0u; i < 4u; i++) {
-        let tap_x = select(x.xy, x.zw, (i & 1u) == 1u);
-        let tap_y = select(y.xy, y.zw, (i & 2u) == 2u);
-        let at = vec2<f32>(tap_x.x, tap_y.x) / traced_size;
-        sum += textureSampleLevel(traced, filtered, at, 0.0) * (tap_x.y * tap_y.y);
-    }
+    let first = floor(low);
+    let sum = weighted_sum(vec2<i32>(first), overlaps(first.x, low.x, high.x), overlaps(first.y, low.y, high.y));
     return sum / ((high.x - low.x) * (high.y - low.y));
 }
 
-/// Traced smaller (or smaller along one side): bilinear samples at the
-/// pixel's four quarter points, averaged, so that a frame traced at a
-/// fraction of the size is stretched smoothly.
+/// Traced smaller (or smaller along one side): the mean of bilinear samples
+/// at the pixel's four quarter points, as a sampler would take them, so
+/// that a frame traced at a fraction of the size is stretched smoothly.
+/// The mean is separable: along each side, the mean of the two points'
+/// bilinear weights (`tents`).
 @fragment
 fn fs_stretched(@builtin(position) position: vec4<f32>) -> @location(0) vec4<f32> {
+    let traced_size = vec2<f32>(textureDimensions(traced));
+    let ratio = traced_size / copy.target_size;
+    // The quarter points in traced pixels (pixel i's centre at i + 0.5):
+    // half a traced pixel apart at most, so they meet three pixels a side.
+    let near = (position.xy - 0.25) * ratio;
+    let far = (position.xy + 0.25) * ratio;
+    let first = floor(near - 0.5);
+    let x = 0.5 * (tents(first.x, near.x) + tents(first.x, far.x));
+    let y = 0.5 * (tents(first.y, near.y) + tents(first.y, far.y));
+    return weighted_sum(vec2<i32>(first), x, y);
+}
+
+/// The 3 × 3 traced pixels from `first`, the one at (i, j) weighted by
+/// x[i] · y[j], summed; a pixel beyond the frame's edge reads the edge's (a
+/// sampler's clamp to the edge). Both filters meet at most three traced
+/// pixels a side at the scales allowed (0.25 to 2), and load all nine, with
+/// weight 0 where they meet fewer: a loop that stopped early would run as
+/// long as the longest in a SIMD lane group.
+fn weighted_sum(first: vec2<i32>, x: vec3<f32>, y: vec3<f32>) -> vec4<f32> {
+    let last = vec2<i32>(textureDimensions(traced)) - 1;
     var sum = vec4<f32>(0.0);
-    for (var i = 0u; i < 4u; i++) {
-        let quarter = vec2<f32>(f32(i & 1u), f32(i >> 1u)) * 0.5 - 0.25;
-        sum += textureSampleLevel(traced, filtered, (position.xy + quarter) / copy.target_size, 0.0);
+    for (var j = 0; j < 3; j++) {
+        for (var i = 0; i < 3; i++) {
+            let at = clamp(first + vec2<i32>(i, j), vec2<i32>(0), last);
+            sum += textureLoad(traced, at, 0) * (x[i] * y[j]);
+        }
     }
-    return sum / 4.0;
+    return sum;
 }
 
-/// Along one axis, the span [low, high) of at most two traced pixels
-/// (`RENDER_SCALE` up to 2) meets three of them at most, from the one at
-/// `floor(low)`, with the weights w0, w1, w2 their overlaps give; w1 is
-/// never 0, since the span is longer than a pixel. Two bilinear samples
-/// read the same weighted sum, with fixed work where a loop over the
-/// pixels met would run as long as the longest in a SIMD lane group: one
-/// between the first two centres carrying w0 and half of w1, one between
-/// the last two carrying the other half and w2. Returns each one's
-/// position (in traced pixels) and weight: (position, weight, position,
-/// weight).
-fn area_taps(low: f32, high: f32) -> vec4<f32> {
-    let first = floor(low);
-    let w0 = overlap(first, low, high);
-    let w1 = overlap(first + 1.0, low, high);
-    let w2 = overlap(first + 2.0, low, high);
-    let a = w0 + 0.5 * w1;
-    let b = 0.5 * w1 + w2;
-    return vec4<f32>(first + 0.5 + 0.5 * w1 / a, a, first + 1.5 + w2 / b, b);
+/// Along one side, how much of the traced pixels `first`, `first` + 1 and
+/// `first` + 2 lies in [low, high).
+fn overlaps(first: f32, low: f32, high: f32) -> vec3<f32> {
+    let starts = vec3<f32>(first, first + 1.0, first + 2.0);
+    return max(min(starts + 1.0, vec3<f32>(high)) - max(starts, vec3<f32>(low)), vec3<f32>(0.0));
 }
 
-/// How much of the traced pixel [i, i + 1) lies in [low, high).
-fn overlap(i: f32, low: f32, high: f32) -> f32 {
-    return max(min(i + 1.0, high) - max(i, low), 0.0);
+/// Along one side, the bilinear weights of a sample at `at` (in traced
+/// pixels) on the traced pixels `first`, `first` + 1 and `first` + 2.
+fn tents(first: f32, at: f32) -> vec3<f32> {
+    let centres = vec3<f32>(first, first + 1.0, first + 2.0) + 0.5;
+    return max(vec3<f32>(1.0) - abs(centres - at), vec3<f32>(0.0));
 }

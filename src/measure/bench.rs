@@ -43,7 +43,7 @@ impl Entry {
     /// The entry of the tracer the options make the window and `render`
     /// use ([`TracerKind::choose`]).
     pub fn chosen_by(options: &Options) -> Self {
-        match TracerKind::choose(options, COMPUTE_FORMAT) {
+        match TracerKind::choose(options, Target::storage(COMPUTE_FORMAT)) {
             TracerKind::AdaptiveCompute => Entry::AdaptiveCompute,
             TracerKind::Adaptive => Entry::Adaptive,
             TracerKind::Compute => Entry::Compute,

@@ -123,18 +123,23 @@ fn draw_into(pixels: &mut [u8], points: &[(&ChartPoint, f64, f64)], title: &str)
             (x, y, LABEL_CHAR_WIDTH * point.label.chars().count() as i32)
         })
         .collect();
-    for ((point, time, error), label_y) in points.iter().zip(place_labels(&anchors)) {
+    for ((point, time, error), (label_x, label_y)) in points.iter().zip(place_labels(&anchors, CHART_SIZE.0 as i32)) {
         let (colour, radius) = match point.marker {
             Marker::Front => (RED, 5),
             Marker::Other => (BLUE, 5),
             Marker::Chosen => (RGBColor(0, 150, 60), 8),
         };
         // A label moved up is tied to its dot by a thin line.
-        let leader = if label_y < LABEL_BESIDE { vec![(0, 0), (6, label_y + LABEL_LINE / 2)] } else { vec![] };
+        let leader = if label_y < LABEL_BESIDE {
+            let towards = if label_x < 0 { -6 } else { 6 };
+            vec![(0, 0), (towards, label_y + LABEL_LINE / 2)]
+        } else {
+            vec![]
+        };
         let marker = EmptyElement::at((*time, *error))
             + Circle::new((0, 0), radius, colour.filled())
             + PathElement::new(leader, colour.mix(0.5).stroke_width(1))
-            + Text::new(point.label.clone(), (8, label_y), ("sans-serif", 13).into_font().color(&BLACK));
+            + Text::new(point.label.clone(), (label_x, label_y), ("sans-serif", 13).into_font().color(&BLACK));
         chart.draw_series(std::iter::once(marker))?;
     }
     chart
@@ -153,15 +158,18 @@ const LABEL_LINE: i32 = 14;
 const LABEL_CHAR_WIDTH: i32 = 7;
 /// A label's top beside its dot, in pixels from the dot's centre.
 const LABEL_BESIDE: i32 = -5;
+/// The gap in pixels between a dot's centre and its label's near end.
+const LABEL_GAP: i32 = 8;
 /// The radius of the largest dot drawn (a chosen point's), which no label
 /// may cover.
 const DOT_RADIUS: i32 = 8;
 
-/// Where each label goes, as its top's offset in pixels from its dot, for
-/// dots at pixel `(x, y)` with labels `width` pixels wide: beside the dot,
-/// or, where that would cover a label placed before or another dot, as
-/// many lines up as it takes to be free.
-fn place_labels(anchors: &[(i32, i32, i32)]) -> Vec<i32> {
+/// Where each label goes, as its top left corner's offset in pixels from
+/// its dot, for dots at pixel `(x, y)` with labels `width` pixels wide:
+/// beside the dot, to its right, or to its left where the right would run
+/// past `right_edge`; where that would cover a label placed before or
+/// another dot, as many lines up as it takes to be free.
+fn place_labels(anchors: &[(i32, i32, i32)], right_edge: i32) -> Vec<(i32, i32)> {
     let dots: Vec<(i32, i32, i32, i32)> =
         anchors.iter().map(|&(x, y, _)| (x - DOT_RADIUS, y - DOT_RADIUS, x + DOT_RADIUS, y + DOT_RADIUS)).collect();
     let mut placed: Vec<(i32, i32, i32, i32)> = Vec::new();
@@ -169,7 +177,8 @@ fn place_labels(anchors: &[(i32, i32, i32)]) -> Vec<i32> {
         .iter()
         .enumerate()
         .map(|(index, &(x, y, width))| {
-            let left = x + 8;
+            let dx = if x + LABEL_GAP + width > right_edge { -LABEL_GAP - width } else { LABEL_GAP };
+            let left = x + dx;
             let meets = |&(l, t, r, b): &(i32, i32, i32, i32), top: i32| {
                 left < r && left + width > l && top < b && top + LABEL_LINE > t
             };
@@ -182,7 +191,7 @@ fn place_labels(anchors: &[(i32, i32, i32)]) -> Vec<i32> {
                 offset -= LABEL_LINE;
             }
             placed.push((left, y + offset, left + width, y + offset + LABEL_LINE));
-            offset
+            (dx, offset)
         })
         .collect()
 }
@@ -214,17 +223,21 @@ mod tests {
 
     /// Dots that crowd each other (the sweep's adaptive points sit at the
     /// grid's error a few pixels apart) get labels that cover none of the
-    /// other labels and dots; a lone dot keeps its label beside it.
+    /// other labels and dots; a lone dot keeps its label beside it, to its
+    /// left at the chart's right edge.
     #[test]
     fn crowded_labels_do_not_cover_each_other() {
-        let anchors = [(400, 300, 210), (404, 301, 190), (430, 299, 250), (700, 302, 120), (100, 100, 80)];
-        let offsets = place_labels(&anchors);
+        let anchors =
+            [(400, 300, 210), (404, 301, 190), (430, 299, 250), (700, 302, 120), (100, 100, 80), (1000, 500, 200)];
+        let right_edge = 1100;
+        let offsets = place_labels(&anchors, right_edge);
         let boxes: Vec<(i32, i32, i32, i32)> = anchors
             .iter()
             .zip(&offsets)
-            .map(|(&(x, y, width), offset)| (x + 8, y + offset, x + 8 + width, y + offset + LABEL_LINE))
+            .map(|(&(x, y, width), (dx, dy))| (x + dx, y + dy, x + dx + width, y + dy + LABEL_LINE))
             .collect();
         for (i, a) in boxes.iter().enumerate() {
+            assert!(a.0 >= 0 && a.2 <= right_edge, "label {i} {a:?} leaves the chart");
             for b in &boxes[i + 1..] {
                 let overlap = a.0 < b.2 && a.2 > b.0 && a.1 < b.3 && a.3 > b.1;
                 assert!(!overlap, "{a:?} and {b:?} overlap (offsets {offsets:?})");
@@ -235,7 +248,9 @@ mod tests {
                 assert!(!covered, "label {i} {a:?} covers dot {j} (offsets {offsets:?})");
             }
         }
-        assert_eq!((offsets[3], offsets[4]), (LABEL_BESIDE, LABEL_BESIDE), "the lone dots' labels stay beside");
-        assert!(offsets[..3].iter().filter(|&&offset| offset < LABEL_BESIDE).count() >= 2, "{offsets:?}");
+        let beside = (LABEL_GAP, LABEL_BESIDE);
+        assert_eq!((offsets[3], offsets[4]), (beside, beside), "the lone dots' labels stay beside");
+        assert_eq!(offsets[5], (-LABEL_GAP - 200, LABEL_BESIDE), "a label at the right edge goes to the left");
+        assert!(offsets[..3].iter().filter(|&&(_, dy)| dy < LABEL_BESIDE).count() >= 2, "{offsets:?}");
     }
 }

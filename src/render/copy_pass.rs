@@ -15,7 +15,6 @@ pub struct CopyPass {
     supersampled: wgpu::RenderPipeline,
     stretched: wgpu::RenderPipeline,
     layout: wgpu::BindGroupLayout,
-    sampler: wgpu::Sampler,
     /// The target's size, written before each draw.
     uniforms: wgpu::Buffer,
 }
@@ -31,9 +30,9 @@ pub struct CopySource {
 const UNIFORM_BYTES: u64 = 16;
 
 impl CopyPass {
-    /// Copies onto targets of `target_format` from filterable float
-    /// textures (8-bit unorm ones: the compute pass's frame, the window's
-    /// frame traced at another scale).
+    /// Copies onto targets of `target_format` from float textures, read by
+    /// loads (8-bit unorm ones: the compute pass's frame; 32-bit floats:
+    /// the frame traced at another scale).
     pub fn new(device: &wgpu::Device, target_format: wgpu::TextureFormat) -> Self {
         let visibility = wgpu::ShaderStages::FRAGMENT;
         let layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
@@ -43,7 +42,7 @@ impl CopyPass {
                     binding: 0,
                     visibility,
                     ty: wgpu::BindingType::Texture {
-                        sample_type: wgpu::TextureSampleType::Float { filterable: true },
+                        sample_type: wgpu::TextureSampleType::Float { filterable: false },
                         view_dimension: wgpu::TextureViewDimension::D2,
                         multisampled: false,
                     },
@@ -51,12 +50,6 @@ impl CopyPass {
                 },
                 wgpu::BindGroupLayoutEntry {
                     binding: 1,
-                    visibility,
-                    ty: wgpu::BindingType::Sampler(wgpu::SamplerBindingType::Filtering),
-                    count: None,
-                },
-                wgpu::BindGroupLayoutEntry {
-                    binding: 2,
                     visibility,
                     ty: wgpu::BindingType::Buffer {
                         ty: wgpu::BufferBindingType::Uniform,
@@ -81,19 +74,13 @@ impl CopyPass {
         };
         let (same_size, supersampled, stretched) =
             (pipeline("fs_copy"), pipeline("fs_supersampled"), pipeline("fs_stretched"));
-        let sampler = device.create_sampler(&wgpu::SamplerDescriptor {
-            label: Some("copy of a traced frame"),
-            mag_filter: wgpu::FilterMode::Linear,
-            min_filter: wgpu::FilterMode::Linear,
-            ..Default::default()
-        });
         let uniforms = device.create_buffer(&wgpu::BufferDescriptor {
             label: Some("copy of a traced frame"),
             size: UNIFORM_BYTES,
             usage: wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
             mapped_at_creation: false,
         });
-        Self { same_size, supersampled, stretched, layout, sampler, uniforms }
+        Self { same_size, supersampled, stretched, layout, uniforms }
     }
 
     /// The source that copies from `traced`, a view of a texture of `size`
@@ -104,8 +91,7 @@ impl CopyPass {
             layout: &self.layout,
             entries: &[
                 wgpu::BindGroupEntry { binding: 0, resource: wgpu::BindingResource::TextureView(traced) },
-                wgpu::BindGroupEntry { binding: 1, resource: wgpu::BindingResource::Sampler(&self.sampler) },
-                wgpu::BindGroupEntry { binding: 2, resource: self.uniforms.as_entire_binding() },
+                wgpu::BindGroupEntry { binding: 1, resource: self.uniforms.as_entire_binding() },
             ],
         });
         CopySource { bind_group, size }

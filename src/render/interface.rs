@@ -42,11 +42,13 @@ pub const BINDINGS: [Binding; 7] =
 pub const COMPUTE_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba8Unorm;
 
 /// What a frame traced at a `RENDER_SCALE` other than 1 is drawn into
-/// before it is filtered onto the target: unclamped half floats, so that
+/// before it is filtered onto the target: unclamped 32-bit floats, so that
 /// the filter averages the shader's values as a pixel's own samples are
 /// averaged (a white wall's highlights above 1 included) and the frame is
-/// rounded to 8 bits once, on the target.
-pub const SCALED_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba16Float;
+/// rounded to 8 bits once, on the target. Half floats rounded the colours
+/// first, by enough to move a tenth of the pixels by a level
+/// (`shaders/copy.wgsl`).
+pub const SCALED_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba32Float;
 
 /// The WGSL name of a storage format the compute entry points can write:
 /// [`COMPUTE_FORMAT`], as the shader declares `compute_target`, or
@@ -55,7 +57,7 @@ pub const SCALED_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba16Float;
 pub fn compute_storage_name(format: wgpu::TextureFormat) -> Option<&'static str> {
     match format {
         COMPUTE_FORMAT => Some("rgba8unorm"),
-        SCALED_FORMAT => Some("rgba16float"),
+        SCALED_FORMAT => Some("rgba32float"),
         _ => None,
     }
 }

@@ -73,14 +73,16 @@ pub enum TracerKind {
 
 impl TracerKind {
     /// The tracer for `options` (their `PASS` already resolved: "auto" is
-    /// taken as the fragment pass) drawing onto `target_format`. The
-    /// 32-bit float target always gets a fragment pass: it exists to see the
-    /// shader's values exactly, which no compute format holds; the half
-    /// floats of a scaled frame ([`super::interface::SCALED_FORMAT`]) the
-    /// compute pass writes.
-    pub fn choose(options: &Options, target_format: wgpu::TextureFormat) -> Self {
-        let full_floats = target_format.block_copy_size(None).is_some_and(|bytes| bytes > 8);
-        let compute = options.pass == TracePass::Compute && !full_floats;
+    /// taken as the fragment pass) drawing onto `target`. A 32-bit float
+    /// target that the compute pass cannot write (the offscreen
+    /// `LINEAR_FORMAT` one, which exists to see the shader's values
+    /// exactly) gets a fragment pass, since compute would reach it through
+    /// an 8-bit texture; the scaled frame
+    /// ([`super::interface::SCALED_FORMAT`]) the compute pass writes
+    /// itself, unrounded.
+    pub fn choose(options: &Options, target: Target) -> Self {
+        let full_floats = target.format.block_copy_size(None).is_some_and(|bytes| bytes > 8);
+        let compute = options.pass == TracePass::Compute && (!full_floats || target.takes_compute_writes());
         match (adapts(options), compute) {
             (true, true) => Self::AdaptiveCompute,
             (true, false) => Self::Adaptive,
@@ -130,7 +132,7 @@ impl RenderPlan {
     /// The plan for `options` (their `PASS` resolved) onto `target` on
     /// `device`.
     pub fn new(device: &wgpu::Device, target: Target, options: &Options) -> Self {
-        let tracer = TracerKind::choose(options, target.format);
+        let tracer = TracerKind::choose(options, target);
         let sharing = match tracer {
             TracerKind::Adaptive => Some(FullPathSharing::for_device(device)),
             // The compute form lists the full path's pixels instead.

@@ -188,7 +188,7 @@ impl Tracer for Renderer {
         timestamps: Option<PassTimestamps<'_>>,
     ) {
         // The plan decides, not the rounded size: a scale a hair from 1 can
-        // round to the target's size, and its tracer still draws half floats.
+        // round to the target's size, and its tracer still draws 32-bit floats.
         if self.plan.target == self.target {
             self.tracer.encode(queue, encoder, target, inputs, timestamps);
         } else {

@@ -1,5 +1,5 @@
 //! `RENDER_SCALE`: the frame traced at a fraction (or a multiple) of the
-//! target's pixels into a half-float texture of its own ([`SCALED_FORMAT`]),
+//! target's pixels into a 32-bit float texture of its own ([`SCALED_FORMAT`]),
 //! then filtered onto the target by the copy pass ([`CopyPass`],
 //! `fs_supersampled` or `fs_stretched` in `shaders/copy.wgsl`). The
 //! [`super::Renderer`] does it, so the window, `render`, `record` and

@@ -11,7 +11,7 @@ use std::sync::LazyLock;
 use crate::common::gpu;
 use spheres::budget::INSTANTS;
 use spheres::budget::{Config, ErrorTable, Point, Samples};
-use spheres::config::Options;
+use spheres::config::{Options, TracePass};
 use spheres::measure::compare::compare;
 use spheres::measure::error_table::{error_at, reference};
 use spheres::render::OffscreenRenderer;
@@ -88,6 +88,28 @@ fn one_sample_a_pixel_comes_closer_to_converged_with_every_scale_above_one() {
         eprintln!("1 spp, DEPTH 16 at scale {scale}: FLIP {error:.5} (at 1: {unscaled:.5})");
         assert!(error < previous, "scale {scale}: FLIP {error:.5}, not below {previous:.5} of the scale before");
         previous = error;
+    }
+}
+
+/// One sample a pixel at scale 2 traces the 2 × 2 grid of `SAMPLE_GRID` 2
+/// (the traced pixels' centres are its samples) and the filter averages
+/// the four as the shader averages a pixel's samples: the same bytes,
+/// through either pass. With the traced frame in half floats a tenth of the
+/// pixels came out a level apart, and the table's error of the scaled
+/// frame was 0.0096 where the grid's is 0.0076.
+#[test]
+fn one_sample_at_scale_two_draws_the_bytes_of_a_two_by_two_grid() {
+    let gpu = gpu();
+    for pass in [TracePass::Fragment, TracePass::Compute] {
+        let frame = |options: Options| {
+            let mut renderer = OffscreenRenderer::new(&gpu, &options, (320, 180)).unwrap();
+            renderer.render(&gpu, INSTANTS[0], [0.0; 4]).unwrap()
+        };
+        let base = Options { depth: 16, pass, ..Options::default() };
+        let scaled = frame(Options { antialiasing_enabled: false, render_scale: 2.0, ..base });
+        let grid = frame(Options { sample_grid: 2, ..base });
+        let differing = scaled.pixels().zip(grid.pixels()).filter(|(a, b)| a != b).count();
+        assert_eq!(differing, 0, "{pass:?}: {differing} pixels differ: {}", compare(&grid, &scaled, 2));
     }
 }
 
