@@ -70,7 +70,8 @@ fn fs_stretched(@builtin(position) position: vec4<f32>) -> @location(0) vec4<f32
     let traced_size = vec2<f32>(textureDimensions(traced));
     let ratio = traced_size / copy.target_size;
     // The quarter points in traced pixels (pixel i's centre at i + 0.5):
-    // half a traced pixel apart at most, so they meet three pixels a side.
+    // half a pixel of the target apart, so at most one traced pixel along a
+    // side traced up to twice as large, and they meet three pixels a side.
     let near = (position.xy - 0.25) * ratio;
     let far = (position.xy + 0.25) * ratio;
     let first = floor(near - 0.5);
@@ -91,7 +92,10 @@ fn weighted_sum(first: vec2<i32>, x: vec3<f32>, y: vec3<f32>) -> vec4<f32> {
     for (var j = 0; j < 3; j++) {
         for (var i = 0; i < 3; i++) {
             let at = clamp(first + vec2<i32>(i, j), vec2<i32>(0), last);
-            sum += textureLoad(traced, at, 0) * (x[i] * y[j]);
+            let weight = x[i] * y[j];
+            // Not multiplied where the weight is 0: 0 · NaN would carry a
+            // broken traced pixel (a --shader's) into its neighbours.
+            sum += select(vec4<f32>(0.0), textureLoad(traced, at, 0) * weight, weight > 0.0);
         }
     }
     return sum;

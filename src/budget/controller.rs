@@ -158,8 +158,10 @@ impl BudgetController {
     /// error, as a change of configuration asks), the one predicted to take
     /// the least time, with its error and that time in ms (by the costs
     /// learned, so `None` before the first evaluation, and where nothing is
-    /// more exact). Where a budget is left unspent, this is why: the next
-    /// step costs more than the budget.
+    /// more exact). Where a budget is left unspent, this is most likely
+    /// why: the next measured step costs more than the budget (a scale
+    /// between the table's rows, which the controller also draws, is not
+    /// counted here).
     pub fn next_more_exact(&self) -> Option<(Point, f64, f64)> {
         let (unit, error) = (self.unit?, self.error()?);
         self.table

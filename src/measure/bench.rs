@@ -172,7 +172,7 @@ pub enum MeasureError {
     Write { path: String, reason: std::io::Error },
     #[error("cannot draw the chart {path}: {message}")]
     Chart { path: String, message: String },
-    #[error("cannot read {path}: {reason} (a sweep writes it: spheres bench --sweep --out DIR)")]
+    #[error("cannot read {path}: {reason}")]
     Read { path: String, reason: String },
 }
 

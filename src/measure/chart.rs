@@ -48,8 +48,9 @@ pub enum ChartError {
     Write(String),
 }
 
-/// The chart's size in pixels.
+/// The chart's size in pixels, and the margin around its drawing.
 const CHART_SIZE: (u32, u32) = (1100, 700);
+const CHART_MARGIN: u32 = 20;
 
 impl<E: std::error::Error + Send + Sync> From<DrawingAreaErrorKind<E>> for ChartError {
     fn from(error: DrawingAreaErrorKind<E>) -> Self {
@@ -93,7 +94,7 @@ fn draw_into(pixels: &mut [u8], points: &[(&ChartPoint, f64, f64)], title: &str)
     root.fill(&WHITE)?;
     let mut chart = ChartBuilder::on(&root)
         .caption(title, ("sans-serif", 20))
-        .margin(20)
+        .margin(CHART_MARGIN)
         .x_label_area_size(50)
         .y_label_area_size(70)
         .build_cartesian_2d(
@@ -123,11 +124,13 @@ fn draw_into(pixels: &mut [u8], points: &[(&ChartPoint, f64, f64)], title: &str)
             (x, y, LABEL_CHAR_WIDTH * point.label.chars().count() as i32)
         })
         .collect();
-    for ((point, time, error), (label_x, label_y)) in points.iter().zip(place_labels(&anchors, CHART_SIZE.0 as i32)) {
+    for ((point, time, error), (label_x, label_y)) in
+        points.iter().zip(place_labels(&anchors, (CHART_SIZE.0 - CHART_MARGIN) as i32))
+    {
         let (colour, radius) = match point.marker {
             Marker::Front => (RED, 5),
             Marker::Other => (BLUE, 5),
-            Marker::Chosen => (RGBColor(0, 150, 60), 8),
+            Marker::Chosen => (RGBColor(0, 150, 60), DOT_RADIUS),
         };
         // A label moved up is tied to its dot by a thin line.
         let leader = if label_y < LABEL_BESIDE {

@@ -23,7 +23,8 @@ pub fn redraw_chart(dir: &Path) -> Result<PathBuf, MeasureError> {
 }
 
 fn read(path: &Path) -> Result<String, MeasureError> {
-    std::fs::read_to_string(path).map_err(|error| unreadable(path, error.to_string()))
+    std::fs::read_to_string(path)
+        .map_err(|error| unreadable(path, format!("{error} (a sweep writes it: spheres bench --sweep --out DIR)")))
 }
 
 fn unreadable(path: &Path, reason: String) -> MeasureError {

@@ -68,7 +68,7 @@ impl OffscreenRenderer {
     }
 
     /// `source` into a target of `format`: [`OFFSCREEN_FORMAT`] or
-    /// [`LINEAR_FORMAT`] (which always gets the fragment pass, see
+    /// [`LINEAR_FORMAT`] (an attachment only, so it gets the fragment pass, see
     /// [`Renderer::new`]).
     pub fn with_shader(
         gpu: &Gpu,

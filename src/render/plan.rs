@@ -74,11 +74,11 @@ pub enum TracerKind {
 impl TracerKind {
     /// The tracer for `options` (their `PASS` already resolved: "auto" is
     /// taken as the fragment pass) drawing onto `target`. A 32-bit float
-    /// target that the compute pass cannot write (the offscreen
-    /// `LINEAR_FORMAT` one, which exists to see the shader's values
-    /// exactly) gets a fragment pass, since compute would reach it through
-    /// an 8-bit texture; the scaled frame
-    /// ([`super::interface::SCALED_FORMAT`]) the compute pass writes
+    /// target without storage usage (the offscreen `LINEAR_FORMAT` one,
+    /// which exists to see the shader's values exactly) gets a fragment
+    /// pass, since compute would reach it through its own 8-bit texture; a
+    /// storage one, as the scaled frame
+    /// ([`super::interface::SCALED_FORMAT`]) is, the compute pass writes
     /// itself, unrounded.
     pub fn choose(options: &Options, target: Target) -> Self {
         let full_floats = target.format.block_copy_size(None).is_some_and(|bytes| bytes > 8);
@@ -253,5 +253,31 @@ impl RenderPlan {
         } else {
             changes.join(", ")
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::render::interface::SCALED_FORMAT;
+    use crate::render::LINEAR_FORMAT;
+
+    /// Compute writes the targets it can write as they are (the 8-bit
+    /// storage ones and the scaled frame's 32-bit floats); a 32-bit float
+    /// target it cannot write keeps the fragment pass, which draws the
+    /// shader's values into it unrounded.
+    #[test]
+    fn compute_takes_the_targets_it_writes_and_no_float_target_it_would_round() {
+        let compute = Options { pass: TracePass::Compute, ..Options::default() };
+        let adaptive = Options { antialiasing_mode: AntialiasingMode::Adaptive, ..compute };
+        for (options, on_compute) in [(compute, TracerKind::Compute), (adaptive, TracerKind::AdaptiveCompute)] {
+            assert_eq!(TracerKind::choose(&options, Target::storage(SCALED_FORMAT)), on_compute);
+            assert_eq!(TracerKind::choose(&options, Target::storage(COMPUTE_FORMAT)), on_compute);
+            assert_eq!(TracerKind::choose(&options, Target::attachment(COMPUTE_FORMAT)), on_compute);
+        }
+        assert_eq!(TracerKind::choose(&compute, Target::attachment(LINEAR_FORMAT)), TracerKind::Fragment);
+        assert_eq!(TracerKind::choose(&adaptive, Target::attachment(LINEAR_FORMAT)), TracerKind::Adaptive);
+        let fragment = Options { pass: TracePass::Fragment, ..Options::default() };
+        assert_eq!(TracerKind::choose(&fragment, Target::storage(SCALED_FORMAT)), TracerKind::Fragment);
     }
 }

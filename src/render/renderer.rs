@@ -147,11 +147,17 @@ impl Renderer {
 /// What the tracer draws onto for `options`: the renderer's target, or at
 /// a `RENDER_SCALE` other than 1 the scaled frame ([`SCALED_FORMAT`]).
 fn frame_target(target: Target, options: &Options) -> Target {
-    if options.render_scale == 1.0 {
-        target
-    } else {
+    if traces_scaled(options) {
         Target::storage(SCALED_FORMAT)
+    } else {
+        target
     }
+}
+
+/// Whether `options` trace a frame of their own at a `RENDER_SCALE` other
+/// than 1, filtered onto the target.
+fn traces_scaled(options: &Options) -> bool {
+    options.render_scale != 1.0
 }
 
 /// Builds `plan`'s tracer and logs one line that says what, why and how
@@ -187,9 +193,11 @@ impl Tracer for Renderer {
         inputs: &FrameInputs,
         timestamps: Option<PassTimestamps<'_>>,
     ) {
-        // The plan decides, not the rounded size: a scale a hair from 1 can
-        // round to the target's size, and its tracer still draws 32-bit floats.
-        if self.plan.target == self.target {
+        // The scale decides, not the rounded size: a scale a hair from 1 can
+        // round to the target's size, and its tracer still draws 32-bit
+        // floats; nor the plan's target, which a caller's own 32-bit float
+        // storage target would equal.
+        if !traces_scaled(&self.options) {
             self.tracer.encode(queue, encoder, target, inputs, timestamps);
         } else {
             let traced = traced_size(inputs.size, self.options.render_scale);

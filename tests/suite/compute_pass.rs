@@ -54,7 +54,7 @@ fn one_compute_renderer_follows_the_frame_size() {
 /// The offscreen target takes storage writes, so `render` gets the frame
 /// without the copy; through the copy onto a render attachment it is the
 /// same to the bit, and the fragment pass's within a level, at a render
-/// scale too (where compute writes the half-float scaled frame).
+/// scale too (where compute writes the 32-bit float scaled frame).
 #[test]
 fn the_direct_write_and_the_copy_draw_the_same_bytes() {
     let gpu = gpu();
@@ -76,7 +76,7 @@ fn the_direct_write_and_the_copy_draw_the_same_bytes() {
         let through_copy = direct.render_tracer(&gpu, &mut copied, &inputs).expect("a frame");
         assert!(gpu.take_errors().is_empty());
         assert_eq!(largest_difference(&written, &through_copy), 0, "{size:?}");
-        // The scaled frame, written by compute in half floats, is the
+        // The scaled frame, written by compute in 32-bit floats, is the
         // fragment pass's.
         let fragment = render(&gpu, &Options { pass: TracePass::Fragment, ..options }, size, 1.0, 0.0);
         assert!(largest_difference(&written, &fragment) <= 1, "{size:?} against the fragment pass");
@@ -116,7 +116,7 @@ fn auto_keeps_its_choice_while_pass_stays_auto_and_chooses_again_after() {
 }
 
 /// A scale a hair from 1 rounds to the target's own size; its tracer was
-/// built for the half-float scaled frame and still draws into that, then
+/// built for the 32-bit float scaled frame and still draws into that, then
 /// copies it pixel for pixel: the scale-1 frame within a level, through
 /// either pass, and no wgpu error.
 #[test]
