@@ -24,6 +24,12 @@ use crate::render::{linear_to_rgba8, OffscreenRenderer, LINEAR_FORMAT};
 /// The instant whose frame the errors are measured on.
 pub const ERROR_TIME: f64 = 1.0;
 
+/// The files a sweep writes into its folder: the table, the CSV and the
+/// chart (read back by [`super::sweep_results`]).
+pub const TABLE_FILE: &str = "results.md";
+pub const CSV_FILE: &str = "results.csv";
+pub const CHART_FILE: &str = "tradeoff.png";
+
 /// How `results.md` names the device: its first line is this prefix, the
 /// device, this end and the rest (read back by [`super::sweep_results`]).
 pub const DEVICE_PREFIX: &str = "Device: ";
@@ -218,8 +224,8 @@ pub fn write_outputs(
         move |reason| MeasureError::Write { path, reason }
     };
     std::fs::create_dir_all(dir).map_err(failed(dir))?;
-    let markdown = dir.join("results.md");
-    let csv = dir.join("results.csv");
+    let markdown = dir.join(TABLE_FILE);
+    let csv = dir.join(CSV_FILE);
     std::fs::write(&markdown, markdown_table(rows, device, reference_grid)).map_err(failed(&markdown))?;
     std::fs::write(&csv, csv_text(rows)).map_err(failed(&csv))?;
     let chart_path = draw_chart(dir, &chart_points(rows), device)?;
@@ -229,7 +235,7 @@ pub fn write_outputs(
 /// Draws `points`, measured on `device`, into `dir/tradeoff.png`; returns
 /// its path.
 pub fn draw_chart(dir: &Path, points: &[ChartPoint], device: &str) -> Result<PathBuf, MeasureError> {
-    let path = dir.join("tradeoff.png");
+    let path = dir.join(CHART_FILE);
     chart::draw(&path, points, &format!("Speed against accuracy — {device}"))
         .map_err(|error| MeasureError::Chart { path: path.display().to_string(), message: error.to_string() })?;
     Ok(path)

@@ -7,15 +7,14 @@ use std::path::{Path, PathBuf};
 
 use super::bench::MeasureError;
 use super::chart::{ChartPoint, Marker};
-use super::sweep::{self, DEVICE_END, DEVICE_PREFIX};
+use super::sweep::{self, CSV_FILE, DEVICE_END, DEVICE_PREFIX, TABLE_FILE};
 
 /// Draws `dir/tradeoff.png` again from `dir/results.csv` and
 /// `dir/results.md`; returns the chart's path.
 pub fn redraw_chart(dir: &Path) -> Result<PathBuf, MeasureError> {
-    let csv = read(&dir.join("results.csv"))?;
-    let markdown_path = dir.join("results.md");
-    let markdown = read(&markdown_path)?;
-    let points = chart_points(&csv).map_err(|reason| unreadable(&dir.join("results.csv"), reason))?;
+    let (csv_path, markdown_path) = (dir.join(CSV_FILE), dir.join(TABLE_FILE));
+    let (csv, markdown) = (read(&csv_path)?, read(&markdown_path)?);
+    let points = chart_points(&csv).map_err(|reason| unreadable(&csv_path, reason))?;
     let device = device(&markdown).ok_or_else(|| {
         unreadable(&markdown_path, format!("its first line does not begin with \"{DEVICE_PREFIX}NAME{DEVICE_END}\""))
     })?;
