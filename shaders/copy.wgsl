@@ -12,15 +12,11 @@
 //! counts that (320×180, one sample at scale 2: 0.0096 from half floats,
 //! 0.0076 from these, the same bytes as `SAMPLE_GRID` 2 at scale 1).
 
-@group(0) @binding(0) var traced: texture_2d<f32>;
-
 struct CopyUniforms {
     /// The target's size in pixels.
     target_size: vec2<f32>,
     padding: vec2<f32>,
 }
-
-@group(0) @binding(1) var<uniform> copy: CopyUniforms;
 
 @vertex
 fn vs_main(@builtin(vertex_index) vertex_index: u32) -> @builtin(position) vec4<f32> {

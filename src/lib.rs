@@ -9,6 +9,7 @@
 //! | 1 | [`config`] | the options (one table), the TOML file, `--set`, live watching |
 //! | 1 | [`gpu`] | adapter and device, with errors a user can act on |
 //! | 1 | [`font`] | the system font the chart and the panel draw with |
+//! | 1 | [`statistics`] | the median of frame times |
 //! | 2 | [`budget`] | the frame budget: points of the trade, their errors, the controller |
 //! | 2 | [`render`] | the tracers, the renderer, offscreen frames, accumulation |
 //! | 3 | [`measure`] | the benchmark and its sweep, the f64 reference, frame comparison |
@@ -30,5 +31,6 @@ pub mod gpu;
 pub mod measure;
 pub mod output;
 pub mod render;
+pub mod statistics;
 pub mod web;
 pub mod window;

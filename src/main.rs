@@ -283,7 +283,7 @@ fn main() -> ExitCode {
         Some(Command::ExampleConfig(args)) => {
             print_text(&if args.markdown { config::markdown_table() } else { config::example_config() })
         }
-        Some(Command::Shader) => print_text(spheres::render::shader::raytracer_wgsl()),
+        Some(Command::Shader) => print_text(&spheres::render::WgslSource::embedded().listing()),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

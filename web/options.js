@@ -409,17 +409,19 @@ function checkedState(site, search) {
     }
   }
   const values = builder.finish();
-  if (values.PASS === 'compute') {
-    throw new PageError('URL parameter PASS: the page always draws the fragment pass; leave PASS out ' +
-      '(or write auto or fragment)');
+  // Values the page cannot draw, with why.
+  for (const [key, refused] of Object.entries(site.decisions.refusals)) {
+    if (Object.hasOwn(refused, values[key])) {
+      throw new PageError(refused[values[key]]);
+    }
   }
   // The pipeline constants: each `reaches: Constant` key under its own
-  // name (a boolean as 0 or 1, a choice as its index), then the internal ones.
+  // name, a boolean or a choice as the number site.json gives its value,
+  // then the internal ones.
   const constants = {};
   for (const option of site.options.filter((candidate) => candidate.reach === 'constant')) {
     const value = values[option.key];
-    constants[option.key] = option.kind === 'boolean' ? Number(value)
-      : option.kind === 'choice' ? option.choices.indexOf(value) : value;
+    constants[option.key] = option.constantValues ? option.constantValues[String(value)] : value;
   }
   Object.assign(constants, site.internalConstants);
   // The live block: one f32 for each `reaches: Uniform` key, in table order.
@@ -427,11 +429,12 @@ function checkedState(site, search) {
   site.options.filter((option) => option.reach === 'uniform').forEach((option, index) => {
     live[index] = values[option.key];
   });
-  const adaptive = values.ANTIALIASING_ENABLED && values.SAMPLE_GRID === 0 && values.ANTIALIASING_MODE === 'adaptive';
+  // The tracer, as the native plan chooses it for these values.
+  const tracer = site.decisions.tracer;
   return {
     constants,
     live: Array.from(live),
-    tracer: adaptive ? 'adaptive' : 'grid',
+    tracer: tracer.byValues[JSON.stringify(tracer.keys.map((key) => values[key]))],
     time,
     mouse,
     mouseMode: values.MOUSE_MODE,

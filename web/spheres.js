@@ -3,9 +3,11 @@
 // `spheres serve` serves the same files).
 //
 // The page loads raytracer.wgsl (the parts the native app is built from,
-// concatenated) and site.json (the option table and the GPU interface of
-// src/render/interface.rs: the uniform block's layout, the passes, their
-// targets, formats and bindings), checks its URL's options itself
+// concatenated, with the bindings' declarations) and site.json (the option
+// table, the decisions the native app takes from the options, and the GPU
+// interface it builds from: the uniform block's layout, the bindings'
+// layouts, the textures between the passes, each tracer's passes with
+// their attachments and depth tests), checks its URL's options itself
 // (options.js, tested against the Rust checker) and draws the shader's
 // full-screen passes with Shadertoy's inputs fed as the native host feeds
 // them: resolution in physical pixels, time reduced modulo 2π, iMouse with
@@ -123,8 +125,7 @@ class PassTimer {
     if (this.times.length === 0) {
       return null;
     }
-    const sorted = [...this.times].sort((a, b) => a - b);
-    return sorted[Math.floor(sorted.length / 2)];
+    return median([...this.times].sort((a, b) => a - b));
   }
 }
 
@@ -199,31 +200,41 @@ async function loadShader(device) {
 async function createPasses(device, module, site, state, format, cpu) {
   const gpu = site.interface;
   const constants = { ...state.constants, [site.cpuAdapterConstant]: cpu ? 1 : 0 };
-  // The marks' depth test: written everywhere by one pass, tested by a later.
-  const depthStencil = {
-    written: { format: gpu.formats.marks, depthWriteEnabled: true, depthCompare: 'always' },
-    kept: { format: gpu.formats.marks, depthWriteEnabled: false, depthCompare: 'less' },
-  };
   try {
-    return await Promise.all(gpu.passes[state.tracer].map(async (pass) => ({
-      ...pass,
-      pipeline: await device.createRenderPipelineAsync({
-        label: pass.entry,
-        layout: 'auto',
-        vertex: { module, entryPoint: gpu.vertexEntry, constants },
-        fragment: {
-          module,
-          entryPoint: pass.entry,
-          constants,
-          targets: [{ format: pass.target === 'probes' ? gpu.formats.probes : format }],
-        },
-        primitive: { topology: 'triangle-list' },
-        depthStencil: pass.marks ? depthStencil[pass.marks] : undefined,
-      }),
-    })));
+    return await Promise.all(gpu.tracers[state.tracer].map(async (pass) => {
+      const entries = pass.bindings.map(({ slot }) => layoutEntry(gpu.bindings.find((b) => b.binding === slot)));
+      const layout = device.createBindGroupLayout({ label: pass.entry, entries });
+      const onto = pass.onto === 'frame' ? format : gpu.textures[pass.onto].format;
+      return {
+        ...pass,
+        layout,
+        pipeline: await device.createRenderPipelineAsync({
+          label: pass.entry,
+          layout: device.createPipelineLayout({ bindGroupLayouts: [layout] }),
+          vertex: { module, entryPoint: gpu.vertexEntry, constants },
+          fragment: { module, entryPoint: pass.entry, constants, targets: [{ format: onto }] },
+          primitive: { topology: 'triangle-list' },
+          depthStencil: pass.depthStencil ?? undefined,
+        }),
+      };
+    }));
   } catch (error) {
     throw new Error(`WebGPU refused the pipeline: ${error.message}`);
   }
+}
+
+// A binding's GPUBindGroupLayoutEntry as site.json writes it, its stages'
+// names as GPUShaderStage flags.
+function layoutEntry(binding) {
+  const { variable, resource, visibility, ...entry } = binding;
+  return { ...entry, visibility: visibility.reduce((flags, stage) => flags | GPUShaderStage[stage.toUpperCase()], 0) };
+}
+
+// The median of sorted values, by the native app's rule (src/statistics.rs):
+// the middle one, or the mean of the two in the middle.
+function median(sorted) {
+  const middle = Math.floor(sorted.length / 2);
+  return sorted.length % 2 === 1 ? sorted[middle] : (sorted[middle - 1] + sorted[middle]) / 2;
 }
 
 // Everything one frame needs besides its target.
@@ -249,33 +260,30 @@ class Raytracer {
     this.size = [0, 0];
   }
 
-  // The textures between the passes (the probes and the marks, where the
-  // passes use them) and each pass's bind group, for `size`. One bind group
-  // per pipeline: their 'auto' layouts are their own.
+  // The textures between the passes that the passes use (site.json's
+  // textures, with the usages the native app gives them) and each pass's
+  // bind group, for `size`.
   resize(size) {
     if (size[0] === this.size[0] && size[1] === this.size[1]) {
       return;
     }
     this.size = size;
-    const uses = new Set(this.passes.flatMap((pass) => [pass.target, pass.marks ? 'marks' : null]));
+    const uses = new Set(this.passes.flatMap((pass) => [pass.onto, pass.depthAttachment?.texture,
+      ...pass.bindings.map(({ resource }) => resource)]));
     const views = {};
-    if (uses.has('probes')) {
-      // Drawn into by one pass and read by a later one as a read-only
-      // storage texture (see `probes` in the shader).
-      const usage = GPUTextureUsage.RENDER_ATTACHMENT | GPUTextureUsage.STORAGE_BINDING;
-      views.probes = this.device.createTexture({ size, format: this.gpu.formats.probes, usage }).createView();
-    }
-    if (uses.has('marks')) {
-      const usage = GPUTextureUsage.RENDER_ATTACHMENT | GPUTextureUsage.TEXTURE_BINDING;
-      views.marks = this.device.createTexture({ size, format: this.gpu.formats.marks, usage }).createView();
+    for (const [name, texture] of Object.entries(this.gpu.textures)) {
+      if (uses.has(name)) {
+        const usage = texture.usage.reduce((flags, name) => flags | GPUTextureUsage[name], 0);
+        views[name] = this.device.createTexture({ size, format: texture.format, usage }).createView();
+      }
     }
     this.views = views;
     this.bindGroups = this.passes.map((pass) => this.device.createBindGroup({
-      layout: pass.pipeline.getBindGroupLayout(0),
-      entries: [
-        { binding: this.gpu.uniformSlot, resource: { buffer: this.uniforms } },
-        ...pass.reads.map(({ slot, resource }) => ({ binding: slot, resource: views[resource] })),
-      ],
+      layout: pass.layout,
+      entries: pass.bindings.map(({ slot, resource }) => ({
+        binding: slot,
+        resource: resource === 'frameUniforms' ? { buffer: this.uniforms } : views[resource],
+      })),
     }));
   }
 
@@ -297,20 +305,16 @@ class Raytracer {
   encode(encoder, view, size, time, mouse) {
     this.writeUniforms(size, time, mouse);
     this.resize(size);
-    const depthAttachments = {
-      written: { view: this.views.marks, depthLoadOp: 'clear', depthClearValue: 1, depthStoreOp: 'store' },
-      kept: { view: this.views.marks, depthReadOnly: true },
-    };
-    this.passes.forEach(({ pipeline, target, marks }, index) => {
+    this.passes.forEach(({ pipeline, onto, colorLoadOp, depthAttachment }, index) => {
+      const { texture, ...depth } = depthAttachment || {};
       const pass = encoder.beginRenderPass({
         colorAttachments: [{
-          view: target === 'probes' ? this.views.probes : view,
-          // The full path draws only where the cheap half left it work.
-          loadOp: marks === 'kept' ? 'load' : 'clear',
+          view: onto === 'frame' ? view : this.views[onto],
+          loadOp: colorLoadOp,
           storeOp: 'store',
           clearValue: [0, 0, 0, 1],
         }],
-        depthStencilAttachment: marks ? depthAttachments[marks] : undefined,
+        depthStencilAttachment: depthAttachment ? { ...depth, view: this.views[texture] } : undefined,
         timestampWrites: this.timer ? this.timer.passWrites(index, this.passes.length) : undefined,
       });
       pass.setPipeline(pipeline);
@@ -534,8 +538,7 @@ function animate(device, raytracer, format, site, state, rebuild) {
     if (now - shownAt > 500) {
       shownAt = now;
       const gpuMs = raytracer.timer ? raytracer.timer.medianMs() : null;
-      const sorted = [...intervals].sort((a, b) => a - b);
-      const intervalMs = sorted[Math.floor(sorted.length / 2)];
+      const intervalMs = median([...intervals].sort((a, b) => a - b));
       const timing = gpuMs === null
         ? `${intervalMs.toFixed(1)} ms per frame (time between frames; this browser has no GPU timestamps)`
         : `${gpuMs.toFixed(2)} ms GPU per frame, ${intervalMs.toFixed(1)} ms between frames`;
@@ -558,7 +561,7 @@ async function main() {
   const still = state.time !== null;
   // Frames read back into a 2D canvas are drawn in the 8-bit RGBA format of
   // the native app's PNGs, whose bytes ImageData takes as they are.
-  const format = still || state.present === 'copy' ? site.interface.formats.frame : navigator.gpu.getPreferredCanvasFormat();
+  const format = still || state.present === 'copy' ? site.interface.frameFormat : navigator.gpu.getPreferredCanvasFormat();
   const module = await loadShader(device);
   const rebuild = (wanted) => createPasses(device, module, site, wanted, format, cpu);
   const raytracer = new Raytracer(device, site, state, await rebuild(state), timestamps ? new PassTimer(device) : null);

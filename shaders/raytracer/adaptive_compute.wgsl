@@ -7,9 +7,6 @@
 // listing the others, then the full path over that list alone, dispatched
 // indirectly, so that every invocation of a warp traces eight samples.
 
-/// Pass 1's target in the compute form.
-@group(0) @binding(3) var probe_target: texture_storage_2d<rgba32uint, write>;
-
 /// The pixels that need the full path, and the indirect dispatch over them:
 /// (x, y, z) workgroups for `cs_resolve_full`, in rows of x workgroups (no
 /// dispatch may have more than 65535 in one direction) that the listing
@@ -25,7 +22,6 @@ struct FullPathList {
     count: atomic<u32>,
     pixels: array<u32>,
 }
-@group(0) @binding(4) var<storage, read_write> full_path: FullPathList;
 
 struct ListedPixels {
     groups_x: u32,
@@ -34,7 +30,6 @@ struct ListedPixels {
     count: u32,
     pixels: array<u32>,
 }
-@group(0) @binding(5) var<storage, read> listed: ListedPixels;
 
 /// Invocations per workgroup of `cs_resolve_full`.
 const FULL_PATH_GROUP: u32 = 64u;

@@ -92,12 +92,6 @@ fn fs_probe(vertex: FullScreenVertex) -> @location(0) vec4<u32> {
     return probe_pixel(shadertoy_coord(vertex.position), vertex_constants(vertex));
 }
 
-/// Pass 1's results, read by pass 2 at the same pixels: as a read-only
-/// storage texture, whose loads lavapipe makes with 4 % fewer instructions
-/// of the adaptive frame than a sampled texture's (the time a load takes
-/// is much the same).
-@group(0) @binding(2) var probes: texture_storage_2d<rgba32uint, read>;
-
 /// The probe at `pixel`, or at the frame's nearest pixel.
 fn load_probe(pixel: vec2<i32>) -> vec4<u32> {
     let last = vec2<i32>(textureDimensions(probes)) - 1;

@@ -154,9 +154,6 @@ fn picked(values: array<vec3<f32>, 4>, index: u32) -> vec3<f32> {
     return select(select(values[0], values[1], index == 1u), select(values[2], values[3], index == 3u), index >= 2u);
 }
 
-/// Pass 2's marks, read by its full path where they pass its depth test.
-@group(0) @binding(6) var marks: texture_depth_2d;
-
 /// The bits of the pixels of `pixel`'s quad that need the full path
 /// (`quad_needs_full`): a quad's pixels share its mark, and one beyond the
 /// frame's last column or row (a helper, where the size is odd) reads its

@@ -113,12 +113,10 @@ fn fs_main(vertex: FullScreenVertex) -> @location(0) vec4<f32> {
     return vec4<f32>(pixel_colour(frag_coord, vertex_constants(vertex)), 1.0);
 }
 
-/// The target of the compute entry point (unused by the fragment pass).
-@group(0) @binding(1) var compute_target: texture_storage_2d<rgba8unorm, write>;
-
-/// The same tracing from a compute entry point, one invocation per pixel in
-/// 8×8 tiles: offered by `spheres bench --entry compute` because fragment
-/// shaders were seen running far slower than compute on some GPUs.
+/// The same tracing from a compute entry point (`PASS = "compute"`), one
+/// invocation per pixel in tiles of its workgroup, written into the frame
+/// as a storage texture (`compute_target`, of the target's format): some
+/// GPUs run fragment shaders far slower than compute.
 @compute @workgroup_size(8, 8)
 fn cs_main(@builtin(global_invocation_id) id: vec3<u32>) {
     let size = vec2<u32>(frame.resolution);

@@ -5,8 +5,10 @@
 //! ("Springende Sphären"); the chapter and formula numbers are the
 //! document's. The raytracer is this folder's parts in the order that
 //! `RAYTRACER_PARTS` in src/render/shader.rs lists them, concatenated into
-//! one module (`spheres shader` prints it); naga's diagnostics name the part
-//! and its line. Everything the host changes per frame arrives in `frame`
+//! one module (`spheres shader` prints it), to which the host appends the
+//! bindings' declarations (src/render/interface/bindings.rs); naga's
+//! diagnostics name the part and its line. Everything the host changes per
+//! frame arrives in `frame`
 //! (resolution, time, mouse), and so do the continuous options (field of
 //! view, camera, bounce, threshold), so that dragging one rebuilds
 //! nothing; the discrete options (depth, sampling, modes) are pipeline
@@ -110,5 +112,3 @@ struct FrameUniforms {
     /// The continuous options.
     options: LiveOptions,
 }
-
-@group(0) @binding(0) var<uniform> frame: FrameUniforms;

@@ -12,6 +12,7 @@ use crate::gpu::Gpu;
 use crate::measure::bench::{self, Entry, NamedTracer};
 use crate::measure::{budget_run, error_table, sweep, sweep_results};
 use crate::render::resolve_pass;
+use crate::render::Drawn;
 use crate::render::WgslSource;
 
 /// One configuration to time.
@@ -31,19 +32,19 @@ pub struct BenchRequest {
 /// the budget's controller instead.
 pub fn run(request: &BenchRequest) -> anyhow::Result<()> {
     let gpu = Gpu::new()?;
-    let (options, choice) = resolve_pass(&gpu, &request.options, &request.shader)?;
-    let options = &options;
+    let (drawn, choice) = resolve_pass(&gpu, &request.options, &request.shader);
+    let options = drawn.options();
     if options.frame_budget_ms > 0.0 {
         anyhow::ensure!(
             request.entries.is_empty() && request.glsl_files.is_empty(),
             "FRAME_BUDGET_MS times the window's renderer at the points it chooses; leave out --entry and --glsl"
         );
-        return run_budget(&gpu, options, request, &choice.reason);
+        return run_budget(&gpu, &drawn, request, &choice.reason);
     }
     let chosen = request.entries.is_empty() && request.glsl_files.is_empty();
-    let entries = if chosen { vec![Entry::chosen_by(options)] } else { request.entries.clone() };
+    let entries = if chosen { vec![Entry::chosen_by(&gpu.device, &drawn)] } else { request.entries.clone() };
     let mut tracers: Vec<NamedTracer> =
-        entries.iter().map(|entry| NamedTracer::entry(&gpu.device, *entry, options, &request.shader)).collect();
+        entries.iter().map(|entry| NamedTracer::entry(&gpu.device, *entry, &drawn, &request.shader)).collect();
     for path in &request.glsl_files {
         let source =
             std::fs::read_to_string(path).with_context(|| format!("cannot read the GLSL shader {}", path.display()))?;
@@ -82,8 +83,9 @@ pub fn run(request: &BenchRequest) -> anyhow::Result<()> {
 /// `bench --set FRAME_BUDGET_MS=B`: the controller over the frames, its
 /// changes, the point it chose (as `--set` arguments for `spheres render`),
 /// that point's error from the error table and the median frame time.
-fn run_budget(gpu: &Gpu, options: &Options, request: &BenchRequest, pass: &str) -> anyhow::Result<()> {
-    let run = budget_run::run(gpu, options, &request.shader, request.size, request.frames as usize)?;
+fn run_budget(gpu: &Gpu, drawn: &Drawn, request: &BenchRequest, pass: &str) -> anyhow::Result<()> {
+    let options = drawn.options();
+    let run = budget_run::run(gpu, drawn, &request.shader, request.size, request.frames as usize)?;
     let table = crate::budget::ErrorTable::shipped();
     println!("device: {}", gpu.adapter_description());
     println!(

@@ -29,3 +29,11 @@ fn note_budget_not_applied(options: &crate::config::Options, command: &str) {
         );
     }
 }
+
+/// Says on stderr that "auto" could not time the passes and the fragment
+/// pass traces: the window shows the same in its title.
+fn note_pass_fallback(choice: &crate::render::PassChoice) {
+    if choice.fell_back {
+        eprintln!("note: {}", choice.reason);
+    }
+}

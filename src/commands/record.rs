@@ -11,8 +11,7 @@ use super::progress_bar;
 use crate::config::Options;
 use crate::gpu::Gpu;
 use crate::output::{open_sink, ClipError, ClipSettings, ClipTarget, Provenance};
-use crate::render::resolve_pass;
-use crate::render::{FrameInputs, OffscreenRenderer, WgslSource, ANIMATION_PERIOD, OFFSCREEN_FORMAT};
+use crate::render::{resolve_pass, FrameInputs, OffscreenRenderer, WgslSource, ANIMATION_PERIOD, FRAME_FORMAT};
 
 /// The most frames one command writes.
 const MAX_FRAMES: f64 = 10_000_000.0;
@@ -121,8 +120,10 @@ pub fn run(request: &RecordRequest, stop: &AtomicBool) -> anyhow::Result<Recorde
     let target = ClipTarget::from_out(&request.out)?;
     let settings = ClipSettings { size: request.size, fps: request.fps, crf: request.crf, comment: request.command() };
     let gpu = Gpu::new()?;
-    let (options, _) = resolve_pass(&gpu, &request.options, &request.shader)?;
-    let mut renderer = OffscreenRenderer::with_shader(&gpu, &options, request.size, OFFSCREEN_FORMAT, &request.shader)?;
+    let (drawn, choice) = resolve_pass(&gpu, &request.options, &request.shader);
+    super::note_pass_fallback(&choice);
+    let options = *drawn.options();
+    let mut renderer = OffscreenRenderer::with_shader(&gpu, &options, request.size, FRAME_FORMAT, &request.shader)?;
     let adapter = gpu.adapter_description();
     let mut sink = open_sink(&target, &settings)?;
     let bar = progress_bar(count, "frame {pos}/{len}");

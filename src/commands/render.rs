@@ -9,8 +9,7 @@ use super::progress_bar;
 use crate::config::Options;
 use crate::gpu::Gpu;
 use crate::output::{write_png, Provenance};
-use crate::render::resolve_pass;
-use crate::render::{accumulate, FrameInputs, OffscreenRenderer, WgslSource, OFFSCREEN_FORMAT};
+use crate::render::{accumulate, resolve_pass, FrameInputs, OffscreenRenderer, WgslSource, FRAME_FORMAT};
 
 /// One frame to render.
 pub struct RenderRequest {
@@ -27,8 +26,9 @@ pub fn run(request: &RenderRequest) -> anyhow::Result<()> {
     super::note_budget_not_applied(&request.options, "render");
     let gpu = Gpu::new()?;
     let RenderRequest { shader, inputs, .. } = request;
-    let (options, _) = resolve_pass(&gpu, &request.options, shader)?;
-    let options = &options;
+    let (drawn, choice) = resolve_pass(&gpu, &request.options, shader);
+    super::note_pass_fallback(&choice);
+    let options = drawn.options();
     let image = if request.accumulate > 1 {
         let bar = progress_bar(u64::from(request.accumulate), "accumulating {pos}/{len} frames");
         let image =
@@ -38,7 +38,7 @@ pub fn run(request: &RenderRequest) -> anyhow::Result<()> {
         bar.finish_and_clear();
         image
     } else {
-        OffscreenRenderer::with_shader(&gpu, options, inputs.size, OFFSCREEN_FORMAT, shader)?.render(
+        OffscreenRenderer::with_shader(&gpu, options, inputs.size, FRAME_FORMAT, shader)?.render(
             &gpu,
             inputs.time,
             inputs.mouse,

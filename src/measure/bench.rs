@@ -6,10 +6,10 @@
 use crate::config::{AntialiasingMode, Options};
 use crate::gpu::Gpu;
 use crate::render::{
-    median, time_side_by_side, AdaptiveComputeTracer, AdaptiveTracer, ComputeTracer, FragmentTracer, GlslError,
-    OffscreenError, Renderer, ShadertoyHost, Target, TimingError, TimingSource, Tracer, TracerKind, WgslSource,
-    COMPUTE_FORMAT,
+    time_side_by_side, Drawn, GlslError, OffscreenError, RenderPlan, Renderer, ShadertoyHost, Target, TimingError,
+    TimingSource, TracedPass, Tracer, Tracing, WgslSource, FRAME_FORMAT,
 };
+use crate::statistics::median;
 
 /// The built-in tracers `spheres bench --entry` names.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
@@ -40,14 +40,14 @@ pub enum Entry {
 }
 
 impl Entry {
-    /// The entry of the tracer the options make the window and `render`
-    /// use ([`TracerKind::choose`]).
-    pub fn chosen_by(options: &Options) -> Self {
-        match TracerKind::choose(options, Target::storage(COMPUTE_FORMAT)) {
-            TracerKind::AdaptiveCompute => Entry::AdaptiveCompute,
-            TracerKind::Adaptive => Entry::Adaptive,
-            TracerKind::Compute => Entry::Compute,
-            TracerKind::Fragment => Entry::Fragment,
+    /// The entry of the tracer the drawn options make the window and
+    /// `render` use on `device` (their render plan's).
+    pub fn chosen_by(device: &wgpu::Device, drawn: &Drawn) -> Self {
+        match RenderPlan::new(device, Target::storage(FRAME_FORMAT), drawn).tracing {
+            Tracing::AdaptiveCompute => Entry::AdaptiveCompute,
+            Tracing::Adaptive(_) => Entry::Adaptive,
+            Tracing::Compute => Entry::Compute,
+            Tracing::Fragment => Entry::Fragment,
         }
     }
 
@@ -70,23 +70,33 @@ impl Entry {
         self.to_possible_value().expect("every entry has a flag").get_name().to_string()
     }
 
-    /// The tracer, drawing into [`COMPUTE_FORMAT`] targets; fragment and
+    /// The tracer, drawing into [`FRAME_FORMAT`] storage targets: the
+    /// window's renderer for `drawn`, or one way of tracing of it alone at
+    /// the target's size (built by the same render plans); fragment and
     /// compute take their WGSL from `source`.
-    pub fn tracer(self, device: &wgpu::Device, options: &Options, source: &WgslSource) -> Box<dyn Tracer> {
-        match self {
-            Entry::Fragment => Box::new(FragmentTracer::new(device, COMPUTE_FORMAT, options, source)),
-            Entry::Adaptive => Box::new(AdaptiveTracer::new(device, COMPUTE_FORMAT, &adaptive(options), source)),
-            Entry::Compute => Box::new(ComputeTracer::new(device, options, source)),
-            Entry::AdaptiveCompute => Box::new(AdaptiveComputeTracer::new(device, &adaptive(options), source)),
-            Entry::Window => Box::new(Renderer::onto(device, Target::storage(COMPUTE_FORMAT), options, source)),
-            Entry::Glsl => Box::new(ShadertoyHost::original(device, COMPUTE_FORMAT, options)),
-        }
+    pub fn tracer(self, device: &wgpu::Device, drawn: &Drawn, source: &WgslSource) -> Box<dyn Tracer> {
+        let target = Target::storage(FRAME_FORMAT);
+        let options = drawn.options();
+        let (mode, pass) = match self {
+            Entry::Fragment => (AntialiasingMode::Grid, TracedPass::Fragment),
+            Entry::Adaptive => (AntialiasingMode::Adaptive, TracedPass::Fragment),
+            Entry::Compute => (AntialiasingMode::Grid, TracedPass::Compute),
+            Entry::AdaptiveCompute => (AntialiasingMode::Adaptive, TracedPass::Compute),
+            Entry::Window => return Box::new(Renderer::new(device, target, drawn, source)),
+            Entry::Glsl => return Box::new(ShadertoyHost::original(device, FRAME_FORMAT, options)),
+        };
+        let adaptive = mode == AntialiasingMode::Adaptive;
+        let alone = Options {
+            antialiasing_mode: mode,
+            // Adaptive antialiasing whatever the options said.
+            antialiasing_enabled: options.antialiasing_enabled || adaptive,
+            sample_grid: if adaptive { 0 } else { options.sample_grid },
+            render_scale: 1.0,
+            ..*options
+        };
+        let drawn = Drawn::new(&alone, pass);
+        Box::new(RenderPlan::new(device, target, &drawn).build(device, source, &drawn))
     }
-}
-
-/// `options` with adaptive antialiasing on, whatever they said.
-fn adaptive(options: &Options) -> Options {
-    Options { antialiasing_enabled: true, sample_grid: 0, antialiasing_mode: AntialiasingMode::Adaptive, ..*options }
 }
 
 /// A tracer and the names the report gives it.
@@ -99,14 +109,14 @@ pub struct NamedTracer {
 }
 
 impl NamedTracer {
-    pub fn entry(device: &wgpu::Device, entry: Entry, options: &Options, source: &WgslSource) -> Self {
-        Self { name: entry.name().to_string(), line_label: entry.flag(), tracer: entry.tracer(device, options, source) }
+    pub fn entry(device: &wgpu::Device, entry: Entry, drawn: &Drawn, source: &WgslSource) -> Self {
+        Self { name: entry.name().to_string(), line_label: entry.flag(), tracer: entry.tracer(device, drawn, source) }
     }
 
     /// A Shadertoy `mainImage` shader (`bench --glsl FILE`) through the
     /// Shadertoy host, with `ANTIALIASING_ENABLED` and `DEPTH` as defines.
     pub fn glsl(device: &wgpu::Device, name: &str, source: &str, options: &Options) -> Result<Self, MeasureError> {
-        let host = ShadertoyHost::with_options(device, COMPUTE_FORMAT, source, options)
+        let host = ShadertoyHost::with_options(device, FRAME_FORMAT, source, options)
             .map_err(|error| MeasureError::Glsl { name: name.to_string(), error })?;
         Ok(Self { name: name.to_string(), line_label: name.to_string(), tracer: Box::new(host) })
     }
@@ -178,10 +188,11 @@ pub enum MeasureError {
 
 pub use crate::render::WARM_UP_FRAMES;
 
-/// Times `frames` frames of `options` at `size` through the tracer they
+/// Times `frames` frames of `drawn` at `size` through the tracer they
 /// choose (see [`Entry::chosen_by`]).
-pub fn measure(gpu: &Gpu, options: &Options, size: (u32, u32), frames: usize) -> Result<Measurement, MeasureError> {
-    let tracer = NamedTracer::entry(&gpu.device, Entry::chosen_by(options), options, &WgslSource::embedded());
+pub fn measure(gpu: &Gpu, drawn: &Drawn, size: (u32, u32), frames: usize) -> Result<Measurement, MeasureError> {
+    let entry = Entry::chosen_by(&gpu.device, drawn);
+    let tracer = NamedTracer::entry(&gpu.device, entry, drawn, &WgslSource::embedded());
     let mut measurements = measure_side_by_side(gpu, size, frames, &mut [tracer])?;
     Ok(measurements.remove(0))
 }
@@ -199,7 +210,7 @@ pub fn check_frames_and_size(gpu: &Gpu, size: (u32, u32), frames: usize) -> Resu
 }
 
 /// Times `tracers` side by side, each drawing into the same
-/// [`COMPUTE_FORMAT`] target; one measurement per tracer, in order.
+/// [`FRAME_FORMAT`] target; one measurement per tracer, in order.
 pub fn measure_side_by_side(
     gpu: &Gpu,
     size: (u32, u32),

@@ -9,9 +9,10 @@ use crate::budget::{BudgetController, ErrorTable, Point};
 use crate::config::Options;
 use crate::gpu::Gpu;
 use crate::render::{
-    median, timed_frame_inputs, timing_target, FrameTimer, Renderer, Target, TimingSource, WgslSource, COMPUTE_FORMAT,
-    WARM_UP_FRAMES,
+    resolve_pass, timed_frame_inputs, timing_target, Drawn, FrameTimer, Renderer, Target, TimingSource, WgslSource,
+    FRAME_FORMAT, WARM_UP_FRAMES,
 };
+use crate::statistics::median_of;
 
 /// A change of point during the run.
 #[derive(Debug, Clone)]
@@ -44,36 +45,32 @@ pub struct BudgetRun {
 impl BudgetRun {
     /// The median over all timed frames, settling included.
     pub fn median_ms(&self) -> f64 {
-        sorted_median(&self.times_ms)
+        median_of(&self.times_ms)
     }
 
     /// The median over the second half of the frames, after most settling.
     pub fn last_half_median_ms(&self) -> f64 {
-        sorted_median(&self.times_ms[self.times_ms.len() / 2..])
+        median_of(&self.times_ms[self.times_ms.len() / 2..])
     }
 }
 
-fn sorted_median(times: &[f64]) -> f64 {
-    let mut sorted = times.to_vec();
-    sorted.sort_by(f64::total_cmp);
-    median(&sorted)
-}
-
-/// Runs `frames` frames at `size` under `options.frame_budget_ms`, after
+/// Runs `frames` frames at `size` under `drawn`'s `FRAME_BUDGET_MS`, after
 /// the benchmark's warm-up frames at the starting point.
 pub fn run(
     gpu: &Gpu,
-    options: &Options,
+    drawn: &Drawn,
     source: &WgslSource,
     size: (u32, u32),
     frames: usize,
 ) -> Result<BudgetRun, MeasureError> {
     check_frames_and_size(gpu, size, frames)?;
     let table = ErrorTable::shipped();
+    let options = drawn.options();
     let start = Point::of(options);
     let mut controller = BudgetController::new(options.frame_budget_ms, table, start, size);
-    let target = Target::storage(COMPUTE_FORMAT);
-    let mut renderer = Renderer::onto(&gpu.device, target, &controller.point().apply(options), source);
+    let target = Target::storage(FRAME_FORMAT);
+    let at_point = |point: Point| drawn.with_options(&point.apply(options));
+    let mut renderer = Renderer::new(&gpu.device, target, &at_point(controller.point()), source);
     let view = timing_target(&gpu.device, size);
     let timer = FrameTimer::new(gpu);
     let mut times_ms = Vec::with_capacity(frames);
@@ -88,10 +85,9 @@ pub fn run(
         times_ms.push(frame_ms);
         recent.push(frame_ms);
         if let Some(point) = controller.frame(frame_ms) {
-            recent.sort_by(f64::total_cmp);
-            changes.push(PointChange { frame: index - WARM_UP_FRAMES, frame_ms: median(&recent), point });
+            changes.push(PointChange { frame: index - WARM_UP_FRAMES, frame_ms: median_of(&recent), point });
             recent.clear();
-            renderer.set_options(&point.apply(options));
+            renderer.set_options(&at_point(point));
         }
     }
     let errors = gpu.take_errors();
@@ -155,12 +151,14 @@ pub fn chart_runs(
         .map(|&budget_ms| {
             progress(&format!("FRAME_BUDGET_MS = {budget_ms}"));
             let options = Options { frame_budget_ms: budget_ms, ..Options::default() };
-            let run = run(gpu, &options, &WgslSource::embedded(), size, frames)?;
-            let chosen = run.chosen.apply(&options);
-            let mut renderer = crate::render::OffscreenRenderer::new(gpu, &chosen, size)?;
+            let source = WgslSource::embedded();
+            let (drawn, _) = resolve_pass(gpu, &options, &source);
+            let run = run(gpu, &drawn, &source, size, frames)?;
+            let chosen = drawn.with_options(&run.chosen.apply(&options));
+            let mut renderer = crate::render::OffscreenRenderer::new(gpu, chosen.options(), size)?;
             let errors = super::error_table::errors_of(gpu, &mut renderer, &references)?;
             let measured_error = super::error_table::mean(&errors);
-            let tracer = NamedTracer::entry(&gpu.device, Entry::Window, &chosen, &WgslSource::embedded());
+            let tracer = NamedTracer::entry(&gpu.device, Entry::Window, &chosen, &source);
             let chosen_ms = measure_side_by_side(gpu, size, frames.min(10), &mut [tracer])?.remove(0).median_ms;
             Ok(ChartRun { budget_ms, run, measured_error, chosen_ms })
         })

@@ -11,7 +11,7 @@ use super::reference::Frame;
 use crate::budget::{csv_row, Config, Point, TableRow, HEADER, INSTANTS};
 use crate::config::Options;
 use crate::gpu::Gpu;
-use crate::render::{OffscreenRenderer, WgslSource};
+use crate::render::{resolve_pass, OffscreenRenderer, WgslSource};
 
 /// The render scales measured; between two of them the table interpolates
 /// (`ErrorTable::error` says how), so they bracket where the error turns:
@@ -78,17 +78,19 @@ pub fn measure(
     mut progress: impl FnMut(&str),
 ) -> Result<Vec<TableRow>, MeasureError> {
     let references = references(size, reference_grid, &mut progress);
+    let source = WgslSource::embedded();
+    let (seed, _) = resolve_pass(gpu, &Options::default(), &source);
     let mut rows = Vec::new();
     for config in Config::choices() {
-        let start = Point { config, scale: 1.0 }.apply(&Options::default());
+        let start = Point { config, scale: 1.0 }.apply(seed.options());
         let mut renderer = OffscreenRenderer::new(gpu, &start, size)?;
         for scale in SCALES {
             let point = Point { config, scale };
             progress(&point.describe());
-            let options = point.apply(&Options::default());
-            renderer.set_options(&options);
+            let drawn = seed.with_options(&point.apply(seed.options()));
+            renderer.set_options(gpu, drawn.options());
             let flip_at_instants = errors_of(gpu, &mut renderer, &references)?;
-            let tracer = NamedTracer::entry(&gpu.device, Entry::Window, &options, &WgslSource::embedded());
+            let tracer = NamedTracer::entry(&gpu.device, Entry::Window, &drawn, &source);
             let timing = measure_side_by_side(gpu, size, frames, &mut [tracer])?.remove(0);
             let flip_mean = mean(&flip_at_instants);
             rows.push(TableRow { config, scale, flip_mean, median_ms: timing.median_ms, flip_at_instants });

@@ -19,7 +19,7 @@ use super::compare;
 use crate::config::{AntialiasingMode, Intersection, Options};
 use crate::gpu::Gpu;
 use crate::render::TimingSource;
-use crate::render::{linear_to_rgba8, OffscreenRenderer, LINEAR_FORMAT};
+use crate::render::{linear_to_rgba8, OffscreenRenderer, PassInForce, WgslSource, FLOAT_FORMAT};
 
 /// The instant whose frame the errors are measured on.
 pub const ERROR_TIME: f64 = 1.0;
@@ -147,7 +147,7 @@ pub fn converged_reference(size: (u32, u32), grid: u32) -> image::RgbaImage {
 /// Error of `case`'s frame at [`ERROR_TIME`] against `reference`, rendered
 /// into a float target so that NaNs are counted too.
 pub fn measure_error(gpu: &Gpu, case: &SweepCase, reference: &image::RgbaImage) -> Result<ErrorStats, MeasureError> {
-    let mut renderer = OffscreenRenderer::with_format(gpu, &case.options, case.size, LINEAR_FORMAT)?;
+    let mut renderer = OffscreenRenderer::with_format(gpu, &case.options, case.size, FLOAT_FORMAT)?;
     let pixels = renderer.render_linear(gpu, ERROR_TIME, [0.0; 4])?;
     let nan_count = pixels.iter().flatten().filter(|value| !value.is_finite()).count();
     let frame = linear_to_rgba8(case.size, pixels.iter().map(|p| [p[0].into(), p[1].into(), p[2].into()]));
@@ -189,9 +189,20 @@ pub fn run(
     mut progress: impl FnMut(&str),
 ) -> Result<Vec<SweepRow>, MeasureError> {
     let mut rows = Vec::with_capacity(cases.len());
+    let source = WgslSource::embedded();
+    let mut pass: Option<PassInForce> = None;
     for case in cases {
         progress(&case.name);
-        let timing = bench::measure(gpu, &case.options, case.size, frames)?;
+        // "auto" chooses once for the sweep, not once per case.
+        let drawn = match pass.as_mut() {
+            Some(pass) => pass.resolve(gpu, &case.options, &source),
+            None => {
+                let (chosen, drawn) = PassInForce::new(gpu, &case.options, &source);
+                pass = Some(chosen);
+                drawn
+            }
+        };
+        let timing = bench::measure(gpu, &drawn, case.size, frames)?;
         let error = if case.measure_error { Some(measure_error(gpu, case, reference)?) } else { None };
         rows.push(SweepRow { case: case.clone(), timing, error, pareto: false });
     }

@@ -8,9 +8,10 @@
 //! image converges to the pixel-box average the reference's many-sample
 //! renders approach.
 
-use super::offscreen::{OffscreenError, OffscreenRenderer, LINEAR_FORMAT};
+use super::interface::formats::FLOAT_FORMAT;
+use super::offscreen::{OffscreenError, OffscreenRenderer};
 use super::pixels::linear_to_rgba8;
-use super::shader::WgslSource;
+use super::shader::source::WgslSource;
 use crate::config::Options;
 use crate::gpu::Gpu;
 
@@ -47,7 +48,7 @@ pub struct Accumulator {
 impl Accumulator {
     /// Frames of `source` at `size`; none added yet.
     pub fn new(gpu: &Gpu, options: &Options, size: (u32, u32), source: &WgslSource) -> Result<Self, OffscreenError> {
-        let renderer = OffscreenRenderer::with_shader(gpu, options, size, LINEAR_FORMAT, source)?;
+        let renderer = OffscreenRenderer::with_shader(gpu, options, size, FLOAT_FORMAT, source)?;
         Ok(Self { renderer, sum: vec![[0.0; 3]; (size.0 * size.1) as usize], frames: 0 })
     }
 

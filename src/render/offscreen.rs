@@ -3,19 +3,15 @@
 //! Used by `spheres render` and `record`, the window's screenshots, the
 //! sweep's error measurement and the tests alike.
 
-use super::shader::WgslSource;
-use super::texture::create_frame_texture;
-use super::tracer::Tracer;
-use super::{FrameInputs, Renderer, Target};
+use super::interface::formats::{Target, FLOAT_FORMAT, FRAME_FORMAT};
+use super::interface::frame::FrameInputs;
+use super::passes::texture::create_frame_texture;
+use super::passes::tracer::Tracer;
+use super::plan::pass_choice::{PassChoice, PassInForce};
+use super::renderer::Renderer;
+use super::shader::source::WgslSource;
 use crate::config::Options;
 use crate::gpu::Gpu;
-
-/// The offscreen target format: linear 8-bit RGBA, like the original's
-/// WebGL framebuffer, so the shader's values land in the PNG unchanged.
-pub const OFFSCREEN_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba8Unorm;
-
-/// A float target that keeps the shader's values unclamped, NaN included.
-pub const LINEAR_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba32Float;
 
 /// Copies from a texture to a buffer need rows padded to this many bytes.
 const ROW_ALIGNMENT: u32 = wgpu::COPY_BYTES_PER_ROW_ALIGNMENT;
@@ -36,6 +32,8 @@ pub enum OffscreenError {
 /// A renderer with a target texture of one size, reusable across frames.
 pub struct OffscreenRenderer {
     renderer: Renderer,
+    /// The pass "auto" chose, kept through changes of the options.
+    pass: PassInForce,
     target: ReadbackTarget,
 }
 
@@ -53,11 +51,11 @@ impl OffscreenRenderer {
     /// The built-in shader into an 8-bit target, as the window and the PNGs
     /// see the frame.
     pub fn new(gpu: &Gpu, options: &Options, size: (u32, u32)) -> Result<Self, OffscreenError> {
-        Self::with_shader(gpu, options, size, OFFSCREEN_FORMAT, &WgslSource::embedded())
+        Self::with_shader(gpu, options, size, FRAME_FORMAT, &WgslSource::embedded())
     }
 
-    /// The built-in shader into a target of `format`: [`OFFSCREEN_FORMAT`]
-    /// or [`LINEAR_FORMAT`].
+    /// The built-in shader into a target of `format`: [`FRAME_FORMAT`] or
+    /// [`FLOAT_FORMAT`].
     pub fn with_format(
         gpu: &Gpu,
         options: &Options,
@@ -67,9 +65,10 @@ impl OffscreenRenderer {
         Self::with_shader(gpu, options, size, format, &WgslSource::embedded())
     }
 
-    /// `source` into a target of `format`: [`OFFSCREEN_FORMAT`] or
-    /// [`LINEAR_FORMAT`] (an attachment only, so it gets the fragment pass, see
-    /// [`Renderer::new`]).
+    /// `source` into a target of `format`: [`FRAME_FORMAT`] or
+    /// [`FLOAT_FORMAT`] (an attachment only, so it gets the fragment pass,
+    /// which keeps the shader's values unrounded). `PASS = "auto"` is
+    /// resolved for `gpu`.
     pub fn with_shader(
         gpu: &Gpu,
         options: &Options,
@@ -83,8 +82,9 @@ impl OffscreenRenderer {
             return Err(OffscreenError::BadSize { width, height, max });
         }
         // The 8-bit target is the compute pass's format: it writes it directly.
-        let target = if format == OFFSCREEN_FORMAT { Target::storage(format) } else { Target::attachment(format) };
-        let renderer = Renderer::onto(&gpu.device, target, options, source);
+        let target = if format == FRAME_FORMAT { Target::storage(format) } else { Target::attachment(format) };
+        let (pass, drawn) = PassInForce::new(gpu, options, source);
+        let renderer = Renderer::new(&gpu.device, target, &drawn, source);
         let usage = target.usage(wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::COPY_SRC);
         let texture = create_frame_texture(&gpu.device, "offscreen frame", (width, height), format, usage);
         let view = texture.create_view(&wgpu::TextureViewDescriptor::default());
@@ -101,16 +101,21 @@ impl OffscreenRenderer {
             usage: wgpu::BufferUsages::COPY_DST | wgpu::BufferUsages::MAP_READ,
             mapped_at_creation: false,
         });
-        Ok(Self { renderer, target: ReadbackTarget { texture, view, readback, size, format, padded_row_bytes } })
+        Ok(Self { renderer, pass, target: ReadbackTarget { texture, view, readback, size, format, padded_row_bytes } })
     }
 
     pub fn size(&self) -> (u32, u32) {
         self.target.size
     }
 
-    /// The options the frames are rendered with.
+    /// The options the frames are rendered with, their pass resolved.
     pub fn options(&self) -> &Options {
-        self.renderer.options()
+        self.renderer.drawn().options()
+    }
+
+    /// The pass the frames are traced by, and why.
+    pub fn pass_choice(&self) -> &PassChoice {
+        &self.pass.choice
     }
 
     /// Renders one frame at `time` with `mouse` into the 8-bit target and
@@ -125,8 +130,9 @@ impl OffscreenRenderer {
 
     /// Takes `options` for the next frames, building only what their plan
     /// changes (see [`Renderer::set_options`]).
-    pub fn set_options(&mut self, options: &Options) {
-        self.renderer.set_options(options);
+    pub fn set_options(&mut self, gpu: &Gpu, options: &Options) {
+        let drawn = self.pass.resolve(gpu, options, self.renderer.source());
+        self.renderer.set_options(&drawn);
     }
 
     /// The renderer's tracer builds so far (see [`Renderer::builds`]).
@@ -161,7 +167,7 @@ impl OffscreenRenderer {
         mouse: [f32; 4],
         jitter: [f32; 2],
     ) -> Result<Vec<[f32; 4]>, OffscreenError> {
-        assert_eq!(self.target.format, LINEAR_FORMAT, "render_linear() reads a float target");
+        assert_eq!(self.target.format, FLOAT_FORMAT, "render_linear() reads a float target");
         let inputs = FrameInputs { jitter, ..FrameInputs::new(time, self.target.size, mouse) };
         let renderer = &mut self.renderer;
         let bytes =
@@ -173,7 +179,7 @@ impl OffscreenRenderer {
 
 impl ReadbackTarget {
     fn to_image(&self, pixels: Vec<u8>) -> image::RgbaImage {
-        assert_eq!(self.format, OFFSCREEN_FORMAT, "an 8-bit image is read from an 8-bit target");
+        assert_eq!(self.format, FRAME_FORMAT, "an 8-bit image is read from an 8-bit target");
         let (width, height) = self.size;
         image::RgbaImage::from_raw(width, height, pixels).expect("the readback holds exactly width × height pixels")
     }

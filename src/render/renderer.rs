@@ -1,83 +1,70 @@
 //! The renderer: the scene's frames into any texture view of one format,
-//! through the tracer that the options' render plan names.
+//! through the tracer that the drawn options' render plan builds.
 //!
 //! The window, the offscreen path and the tests are thin callers of
 //! [`Renderer`]. A change of options costs what it changes: the continuous
-//! options go into the next frame's uniforms (nothing is built), the
-//! window's own keys do not reach the renderer's pipelines at all, and a
-//! change of the plan (a discrete option, the pass) switches to a tracer
-//! built for it, kept from earlier when the plan was in force before, else
-//! built now (0.1 to 0.7 s on lavapipe), which the log says with
+//! options go into the next frame's uniforms and `RENDER_SCALE` into its
+//! size (nothing is built), the window's own keys do not reach the
+//! renderer at all, and a change of the plan (a discrete option, the pass)
+//! switches to a tracer built for it, kept from earlier when the plan was
+//! in force before, else built now, which the log says with
 //! `RUST_LOG=spheres=info`.
 
 use std::time::Instant;
 
-use super::interface::SCALED_FORMAT;
-use super::plan::{RenderPlan, Target};
-use super::scale::{traced_size, Scaler};
-use super::shader::{ShaderError, WgslSource};
-use super::tracer::{PassTimestamps, Tracer};
-use super::{FrameInputs, LiveUniforms};
-use crate::config::Options;
+use super::interface::formats::Target;
+use super::interface::frame::{FrameInputs, LiveUniforms};
+use super::passes::pass_tracer::PassTracer;
+use super::passes::tracer::{PassTimestamps, Tracer};
+use super::plan::drawn::Drawn;
+use super::plan::render_plan::RenderPlan;
+use super::shader::source::{ShaderError, WgslSource};
 
 /// How many tracers of earlier plans are kept besides the current one, so
 /// that switching back (antialiasing off and on, DEPTH down and up) costs
 /// no build. Each keeps its textures at the size it last drew.
 const KEPT_TRACERS: usize = 3;
 
-/// The compiled raytracer for one target format, one set of options and
-/// one shader.
+/// The compiled raytracer for one target, one set of options and one
+/// shader.
 pub struct Renderer {
     device: wgpu::Device,
     target: Target,
-    options: Options,
+    drawn: Drawn,
     source: WgslSource,
     plan: RenderPlan,
-    tracer: Box<dyn Tracer>,
+    tracer: PassTracer,
     /// The continuous options in force, which every tracer taken into use
-    /// is given (they may have come by `set_live` after `options`).
+    /// is given (they may have come by `set_live` after `drawn`).
     live: LiveUniforms,
     /// Tracers of earlier plans for the same shader, the most recent last.
-    kept: Vec<(RenderPlan, Box<dyn Tracer>)>,
+    kept: Vec<(RenderPlan, PassTracer)>,
     /// How many tracers were built so far, the first included.
     builds: usize,
-    /// The frame traced at `RENDER_SCALE`, when that is not 1.
-    scaler: Scaler,
 }
 
 impl Renderer {
-    /// Builds the tracer of `options`' plan for `target_format`, which
-    /// must not be sRGB (the original writes linear values straight into 8
-    /// bits). `PASS = "auto"` is resolved by the caller, who knows the
-    /// adapter ([`super::resolve_pass`]); left unresolved it is the
-    /// fragment pass. `source` has passed its check (see [`WgslSource`]);
-    /// wgpu's own refusals reach the device's error handler.
-    pub fn new(
-        device: &wgpu::Device,
-        target_format: wgpu::TextureFormat,
-        options: &Options,
-        source: &WgslSource,
-    ) -> Self {
-        Self::onto(device, Target::attachment(target_format), options, source)
-    }
-
-    /// Like [`Self::new`], onto `target`: a storage-capable target of the
-    /// compute format is written by the compute pass without its copy.
-    pub fn onto(device: &wgpu::Device, target: Target, options: &Options, source: &WgslSource) -> Self {
-        let plan = RenderPlan::new(device, frame_target(target, options), options);
-        let why = format!("the first frame ({})", plan.reasons(options).join("; "));
-        let tracer = build_logged(device, &plan, options, source, &why);
+    /// Builds the tracer of `drawn`'s plan onto `target`, whose format must
+    /// not be sRGB (the original writes linear values straight into 8
+    /// bits); a storage-capable target of a format the compute entry points
+    /// write is written by them without a copy. `source` has passed its
+    /// check (see [`WgslSource`]); wgpu's own refusals reach the device's
+    /// error handler.
+    pub fn new(device: &wgpu::Device, target: Target, drawn: &Drawn, source: &WgslSource) -> Self {
+        debug_assert!(!target.format.is_srgb(), "an sRGB target would encode the colours a second time");
+        let plan = RenderPlan::new(device, target, drawn);
+        let why = format!("the first frame ({})", plan.reasons(drawn).join("; "));
+        let tracer = build_logged(device, &plan, drawn, source, &why);
         Self {
             device: device.clone(),
             target,
-            options: *options,
+            drawn: *drawn,
             source: source.clone(),
             plan,
             tracer,
-            live: LiveUniforms::of(options),
+            live: LiveUniforms::of(drawn.options()),
             kept: Vec::new(),
             builds: 1,
-            scaler: Scaler::new(device, target.format),
         }
     }
 
@@ -87,9 +74,14 @@ impl Renderer {
         self.builds
     }
 
-    /// The options in force (the pass resolved).
-    pub fn options(&self) -> &Options {
-        &self.options
+    /// The options in force.
+    pub fn drawn(&self) -> &Drawn {
+        &self.drawn
+    }
+
+    /// The plan in force.
+    pub fn plan(&self) -> &RenderPlan {
+        &self.plan
     }
 
     /// The shader in force.
@@ -103,7 +95,7 @@ impl Renderer {
     pub fn set_shader(&mut self, source: &WgslSource) -> Result<(), ShaderError> {
         let scope = self.device.push_error_scope(wgpu::ErrorFilter::Validation);
         let why = format!("the shader {}", source.path());
-        let mut tracer = build_logged(&self.device, &self.plan, &self.options, source, &why);
+        let mut tracer = build_logged(&self.device, &self.plan, &self.drawn, source, &why);
         tracer.set_live(&self.live);
         if let Some(error) = pollster::block_on(scope.pop()) {
             return Err(ShaderError::Refused { path: source.path().to_string(), message: error.to_string() });
@@ -115,11 +107,11 @@ impl Renderer {
         Ok(())
     }
 
-    /// Takes `options` for the frames that follow: their continuous options
-    /// at once, and the tracer of their plan where that changed, kept from
-    /// earlier or built now.
-    pub fn set_options(&mut self, options: &Options) {
-        let plan = RenderPlan::new(&self.device, frame_target(self.target, options), options);
+    /// Takes `drawn` for the frames that follow: their continuous options
+    /// and scale at once, and the tracer of their plan where that changed,
+    /// kept from earlier or built now.
+    pub fn set_options(&mut self, drawn: &Drawn) {
+        let plan = RenderPlan::new(&self.device, self.target, drawn);
         if plan != self.plan {
             let why = plan.changes_from(&self.plan);
             let tracer = match self.kept.iter().position(|(kept, _)| *kept == plan) {
@@ -129,7 +121,7 @@ impl Renderer {
                 }
                 None => {
                     self.builds += 1;
-                    build_logged(&self.device, &plan, options, &self.source, &why)
+                    build_logged(&self.device, &plan, drawn, &self.source, &why)
                 }
             };
             let earlier = std::mem::replace(&mut self.plan, plan);
@@ -138,39 +130,18 @@ impl Renderer {
                 self.kept.remove(0);
             }
         }
-        self.live = LiveUniforms::of(options);
+        self.live = LiveUniforms::of(drawn.options());
         self.tracer.set_live(&self.live);
-        self.options = *options;
+        self.tracer.set_scale(drawn.options().render_scale);
+        self.drawn = *drawn;
     }
-}
-
-/// What the tracer draws onto for `options`: the renderer's target, or at
-/// a `RENDER_SCALE` other than 1 the scaled frame ([`SCALED_FORMAT`]).
-fn frame_target(target: Target, options: &Options) -> Target {
-    if traces_scaled(options) {
-        Target::storage(SCALED_FORMAT)
-    } else {
-        target
-    }
-}
-
-/// Whether `options` trace a frame of their own at a `RENDER_SCALE` other
-/// than 1, filtered onto the target.
-fn traces_scaled(options: &Options) -> bool {
-    options.render_scale != 1.0
 }
 
 /// Builds `plan`'s tracer and logs one line that says what, why and how
 /// long it took.
-fn build_logged(
-    device: &wgpu::Device,
-    plan: &RenderPlan,
-    options: &Options,
-    source: &WgslSource,
-    why: &str,
-) -> Box<dyn Tracer> {
+fn build_logged(device: &wgpu::Device, plan: &RenderPlan, drawn: &Drawn, source: &WgslSource, why: &str) -> PassTracer {
     let started = Instant::now();
-    let tracer = plan.build(device, options, source);
+    let tracer = plan.build(device, source, drawn);
     let ms = started.elapsed().as_secs_f64() * 1000.0;
     log::info!("built tracer {} onto {:?} for {why} in {ms:.0} ms", plan.describe(), plan.target.format);
     tracer
@@ -182,9 +153,9 @@ impl Tracer for Renderer {
         self.tracer.set_live(live);
     }
 
-    /// Whichever tracer the plan chose, into `target` or, at a
-    /// `RENDER_SCALE` other than 1, into a texture of the scaled size that
-    /// is then filtered onto `target` (the timestamps bracket the tracer).
+    /// The plan's tracer: into `target`, or at a `RENDER_SCALE` other than
+    /// 1 into a texture of the scaled size that its last pass filters onto
+    /// `target` (the timestamps bracket every pass).
     fn encode(
         &mut self,
         queue: &wgpu::Queue,
@@ -193,17 +164,6 @@ impl Tracer for Renderer {
         inputs: &FrameInputs,
         timestamps: Option<PassTimestamps<'_>>,
     ) {
-        // The scale decides, not the rounded size: a scale a hair from 1 can
-        // round to the target's size, and its tracer still draws 32-bit
-        // floats; nor the plan's target, which a caller's own 32-bit float
-        // storage target would equal.
-        if !traces_scaled(&self.options) {
-            self.tracer.encode(queue, encoder, target, inputs, timestamps);
-        } else {
-            let traced = traced_size(inputs.size, self.options.render_scale);
-            let scaled = inputs.traced_at(traced);
-            self.tracer.encode(queue, encoder, self.scaler.target(traced), &scaled, timestamps);
-            self.scaler.draw(queue, encoder, target, inputs.size);
-        }
+        self.tracer.encode(queue, encoder, target, inputs, timestamps);
     }
 }

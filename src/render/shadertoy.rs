@@ -12,25 +12,39 @@ use std::borrow::Cow;
 
 use bytemuck::{Pod, Zeroable};
 
-use super::full_screen::{draw_full_screen, full_screen_pipeline};
-use super::tracer::{PassTimestamps, Tracer};
-use super::uniforms::UniformBinding;
-use super::FrameInputs;
+use super::interface::bindings::{Binding, BindingKind, Resource, Stage};
+use super::interface::frame::{FrameInputs, LiveUniforms};
+use super::passes::full_screen::{begin_full_screen, full_screen_pipeline};
+use super::passes::tracer::{PassTimestamps, Tracer};
 use crate::config::Options;
 
 /// The original's algorithm in GLSL, embedded at build time.
 pub const ORIGINAL_GLSL: &str = include_str!("../../shaders/original.glsl");
 
+/// Shadertoy's uniforms, the host's one binding.
+const SHADERTOY_INPUTS: Binding = Binding {
+    slot: 0,
+    variable: "ShadertoyInputs",
+    kind: BindingKind::Uniform { wgsl_type: "ShadertoyInputs", bytes: std::mem::size_of::<ShadertoyInputs>() as u64 },
+    resource: Resource::HostUniforms,
+    read_by_vertex: false,
+};
+
 /// What the host puts before the user's shader: Shadertoy's uniforms and
 /// the colour output.
-const FRAGMENT_PRELUDE: &str = "#version 450
-layout(set = 0, binding = 0) uniform ShadertoyInputs {
+fn fragment_prelude() -> String {
+    format!(
+        "#version 450
+layout(set = 0, binding = {}) uniform {} {{
     vec3 iResolution;
     float iTime;
     vec4 iMouse;
-};
+}};
 layout(location = 0) out vec4 shadertoyColour;
-";
+",
+        SHADERTOY_INPUTS.slot, SHADERTOY_INPUTS.variable
+    )
+}
 
 /// What the host puts after it. wgpu's fragment position has its origin at
 /// the top-left corner; Shadertoy's `fragCoord` at the bottom-left.
@@ -61,7 +75,8 @@ struct ShadertoyInputs {
 /// A compiled Shadertoy shader for one target format.
 pub struct ShadertoyHost {
     pipeline: wgpu::RenderPipeline,
-    uniforms: UniformBinding,
+    uniforms: wgpu::Buffer,
+    bind_group: wgpu::BindGroup,
 }
 
 /// A GLSL shader naga refused, with its diagnostic (source lines included).
@@ -102,7 +117,7 @@ impl ShadertoyHost {
         mainimage_source: &str,
         defines: &[(&str, &str)],
     ) -> Result<Self, GlslError> {
-        let fragment_source = format!("{FRAGMENT_PRELUDE}{mainimage_source}{FRAGMENT_EPILOGUE}");
+        let fragment_source = format!("{}{mainimage_source}{FRAGMENT_EPILOGUE}", fragment_prelude());
         check_glsl(&fragment_source, naga::ShaderStage::Fragment, defines)?;
         let vertex = device.create_shader_module(wgpu::ShaderModuleDescriptor {
             label: Some("shadertoy host vertex"),
@@ -120,23 +135,36 @@ impl ShadertoyHost {
                 defines,
             },
         });
-        let uniforms = UniformBinding::new(
-            device,
-            "shadertoy inputs",
-            wgpu::ShaderStages::FRAGMENT,
-            std::mem::size_of::<ShadertoyInputs>(),
-        );
-        let layout = uniforms.pipeline_layout(device, "shadertoy host pipeline layout");
-        let pipeline =
-            full_screen_pipeline(device, &layout, (&vertex, "main"), (&fragment, "main"), &[], target_format);
-        Ok(Self { pipeline, uniforms })
+        let label = Some("shadertoy inputs");
+        let entries = [SHADERTOY_INPUTS.layout_entry(Stage::Fragment)];
+        let bind_layout =
+            device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor { label, entries: &entries });
+        let uniforms = device.create_buffer(&wgpu::BufferDescriptor {
+            label,
+            size: SHADERTOY_INPUTS.uniform_bytes(),
+            usage: wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
+            mapped_at_creation: false,
+        });
+        let bind_group = device.create_bind_group(&wgpu::BindGroupDescriptor {
+            label,
+            layout: &bind_layout,
+            entries: &[wgpu::BindGroupEntry { binding: SHADERTOY_INPUTS.slot, resource: uniforms.as_entire_binding() }],
+        });
+        let layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
+            label,
+            bind_group_layouts: &[Some(&bind_layout)],
+            immediate_size: 0,
+        });
+        let stages = ((&vertex, "main"), (&fragment, "main"));
+        let pipeline = full_screen_pipeline(device, &layout, stages, &[], target_format, None);
+        Ok(Self { pipeline, uniforms, bind_group })
     }
 }
 
 impl Tracer for ShadertoyHost {
     /// The GLSL shader has its options as `#define`s, fixed when it is
     /// built (`with_options`): there are no live ones to take.
-    fn set_live(&mut self, _live: &super::LiveUniforms) {}
+    fn set_live(&mut self, _live: &LiveUniforms) {}
 
     /// Like Shadertoy, the host hands the shader the raw time as an f32 (no
     /// reduction) and the mouse as given.
@@ -153,9 +181,11 @@ impl Tracer for ShadertoyHost {
             time: inputs.time as f32,
             mouse: inputs.mouse,
         };
-        queue.write_buffer(&self.uniforms.buffer, 0, bytemuck::bytes_of(&uniforms));
-        let writes = timestamps.map(PassTimestamps::render_pass);
-        draw_full_screen(encoder, target, &self.pipeline, &self.uniforms.bind_group, writes);
+        queue.write_buffer(&self.uniforms, 0, bytemuck::bytes_of(&uniforms));
+        let mut pass = begin_full_screen(encoder, target, None, timestamps.map(PassTimestamps::render_pass));
+        pass.set_pipeline(&self.pipeline);
+        pass.set_bind_group(0, &self.bind_group, &[]);
+        pass.draw(0..3, 0..1);
     }
 }
 

@@ -1,4 +1,5 @@
-//! The browser page as a static site: its files ([`site`]), what its URL
+//! The browser page as a static site: its files ([`site`]), the GPU
+//! interface its `site.json` carries ([`gpu_interface`]), what its URL
 //! means ([`query`], which the page's own checker is tested against), and
 //! `spheres serve` ([`serve`]), which answers with the same files that
 //! `spheres export-web` writes.
@@ -6,6 +7,8 @@
 //! May import `config` and `render` (the shader, its interface and the
 //! live block).
 
+pub mod decisions;
+pub mod gpu_interface;
 pub mod query;
 pub mod serve;
 pub mod site;

@@ -13,10 +13,13 @@
 use std::path::{Path, PathBuf};
 
 use crate::config::{describe_kind, OptionSpec, Options, Reach, ValueKind, FOV_LIMITS, OPTION_SPECS};
-use crate::render::interface::page_interface;
-use crate::render::shader::{assemble, raytracer_wgsl, CPU_ADAPTER, RAYTRACER_PARTS, RAYTRACER_PATH};
-use crate::render::ANIMATION_PERIOD;
+use crate::render::forms::pass::ModuleKind;
+use crate::render::shader::parts::{concatenate, RAYTRACER_PARTS, RAYTRACER_PATH};
+use crate::render::shader::source::{WgslSource, CPU_ADAPTER};
+use crate::render::{ANIMATION_PERIOD, FRAME_FORMAT};
 
+use super::decisions::{constant_values, decisions};
+use super::gpu_interface::page_interface;
 use super::query::{TRACKER_KEYS, TRACKER_PREFIX};
 
 /// The page's own files in `web/`, embedded at build time (a test holds
@@ -77,6 +80,8 @@ pub enum SiteError {
     NotEmpty { dir: String, strangers: Vec<String> },
     #[error("cannot write {path}: {error}")]
     Unwritable { path: String, error: std::io::Error },
+    #[error("the checkout's shader does not pass its check:\n{0}")]
+    BrokenShader(String),
 }
 
 /// One file of the site.
@@ -97,11 +102,16 @@ pub fn site_file(source: &SiteSource, name: &str) -> Result<Option<SiteFile>, Si
     };
     let text = match (name, source) {
         (DESCRIPTION_FILE, _) => description().to_string(),
-        (SHADER_FILE, SiteSource::Embedded) => raytracer_wgsl().to_string(),
+        (SHADER_FILE, SiteSource::Embedded) => page_module(&WgslSource::embedded()),
         (SHADER_FILE, SiteSource::Checkout(root)) => {
             let parts: Vec<String> =
                 RAYTRACER_PARTS.iter().map(|part| read(root.join(part.path()))).collect::<Result<_, _>>()?;
-            assemble(parts.iter().map(String::as_str))
+            // Checked, as a --shader file is: an edit that breaks the shader
+            // shows as the checker's message, not as a blank page.
+            let code = concatenate(parts.iter().map(String::as_str));
+            let source = WgslSource::from_code(&root.join(RAYTRACER_PATH).display().to_string(), code)
+                .map_err(|error| SiteError::BrokenShader(error.to_string()))?;
+            page_module(&source)
         }
         (page, SiteSource::Embedded) => {
             PAGE_FILES.iter().find(|(file, _)| *file == page).map(|(_, text)| text.to_string()).unwrap_or_default()
@@ -109,6 +119,12 @@ pub fn site_file(source: &SiteSource, name: &str) -> Result<Option<SiteFile>, Si
         (page, SiteSource::Checkout(root)) => read(root.join("web").join(page))?,
     };
     Ok(Some(SiteFile { name, bytes: text.into_bytes() }))
+}
+
+/// The raytracer as the page compiles it: the code with its bindings'
+/// declarations, its compute entry points writing the page's 8-bit frame.
+fn page_module(source: &WgslSource) -> String {
+    source.module_code(ModuleKind::Raytracer, FRAME_FORMAT)
 }
 
 /// Every file of the site.
@@ -169,6 +185,7 @@ pub fn description() -> serde_json::Value {
         "trackerParameters": { "prefix": TRACKER_PREFIX, "keys": TRACKER_KEYS },
         "animationPeriod": ANIMATION_PERIOD,
         "interface": page_interface(),
+        "decisions": decisions(),
     })
 }
 
@@ -193,6 +210,7 @@ fn option_description(spec: &OptionSpec) -> serde_json::Value {
         "default": serde_json::to_value(&default).expect("a TOML scalar is JSON"),
         "allowed": describe_kind(spec.kind),
         "help": spec.help,
+        "constantValues": constant_values(spec),
         "reach": match spec.reach {
             Reach::Constant => "constant",
             Reach::Uniform => "uniform",

@@ -18,9 +18,9 @@ use super::panel::{Panel, PanelRequest, PanelView};
 use super::surface::GpuParts;
 use super::title::{Activity, TitleBar};
 use crate::budget::{BudgetController, ErrorTable, Point};
-use crate::config::{AntialiasingMode, Options, PresentMode, TracePass};
+use crate::config::{AntialiasingMode, Options, PresentMode};
 use crate::output::{write_png, Provenance};
-use crate::render::{FrameInputs, OffscreenRenderer, Tracer as _, WgslSource, OFFSCREEN_FORMAT};
+use crate::render::{FrameInputs, OffscreenRenderer, Tracer as _, WgslSource, FRAME_FORMAT};
 
 pub struct WindowState {
     pub window: Arc<Window>,
@@ -260,14 +260,11 @@ impl WindowState {
     /// it builds only where their render plan changed.
     fn apply_drawn_options(&mut self) {
         let drawn = self.drawn();
-        let traced = match self.parts.pass.resolve(&self.parts.gpu, &drawn, self.parts.renderer.source()) {
-            Ok(traced) => traced,
-            Err(error) => {
-                let note = format!("PASS = \"auto\" could not time the passes ({error}); the fragment pass traces");
-                self.title.show(note, Instant::now());
-                Options { pass: TracePass::Fragment, ..drawn }
-            }
-        };
+        let fell_back = self.parts.pass.choice.fell_back;
+        let traced = self.parts.pass.resolve(&self.parts.gpu, &drawn, self.parts.renderer.source());
+        if self.parts.pass.choice.fell_back && !fell_back {
+            self.title.show(self.parts.pass.choice.reason.clone(), Instant::now());
+        }
         self.parts.renderer.set_options(&traced);
     }
 
@@ -419,7 +416,7 @@ impl WindowState {
         let path = std::path::PathBuf::from(format!("spheres-{millis}.png"));
         let options = self.drawn();
         let gpu = &self.parts.gpu;
-        let result = OffscreenRenderer::with_shader(gpu, &options, inputs.size, OFFSCREEN_FORMAT, self.shader())
+        let result = OffscreenRenderer::with_shader(gpu, &options, inputs.size, FRAME_FORMAT, self.shader())
             .and_then(|mut renderer| renderer.render(gpu, inputs.time, inputs.mouse))
             .map_err(anyhow::Error::from)
             .and_then(|image| {

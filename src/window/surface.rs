@@ -10,7 +10,7 @@ use winit::window::Window;
 
 use crate::config::{Options, PresentMode};
 use crate::gpu::{self, Gpu};
-use crate::render::{PassInForce, Renderer, Target, WgslSource, COMPUTE_FORMAT};
+use crate::render::{PassInForce, Renderer, Target, WgslSource, FRAME_FORMAT};
 
 pub struct GpuParts {
     pub surface: wgpu::Surface<'static>,
@@ -49,7 +49,7 @@ impl GpuParts {
         let (format, view_format) = choose_formats(&capabilities.formats, storage_usage).ok_or_else(|| {
             anyhow!("the window's surface offers no 8-bit RGBA or BGRA format: {:?}", capabilities.formats)
         })?;
-        let target = if storage_usage && format == COMPUTE_FORMAT {
+        let target = if storage_usage && format == FRAME_FORMAT {
             Target::storage(format)
         } else {
             Target::attachment(view_format)
@@ -77,8 +77,8 @@ impl GpuParts {
                 .get_default_config(&gpu.adapter, physical.width.max(1), physical.height.max(1))
                 .ok_or_else(|| anyhow!("the adapter cannot present to this window"))?
         };
-        let (pass, options) = PassInForce::new(&gpu, options, shader)?;
-        let renderer = Renderer::onto(&gpu.device, target, &options, shader);
+        let (pass, drawn) = PassInForce::new(&gpu, options, shader);
+        let renderer = Renderer::new(&gpu.device, target, &drawn, shader);
         Ok(Self {
             surface,
             surface_config,
@@ -159,8 +159,8 @@ fn choose_formats(
     storage_usage: bool,
 ) -> Option<(wgpu::TextureFormat, wgpu::TextureFormat)> {
     use wgpu::TextureFormat::{Bgra8Unorm, Bgra8UnormSrgb, Rgba8Unorm, Rgba8UnormSrgb};
-    if storage_usage && formats.contains(&COMPUTE_FORMAT) {
-        return Some((COMPUTE_FORMAT, COMPUTE_FORMAT));
+    if storage_usage && formats.contains(&FRAME_FORMAT) {
+        return Some((FRAME_FORMAT, FRAME_FORMAT));
     }
     let linear = formats.iter().copied().find(|format| matches!(format, Bgra8Unorm | Rgba8Unorm));
     if let Some(format) = linear {

@@ -8,7 +8,8 @@ use crate::common::{
 use spheres::config::{AntialiasingMode, Options, TracePass};
 use spheres::measure::compare::{self, Difference};
 use spheres::render::{
-    AdaptiveTracer, FrameInputs, FullPathSharing, OffscreenRenderer, WgslSource, LINEAR_FORMAT, OFFSCREEN_FORMAT,
+    Drawn, FrameInputs, FullPathSharing, OffscreenRenderer, RenderPlan, Target, TracedPass, Tracing, WgslSource,
+    FLOAT_FORMAT, FRAME_FORMAT,
 };
 
 fn adaptive(options: Options) -> Options {
@@ -88,7 +89,7 @@ fn highlights_and_deep_reflections_match_the_grid() {
 fn adaptive_frames_have_no_nan() {
     let gpu = gpu();
     let options = adaptive(Options { depth: 8, wall_radius: 1e7, ..Options::default() });
-    let mut renderer = OffscreenRenderer::with_format(&gpu, &options, (160, 90), LINEAR_FORMAT).unwrap();
+    let mut renderer = OffscreenRenderer::with_format(&gpu, &options, (160, 90), FLOAT_FORMAT).unwrap();
     for time in [0.0, 1.0, 42.0] {
         let pixels = renderer.render_linear(&gpu, time, [0.0; 4]).unwrap();
         let nan = pixels.iter().flatten().filter(|value| !value.is_finite()).count();
@@ -163,9 +164,11 @@ fn the_vector_form_draws_the_quad_forms_pixels() {
         let options = adaptive(Options { depth, ..Options::default() });
         let target = OffscreenRenderer::new(&gpu, &options, size).expect("an offscreen target");
         let inputs = FrameInputs::new(time, size, [mouse_x, 0.0, 0.0, 0.0]);
+        let drawn = Drawn::new(&options, TracedPass::Fragment);
+        let plan = RenderPlan::new(&gpu.device, Target::storage(FRAME_FORMAT), &drawn);
         let [quad, vector] = [FullPathSharing::Quad, FullPathSharing::Vector].map(|sharing| {
-            let mut tracer =
-                AdaptiveTracer::with_sharing(&gpu.device, OFFSCREEN_FORMAT, &options, &WgslSource::embedded(), sharing);
+            let plan = RenderPlan { tracing: Tracing::Adaptive(sharing), ..plan.clone() };
+            let mut tracer = plan.build(&gpu.device, &WgslSource::embedded(), &drawn);
             target.render_tracer(&gpu, &mut tracer, &inputs).expect("a frame")
         });
         let errors = gpu.take_errors();

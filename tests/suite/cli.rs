@@ -426,7 +426,7 @@ fn render_takes_a_shader_file_and_reports_its_errors_with_file_line_and_column()
     let printed = spheres(&["shader"]);
     assert!(printed.status.success(), "{}", stderr(&printed));
     let shipped = String::from_utf8(printed.stdout).unwrap();
-    assert_eq!(shipped, spheres::render::shader::raytracer_wgsl());
+    assert_eq!(shipped, spheres::render::WgslSource::embedded().listing());
     let background = "const BACKGROUND_COLOUR: vec3<f32> = vec3<f32>(0.2, 0.2, 0.2);";
     assert!(shipped.contains(background));
     // A variant whose rays all miss is the background colour alone.

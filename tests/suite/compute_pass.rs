@@ -5,11 +5,18 @@
 
 use crate::common::{check_golden, gpu, render, GOLDEN_SIZE, LAVAPIPE};
 use spheres::config::{Options, TracePass};
-use spheres::render::{FrameInputs, PassInForce, Renderer, WgslSource};
-use spheres::render::{OffscreenRenderer, OFFSCREEN_FORMAT};
+use spheres::render::{Drawn, FrameInputs, PassInForce, Renderer, Target, TracedPass, WgslSource};
+use spheres::render::{OffscreenRenderer, FRAME_FORMAT};
 
 fn through(pass: TracePass, antialiasing_enabled: bool, depth: u32) -> Options {
     Options { pass, antialiasing_enabled, depth, ..Options::default() }
+}
+
+/// A renderer of `options` (their pass named) onto a render attachment,
+/// which the compute pass reaches through the copy.
+fn attached(gpu: &spheres::gpu::Gpu, options: &Options, source: &WgslSource) -> Renderer {
+    let drawn = Drawn::named(options).expect("a named pass");
+    Renderer::new(&gpu.device, Target::attachment(FRAME_FORMAT), &drawn, source)
 }
 
 /// The largest difference of any channel of any pixel.
@@ -35,8 +42,7 @@ fn the_compute_pass_draws_the_fragment_pass_pixels() {
 #[test]
 fn one_compute_renderer_follows_the_frame_size() {
     let gpu = gpu();
-    let mut compute =
-        Renderer::new(&gpu.device, OFFSCREEN_FORMAT, &through(TracePass::Compute, true, 3), &WgslSource::embedded());
+    let mut compute = attached(&gpu, &through(TracePass::Compute, true, 3), &WgslSource::embedded());
     // Larger, smaller, then the first size again: each resize rebuilds the
     // storage texture and the tracer's bind group.
     for size in [(120, 70), (37, 91), (120, 70)] {
@@ -71,7 +77,7 @@ fn the_direct_write_and_the_copy_draw_the_same_bytes() {
     ] {
         let mut direct = OffscreenRenderer::new(&gpu, &options, size).expect("an offscreen target");
         let written = direct.render(&gpu, 1.0, [0.0; 4]).expect("a frame");
-        let mut copied = Renderer::new(&gpu.device, OFFSCREEN_FORMAT, &options, &WgslSource::embedded());
+        let mut copied = attached(&gpu, &options, &WgslSource::embedded());
         let inputs = FrameInputs::new(1.0, size, [0.0; 4]);
         let through_copy = direct.render_tracer(&gpu, &mut copied, &inputs).expect("a frame");
         assert!(gpu.take_errors().is_empty());
@@ -101,18 +107,18 @@ fn auto_keeps_its_choice_while_pass_stays_auto_and_chooses_again_after() {
     let source = WgslSource::embedded();
     let auto = Options::default();
     assert_eq!(auto.pass, TracePass::Auto);
-    let (mut pass, resolved) = PassInForce::new(&gpu, &auto, &source).expect("a choice");
-    assert_ne!(resolved.pass, TracePass::Auto, "resolved to a pass");
+    let (mut pass, resolved) = PassInForce::new(&gpu, &auto, &source);
+    assert_ne!(resolved.options().pass, TracePass::Auto, "resolved to a pass");
     assert!(pass.choice.reason.starts_with("PASS = \"auto\""), "{}", pass.choice.reason);
-    let chosen = resolved.pass;
+    let chosen = resolved.pass();
     // Another option changes nothing about the pass.
-    let deeper = pass.resolve(&gpu, &Options { depth: 7, ..auto }, &source).unwrap();
-    assert_eq!((deeper.pass, deeper.depth), (chosen, 7));
+    let deeper = pass.resolve(&gpu, &Options { depth: 7, ..auto }, &source);
+    assert_eq!((deeper.pass(), deeper.options().depth), (chosen, 7));
     // A pass named is that pass; "auto" again chooses anew, as before.
-    let named = if chosen == TracePass::Fragment { TracePass::Compute } else { TracePass::Fragment };
-    assert_eq!(pass.resolve(&gpu, &Options { pass: named, ..auto }, &source).unwrap().pass, named);
-    assert_eq!(pass.choice.reason, format!("PASS = \"{}\"", named.name()));
-    assert_eq!(pass.resolve(&gpu, &auto, &source).unwrap().pass, chosen);
+    let named = if chosen == TracedPass::Fragment { TracedPass::Compute } else { TracedPass::Fragment };
+    assert_eq!(pass.resolve(&gpu, &Options { pass: named.option(), ..auto }, &source).pass(), named);
+    assert_eq!(pass.choice.reason, format!("PASS = \"{}\"", named.option().name()));
+    assert_eq!(pass.resolve(&gpu, &auto, &source).pass(), chosen);
 }
 
 /// A scale a hair from 1 rounds to the target's own size; its tracer was
@@ -137,7 +143,7 @@ fn a_shader_with_other_compute_tiles_is_dispatched_by_its_own_workgroup_size() {
     let built_in = WgslSource::embedded();
     let declared = "@compute @workgroup_size(8, 8)\nfn cs_main";
     assert!(built_in.code().contains(declared), "the built-in cs_main's tiles are 8 × 8");
-    assert_eq!(built_in.compute_workgroup_size(), (8, 8));
+    assert_eq!(built_in.workgroup_size("cs_main"), (8, 8));
     let options = through(TracePass::Compute, true, 3);
     // 70 × 37: no whole number of either tile across or down.
     let size = (70, 37);
@@ -145,8 +151,8 @@ fn a_shader_with_other_compute_tiles_is_dispatched_by_its_own_workgroup_size() {
     for (x, y) in [(16, 4), (32, 1), (4, 16)] {
         let code = built_in.code().replacen(declared, &format!("@compute @workgroup_size({x}, {y})\nfn cs_main"), 1);
         let variant = WgslSource::from_code("tiles.wgsl", code).expect("a valid shader");
-        assert_eq!(variant.compute_workgroup_size(), (x, y));
-        let mut renderer = Renderer::new(&gpu.device, OFFSCREEN_FORMAT, &options, &variant);
+        assert_eq!(variant.workgroup_size("cs_main"), (x, y));
+        let mut renderer = attached(&gpu, &options, &variant);
         let target = OffscreenRenderer::new(&gpu, &options, size).expect("an offscreen target");
         let frame = target.render_tracer(&gpu, &mut renderer, &FrameInputs::new(1.0, size, [0.0; 4])).expect("a frame");
         assert!(gpu.take_errors().is_empty());

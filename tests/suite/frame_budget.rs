@@ -78,7 +78,7 @@ fn one_sample_a_pixel_comes_closer_to_converged_with_every_scale_above_one() {
     )
     .unwrap();
     let mut error_at_scale = |scale: f64| {
-        renderer.set_options(&Point { config, scale }.apply(&Options::default()));
+        renderer.set_options(&gpu, &Point { config, scale }.apply(&Options::default()));
         error_at(&gpu, &mut renderer, INSTANTS[0], &FIRST_REFERENCE).unwrap()
     };
     let unscaled = error_at_scale(1.0);

@@ -5,7 +5,7 @@
 
 use crate::common::{gpu, render};
 use spheres::config::{AntialiasingMode, Options, TracePass};
-use spheres::render::{OffscreenRenderer, RenderPlan, Target, TracerKind, OFFSCREEN_FORMAT};
+use spheres::render::{Drawn, OffscreenRenderer, RenderPlan, Route, Target, TracedPass, Tracing, FRAME_FORMAT};
 
 const SIZE: (u32, u32) = (96, 54);
 
@@ -24,7 +24,7 @@ fn live_keys_draw_a_fresh_renderers_frame_without_a_build() {
         antialiasing_threshold: 12.0,
         ..seed
     };
-    renderer.set_options(&live);
+    renderer.set_options(&gpu, &live);
     let moved = renderer.render(&gpu, 1.0, [0.0; 4]).unwrap();
     assert_eq!(renderer.builds(), 1, "the continuous keys build nothing");
     assert_ne!(moved, first, "they change the frame");
@@ -38,25 +38,24 @@ fn a_discrete_key_builds_once_and_a_plan_in_force_before_is_taken_again() {
     let mut renderer = OffscreenRenderer::new(&gpu, &seed, SIZE).unwrap();
     let shallow = renderer.render(&gpu, 1.0, [0.0; 4]).unwrap();
     let deep = Options { depth: 6, ..seed };
-    renderer.set_options(&deep);
+    renderer.set_options(&gpu, &deep);
     assert_eq!(renderer.builds(), 2, "DEPTH builds");
     assert_eq!(renderer.render(&gpu, 1.0, [0.0; 4]).unwrap(), render(&gpu, &deep, SIZE, 1.0, 0.0));
     // Back, with a live key changed on the way: the kept tracer, given the
     // new live options.
     let back = Options { start_fov: 70.0, ..seed };
-    renderer.set_options(&back);
+    renderer.set_options(&gpu, &back);
     assert_eq!(renderer.builds(), 2, "the tracer of DEPTH 3 was kept");
     assert_eq!(renderer.render(&gpu, 1.0, [0.0; 4]).unwrap(), render(&gpu, &back, SIZE, 1.0, 0.0));
-    renderer.set_options(&seed);
+    renderer.set_options(&gpu, &seed);
     assert_eq!(renderer.render(&gpu, 1.0, [0.0; 4]).unwrap(), shallow);
     // Antialiasing and its mode are plans of their own; WALL_RADIUS stays a
     // constant (docs/speed.md, "Live options").
-    renderer.set_options(&Options {
-        antialiasing_enabled: true,
-        antialiasing_mode: AntialiasingMode::Adaptive,
-        ..seed
-    });
-    renderer.set_options(&Options { wall_radius: 5000.0, ..seed });
+    renderer.set_options(
+        &gpu,
+        &Options { antialiasing_enabled: true, antialiasing_mode: AntialiasingMode::Adaptive, ..seed },
+    );
+    renderer.set_options(&gpu, &Options { wall_radius: 5000.0, ..seed });
     assert_eq!(renderer.builds(), 4);
 }
 
@@ -64,25 +63,30 @@ fn a_discrete_key_builds_once_and_a_plan_in_force_before_is_taken_again() {
 fn the_plan_says_why_it_chose_its_tracer() {
     let gpu = gpu();
     let plan_of = |options: Options| {
-        let plan = RenderPlan::new(&gpu.device, Target::attachment(OFFSCREEN_FORMAT), &options);
-        (plan.tracer, plan.reasons(&options).join("; "))
+        let pass = if options.pass == TracePass::Compute { TracedPass::Compute } else { TracedPass::Fragment };
+        let drawn = Drawn::new(&options, pass);
+        let plan = RenderPlan::new(&gpu.device, Target::attachment(FRAME_FORMAT), &drawn);
+        (plan.tracing, plan.reasons(&drawn).join("; "))
     };
     let adaptive = Options { antialiasing_mode: AntialiasingMode::Adaptive, ..Options::default() };
     let (tracer, why) = plan_of(adaptive);
-    assert_eq!(tracer, TracerKind::Adaptive);
+    assert!(matches!(tracer, Tracing::Adaptive(_)));
     assert!(why.contains("ANTIALIASING_MODE = \"adaptive\"") && why.contains("full path shared by"), "{why}");
     // SAMPLE_GRID takes its own grid, which adaptive antialiasing does not adapt.
     let (tracer, why) = plan_of(Options { sample_grid: 4, ..adaptive });
-    assert_eq!(tracer, TracerKind::Fragment);
+    assert_eq!(tracer, Tracing::Fragment);
     assert!(why.contains("SAMPLE_GRID = 4"), "{why}");
     let (tracer, why) =
         plan_of(Options { pass: TracePass::Compute, antialiasing_enabled: false, ..Options::default() });
-    assert_eq!(tracer, TracerKind::Compute);
+    assert_eq!(tracer, Tracing::Compute);
     assert!(why.contains("ANTIALIASING_ENABLED = false") && why.contains("PASS = \"compute\""), "{why}");
     assert!(why.contains("copied onto the target"), "a render attachment gets the copy: {why}");
     let compute = Options { pass: TracePass::Compute, ..Options::default() };
-    let plan = RenderPlan::new(&gpu.device, Target::storage(OFFSCREEN_FORMAT), &compute);
-    assert!(plan.direct && plan.reasons(&compute).join("; ").contains("written straight into the target"));
+    let compute = Drawn::named(&compute).unwrap();
+    let plan = RenderPlan::new(&gpu.device, Target::storage(FRAME_FORMAT), &compute);
+    assert!(
+        plan.route == Route::Direct && plan.reasons(&compute).join("; ").contains("written straight into the target")
+    );
     let plan = RenderPlan::new(&gpu.device, Target::storage(wgpu::TextureFormat::Bgra8Unorm), &compute);
-    assert!(!plan.direct, "a BGRA storage texture is not the compute pass's format");
+    assert!(plan.route != Route::Direct, "a BGRA storage texture is not the compute pass's format");
 }

@@ -8,7 +8,7 @@ use spheres::config::{Intersection, Options};
 use spheres::measure::compare::{self, Difference};
 use spheres::measure::reference::Frame;
 use spheres::render::linear_to_rgba8;
-use spheres::render::{OffscreenRenderer, LINEAR_FORMAT};
+use spheres::render::{OffscreenRenderer, FLOAT_FORMAT};
 
 /// Measured on lavapipe (Mesa 22.3.6) at 320×180 with the robust
 /// intersection: 0.00 % to 0.06 % of pixels off by more than 2 levels at every
@@ -21,7 +21,7 @@ const TOLERANCE: u8 = 2;
 /// 8-bit frame, the latter converted as a UNORM target stores it.
 fn render_counting_nans(options: &Options, size: (u32, u32), time: f64, mouse_x: f32) -> (image::RgbaImage, usize) {
     let gpu = gpu();
-    let mut renderer = OffscreenRenderer::with_format(&gpu, options, size, LINEAR_FORMAT).unwrap();
+    let mut renderer = OffscreenRenderer::with_format(&gpu, options, size, FLOAT_FORMAT).unwrap();
     let pixels = renderer.render_linear(&gpu, time, [mouse_x, 0.0, 0.0, 0.0]).unwrap();
     assert!(gpu.take_errors().is_empty(), "wgpu reported errors");
     let nans = pixels.iter().flatten().filter(|value| !value.is_finite()).count();

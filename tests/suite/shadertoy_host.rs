@@ -5,7 +5,7 @@
 use crate::common::{compare_with_golden, gpu, GOLDEN_SIZE, LAVAPIPE};
 use spheres::measure::compare;
 use spheres::render::FrameInputs;
-use spheres::render::{OffscreenRenderer, OFFSCREEN_FORMAT};
+use spheres::render::{OffscreenRenderer, FRAME_FORMAT};
 use spheres::render::{ShadertoyHost, ORIGINAL_GLSL};
 
 /// Draws one frame of `host` at `time` and `mouse_x` into a golden-sized image.
@@ -21,7 +21,7 @@ fn draw(host: &mut ShadertoyHost, time: f64, mouse_x: f32) -> image::RgbaImage {
 
 fn original(antialiasing: bool, depth: u32) -> ShadertoyHost {
     let options = spheres::config::Options { antialiasing_enabled: antialiasing, depth, ..Default::default() };
-    ShadertoyHost::original(&gpu().device, OFFSCREEN_FORMAT, &options)
+    ShadertoyHost::original(&gpu().device, FRAME_FORMAT, &options)
 }
 
 /// The original with its one slip mended as the port mends it: a shadowed
@@ -32,7 +32,7 @@ fn mended(antialiasing: bool, depth: u32) -> ShadertoyHost {
     let source = ORIGINAL_GLSL.replace(SLIP, "specular = 0.0;\n            diffuse = 0.0;\n        } else {");
     let depth = depth.to_string();
     let defines = [("ANTIALIASING_ENABLED", if antialiasing { "1" } else { "0" }), ("DEPTH", depth.as_str())];
-    ShadertoyHost::new(&gpu().device, OFFSCREEN_FORMAT, &source, &defines).expect("the mended GLSL compiles")
+    ShadertoyHost::new(&gpu().device, FRAME_FORMAT, &source, &defines).expect("the mended GLSL compiles")
 }
 
 #[test]
@@ -78,6 +78,6 @@ fn options_change_the_glsl_frame() {
 fn a_shader_naga_cannot_take_is_reported_not_panicked() {
     let broken = ORIGINAL_GLSL.replace("float intersectSphere(", "float intersectSphere(undeclaredType x, ");
     let error =
-        ShadertoyHost::new(&gpu().device, OFFSCREEN_FORMAT, &broken, &[]).err().expect("a broken shader is refused");
+        ShadertoyHost::new(&gpu().device, FRAME_FORMAT, &broken, &[]).err().expect("a broken shader is refused");
     assert!(error.to_string().contains("undeclaredType"), "the diagnostic names the culprit: {error}");
 }

@@ -437,7 +437,7 @@ fn a_shader_file_reloads_on_save_and_a_broken_one_keeps_the_last_good() {
     let dir = std::env::temp_dir().join(format!("spheres-window-shader-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
     let shader = dir.join("live.wgsl");
-    let shipped = spheres::render::shader::raytracer_wgsl();
+    let shipped = &spheres::render::WgslSource::embedded().listing();
     std::fs::write(&shader, shipped).unwrap();
     let mut demo = Demo::launch(
         &xvfb,

@@ -1,9 +1,9 @@
-//! The one interface of everything that draws a frame of the scene: the
-//! fragment pass, the compute entry point (alone or copied onto a target)
-//! and the Shadertoy host. The renderer, the benchmark and the tests hold
-//! tracers and need not know which kind they have.
+//! The one interface of everything that draws a frame of the scene: a
+//! list of passes, the renderer that follows a plan, and the Shadertoy
+//! host. The benchmark and the tests hold tracers and need not know which
+//! kind they have.
 
-use super::{FrameInputs, LiveUniforms};
+use crate::render::interface::frame::{FrameInputs, LiveUniforms};
 
 /// Two timestamp queries around a tracer's GPU work: the first is written
 /// when its first pass begins, the second when its last pass ends. A tracer

@@ -1,6 +1,5 @@
 //! The one kind of texture every pass here makes: a 2D frame of one mip
-//! level and one sample, in one format, viewed as that format only; and
-//! how a pass binds one as a storage texture.
+//! level and one sample, in one format, viewed as that format only.
 
 /// A `width` × `height` frame texture of `format` with `usage`.
 pub fn create_frame_texture(
@@ -32,20 +31,4 @@ pub fn create_frame_view(
     usage: wgpu::TextureUsages,
 ) -> wgpu::TextureView {
     create_frame_texture(device, label, size, format, usage).create_view(&wgpu::TextureViewDescriptor::default())
-}
-
-/// The bind-group layout entry of such a frame as a storage texture of
-/// `format` at `binding`, written or read as `access` says.
-pub fn storage_texture_layout_entry(
-    binding: u32,
-    visibility: wgpu::ShaderStages,
-    access: wgpu::StorageTextureAccess,
-    format: wgpu::TextureFormat,
-) -> wgpu::BindGroupLayoutEntry {
-    wgpu::BindGroupLayoutEntry {
-        binding,
-        visibility,
-        ty: wgpu::BindingType::StorageTexture { access, format, view_dimension: wgpu::TextureViewDimension::D2 },
-        count: None,
-    }
 }

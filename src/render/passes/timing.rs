@@ -2,14 +2,15 @@
 //! around a tracer's passes where the adapter has them and they can be
 //! trusted, wall time from submit to completion otherwise. The benchmark
 //! (`measure::bench`) and the choice of pass at start (`PASS = "auto"`,
-//! [`super::pass_choice`]) both time frames through it.
+//! `plan::pass_choice`) both time frames through it.
 
 use std::time::Instant;
 
 use super::texture::create_frame_view;
 use super::tracer::{PassTimestamps, Tracer};
-use super::{FrameInputs, COMPUTE_FORMAT};
 use crate::gpu::Gpu;
+use crate::render::interface::formats::FRAME_FORMAT;
+use crate::render::interface::frame::FrameInputs;
 
 /// How the frame times were taken.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -138,22 +139,12 @@ pub fn timed_frame_inputs(index: usize, size: (u32, u32)) -> FrameInputs {
     FrameInputs::new(START_TIME + index as f64 * TIME_STEP, size, [0.0; 4])
 }
 
-/// A [`COMPUTE_FORMAT`] target of `size` that every tracer can draw into:
+/// A [`FRAME_FORMAT`] target of `size` that every tracer can draw into:
 /// the fragment passes as a render attachment, the compute entry points
 /// as a storage texture.
 pub fn timing_target(device: &wgpu::Device, size: (u32, u32)) -> wgpu::TextureView {
     let usage = wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::STORAGE_BINDING;
-    create_frame_view(device, "timed frames", size, COMPUTE_FORMAT, usage)
-}
-
-/// Median of sorted values.
-pub fn median(sorted: &[f64]) -> f64 {
-    let middle = sorted.len() / 2;
-    if sorted.len() % 2 == 1 {
-        sorted[middle]
-    } else {
-        (sorted[middle - 1] + sorted[middle]) / 2.0
-    }
+    create_frame_view(device, "timed frames", size, FRAME_FORMAT, usage)
 }
 
 /// Two timestamps per frame and the buffers to read them back.

@@ -1,26 +1,17 @@
-//! One triangle over the whole target: the pipeline and the pass that every
-//! full-screen drawing here uses (the raytracer's fragment pass, the copy of
-//! a computed frame, the Shadertoy host).
+//! One triangle over the whole target: the pipeline and the render pass
+//! that every full-screen drawing here uses (the raytracer's fragment
+//! passes, the copy of a traced frame, the Shadertoy host).
 
 /// A pipeline that draws one full-screen triangle (no vertex buffers, no
-/// blending) with the pipeline constants `constants` in both stages.
+/// blending) with `constants` in both stages and, when given, a depth test
+/// (its triangle lies at depth 0).
 pub fn full_screen_pipeline(
     device: &wgpu::Device,
     layout: &wgpu::PipelineLayout,
-    vertex: (&wgpu::ShaderModule, &str),
-    fragment: (&wgpu::ShaderModule, &str),
-    constants: &[(&str, f64)],
-    target_format: wgpu::TextureFormat,
-) -> wgpu::RenderPipeline {
-    full_screen_pipeline_with_depth(device, layout, vertex, fragment, constants, target_format, None)
-}
-
-/// [`full_screen_pipeline`] with a depth test (its triangle lies at depth 0).
-pub fn full_screen_pipeline_with_depth(
-    device: &wgpu::Device,
-    layout: &wgpu::PipelineLayout,
-    (vertex_module, vertex_entry): (&wgpu::ShaderModule, &str),
-    (fragment_module, fragment_entry): (&wgpu::ShaderModule, &str),
+    ((vertex_module, vertex_entry), (fragment_module, fragment_entry)): (
+        (&wgpu::ShaderModule, &str),
+        (&wgpu::ShaderModule, &str),
+    ),
     constants: &[(&str, f64)],
     target_format: wgpu::TextureFormat,
     depth_stencil: Option<wgpu::DepthStencilState>,
@@ -52,18 +43,6 @@ pub fn full_screen_pipeline_with_depth(
     })
 }
 
-/// One render pass that draws the full-screen triangle of `pipeline` over
-/// all of `target`.
-pub fn draw_full_screen(
-    encoder: &mut wgpu::CommandEncoder,
-    target: &wgpu::TextureView,
-    pipeline: &wgpu::RenderPipeline,
-    bind_group: &wgpu::BindGroup,
-    timestamp_writes: Option<wgpu::RenderPassTimestampWrites<'_>>,
-) {
-    draw_full_screen_with_depth(encoder, target, None, pipeline, bind_group, timestamp_writes);
-}
-
 /// What a full-screen pass does with a depth buffer.
 #[derive(Clone, Copy)]
 pub enum Depth<'a> {
@@ -75,17 +54,15 @@ pub enum Depth<'a> {
     Kept(&'a wgpu::TextureView),
 }
 
-/// [`draw_full_screen`] with `depth`, when given, as the depth buffer of the
-/// pipeline's test. A `Depth::Kept` pass draws over what the target holds;
-/// any other clears it first.
-pub fn draw_full_screen_with_depth(
-    encoder: &mut wgpu::CommandEncoder,
+/// A render pass over all of `target` with `depth`, when given, as the
+/// depth buffer of its pipeline's test. A `Depth::Kept` pass draws over
+/// what the target holds; any other clears it first.
+pub fn begin_full_screen<'encoder>(
+    encoder: &'encoder mut wgpu::CommandEncoder,
     target: &wgpu::TextureView,
     depth: Option<Depth<'_>>,
-    pipeline: &wgpu::RenderPipeline,
-    bind_group: &wgpu::BindGroup,
     timestamp_writes: Option<wgpu::RenderPassTimestampWrites<'_>>,
-) {
+) -> wgpu::RenderPass<'encoder> {
     let (load, depth_stencil_attachment) = match depth {
         // The draw writes every pixel, so the old contents need not be
         // loaded.
@@ -103,7 +80,7 @@ pub fn draw_full_screen_with_depth(
             Some(wgpu::RenderPassDepthStencilAttachment { view, depth_ops: None, stencil_ops: None }),
         ),
     };
-    let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
+    encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
         label: Some("full-screen pass"),
         color_attachments: &[Some(wgpu::RenderPassColorAttachment {
             view: target,
@@ -115,8 +92,5 @@ pub fn draw_full_screen_with_depth(
         timestamp_writes,
         occlusion_query_set: None,
         multiview_mask: None,
-    });
-    pass.set_pipeline(pipeline);
-    pass.set_bind_group(0, bind_group, &[]);
-    pass.draw(0..3, 0..1);
+    })
 }
