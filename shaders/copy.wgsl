@@ -1,16 +1,15 @@
-//! Copies a traced frame onto the target with one full-screen triangle:
-//! pixel for pixel where the two have the same size (the last step of
-//! `PASS = "compute"` where the target is no storage texture it can write:
-//! the window's BGRA surface, so that a texture copy cannot do it either),
-//! filtered where they differ (`RENDER_SCALE`, from 32-bit floats).
+//! Copies a traced frame onto the target, by one full-screen triangle or
+//! from compute: pixel for pixel where the two have the same size (the last
+//! step of `PASS = "compute"` where the target is no storage texture it can
+//! write: the window's BGRA surface, so that a texture copy cannot do it
+//! either), filtered where they differ (`RENDER_SCALE`, from 32-bit floats).
 //!
 //! The filters load the traced pixels and weigh them here, in f32, rather
 //! than through a sampler: 32-bit float textures filter only where an
 //! adapter offers it (WebGPU's `float32-filterable`), and half floats,
 //! which filter everywhere, round a colour by up to a sixteenth of an 8-bit
-//! level, enough to move one pixel in ten by a level on the target; FLIP
-//! counts that (320×180, one sample at scale 2: 0.0096 from half floats,
-//! 0.0076 from these, the same bytes as `SAMPLE_GRID` 2 at scale 1).
+//! level, enough to move pixels by a level on the target, which FLIP
+//! counts (docs/tradeoff.md).
 
 struct CopyUniforms {
     /// The target's size in pixels.
@@ -24,17 +23,18 @@ fn vs_main(@builtin(vertex_index) vertex_index: u32) -> @builtin(position) vec4<
     return vec4<f32>(corner * 2.0 - 1.0, 0.0, 1.0);
 }
 
-// Three entry points, one for each relation of the two sizes, each its own
-// pipeline (`src/render/copy_pass.rs` picks by the sizes): on a CPU adapter
-// the code of a branch not taken still costs (lavapipe ran the stretching
-// copy at 17 to 19.5 ms at 1000×563 in one shader with the supersampling
-// one beside it, 11 ms without).
+// Three filters, one for each relation of the two sizes, each with an
+// entry point of its own in both stages, and each its own pipeline (the
+// host picks by the sizes): on a CPU adapter the code of a branch not
+// taken still costs (docs/speed.md). The fragment entry points draw onto a
+// render attachment; the compute ones write a storage target, for adapters
+// that run fragment work far slower than compute. Both take the pixel's
+// centre in the target's pixels (origin top-left) and give the same bytes.
 
 /// The same size: the traced pixel as it is (both textures have the same
 /// top-left origin).
-@fragment
-fn fs_copy(@builtin(position) position: vec4<f32>) -> @location(0) vec4<f32> {
-    return textureLoad(traced, vec2<u32>(position.xy), 0);
+fn copied(centre: vec2<f32>) -> vec4<f32> {
+    return textureLoad(traced, vec2<u32>(centre), 0);
 }
 
 /// Traced larger (`RENDER_SCALE` above 1): the traced pixels this pixel
@@ -43,13 +43,12 @@ fn fs_copy(@builtin(position) position: vec4<f32>) -> @location(0) vec4<f32> {
 /// not only at whole ones: at 2 exactly the four inside it, which is how
 /// the shader averages a pixel's own samples, and between 1 and 2 two or
 /// three a side.
-@fragment
-fn fs_supersampled(@builtin(position) position: vec4<f32>) -> @location(0) vec4<f32> {
+fn supersampled(centre: vec2<f32>) -> vec4<f32> {
     let traced_size = vec2<f32>(textureDimensions(traced));
     let ratio = traced_size / copy.target_size;
     // This pixel spans [pixel × ratio, (pixel + 1) × ratio) in traced
     // pixels; traced pixel i spans [i, i + 1).
-    let low = floor(position.xy) * ratio;
+    let low = floor(centre) * ratio;
     let high = min(low + ratio, traced_size);
     let first = floor(low);
     let sum = weighted_sum(vec2<i32>(first), overlaps(first.x, low.x, high.x), overlaps(first.y, low.y, high.y));
@@ -61,19 +60,59 @@ fn fs_supersampled(@builtin(position) position: vec4<f32>) -> @location(0) vec4<
 /// that a frame traced at a fraction of the size is stretched smoothly.
 /// The mean is separable: along each side, the mean of the two points'
 /// bilinear weights (`tents`).
-@fragment
-fn fs_stretched(@builtin(position) position: vec4<f32>) -> @location(0) vec4<f32> {
+fn stretched(centre: vec2<f32>) -> vec4<f32> {
     let traced_size = vec2<f32>(textureDimensions(traced));
     let ratio = traced_size / copy.target_size;
     // The quarter points in traced pixels (pixel i's centre at i + 0.5):
     // half a pixel of the target apart, so at most one traced pixel along a
     // side traced up to twice as large, and they meet three pixels a side.
-    let near = (position.xy - 0.25) * ratio;
-    let far = (position.xy + 0.25) * ratio;
+    let near = (centre - 0.25) * ratio;
+    let far = (centre + 0.25) * ratio;
     let first = floor(near - 0.5);
     let x = 0.5 * (tents(first.x, near.x) + tents(first.x, far.x));
     let y = 0.5 * (tents(first.y, near.y) + tents(first.y, far.y));
     return weighted_sum(vec2<i32>(first), x, y);
+}
+
+@fragment
+fn fs_copy(@builtin(position) position: vec4<f32>) -> @location(0) vec4<f32> {
+    return copied(position.xy);
+}
+
+@fragment
+fn fs_supersampled(@builtin(position) position: vec4<f32>) -> @location(0) vec4<f32> {
+    return supersampled(position.xy);
+}
+
+@fragment
+fn fs_stretched(@builtin(position) position: vec4<f32>) -> @location(0) vec4<f32> {
+    return stretched(position.xy);
+}
+
+/// Whether the compute pixel `id` lies on the target.
+fn on_target(id: vec3<u32>) -> bool {
+    return all(vec2<f32>(id.xy) < copy.target_size);
+}
+
+@compute @workgroup_size(8, 8)
+fn cs_copy(@builtin(global_invocation_id) id: vec3<u32>) {
+    if on_target(id) {
+        textureStore(copy_target, id.xy, copied(vec2<f32>(id.xy) + 0.5));
+    }
+}
+
+@compute @workgroup_size(8, 8)
+fn cs_supersampled(@builtin(global_invocation_id) id: vec3<u32>) {
+    if on_target(id) {
+        textureStore(copy_target, id.xy, supersampled(vec2<f32>(id.xy) + 0.5));
+    }
+}
+
+@compute @workgroup_size(8, 8)
+fn cs_stretched(@builtin(global_invocation_id) id: vec3<u32>) {
+    if on_target(id) {
+        textureStore(copy_target, id.xy, stretched(vec2<f32>(id.xy) + 0.5));
+    }
 }
 
 /// The 3 × 3 traced pixels from `first`, the one at (i, j) weighted by

@@ -1,22 +1,21 @@
 //! The `spheres` command line: parses the arguments and hands them to the
-//! library's [`spheres::commands`] (or the window, or the server). Nothing
-//! else happens here.
+//! library's [`spheres::commands`], which does the work and says what
+//! went wrong.
 
-use std::io::Write as _;
 use std::path::PathBuf;
 use std::process::ExitCode;
-use std::sync::atomic::{AtomicBool, Ordering};
 
 use clap::{Args, Parser, Subcommand};
 
-use spheres::commands::bench::BenchRequest;
-use spheres::commands::record::{RecordRequest, Recorded, Span};
+use spheres::commands::bench::{BenchArguments, BenchMode};
+use spheres::commands::options::OptionSources;
+use spheres::commands::record::{RecordRequest, Span};
 use spheres::commands::render::RenderRequest;
-use spheres::config::{self, watch::ConfigWatcher};
+use spheres::commands::{self, print_text};
+use spheres::config;
 use spheres::measure::bench::Entry;
-use spheres::output::ClipTarget;
-use spheres::render::{FrameInputs, WgslSource};
-use spheres::window::{self, WindowSetup};
+use spheres::render::FrameInputs;
+use spheres::window;
 
 #[derive(Parser)]
 #[command(
@@ -124,16 +123,8 @@ struct OptionArgs {
 }
 
 impl OptionArgs {
-    fn options(&self) -> anyhow::Result<config::Options> {
-        Ok(config::load(self.config.as_deref(), &self.set)?)
-    }
-
-    /// The shader to render with: the file given by --shader, checked by naga, or the built-in one.
-    fn shader(&self) -> anyhow::Result<WgslSource> {
-        Ok(match &self.shader {
-            Some(path) => WgslSource::from_file(path)?,
-            None => WgslSource::embedded(),
-        })
+    fn sources(&self) -> OptionSources {
+        OptionSources { config: self.config.clone(), set: self.set.clone(), shader: self.shader.clone() }
     }
 }
 
@@ -155,7 +146,7 @@ struct RenderArgs {
     #[arg(long, default_value = "0,0", value_parser = config::parse_mouse, allow_hyphen_values = true)]
     mouse: [f32; 4],
     /// Frame size in pixels.
-    #[arg(long, default_value = "1000x563", value_name = "WxH", value_parser = config::parse_size)]
+    #[arg(long, default_value = config::default_size_text(), value_name = "WxH", value_parser = config::parse_size)]
     size: (u32, u32),
     /// Where to write the PNG.
     #[arg(long, value_name = "FILE.png")]
@@ -194,7 +185,7 @@ struct RecordArgs {
     #[arg(long, default_value_t = 30, value_parser = clap::value_parser!(u32).range(1..=1000))]
     fps: u32,
     /// Frame size in pixels.
-    #[arg(long, default_value = "1000x563", value_name = "WxH", value_parser = config::parse_size)]
+    #[arg(long, default_value = config::default_size_text(), value_name = "WxH", value_parser = config::parse_size)]
     size: (u32, u32),
     /// Shadertoy's iMouse for every frame: X,Y (or X,Y,Z,W).
     #[arg(long, default_value = "0,0", value_parser = config::parse_mouse, allow_hyphen_values = true)]
@@ -273,13 +264,20 @@ fn main() -> ExitCode {
     env_logger::Builder::from_env(env_logger::Env::default().default_filter_or("warn,wgpu_hal=off")).init();
     let cli = Cli::parse();
     let result = match cli.command {
-        None => run_window(&cli.window),
-        Some(Command::Window(args)) => run_window(&args),
-        Some(Command::Render(args)) => run_render(&args),
-        Some(Command::Bench(args)) => run_bench(&args),
-        Some(Command::Record(args)) => run_record(&args),
-        Some(Command::Serve(args)) => run_serve(&args),
-        Some(Command::ExportWeb(args)) => run_export_web(&args),
+        None => commands::window::run(&cli.window.options.sources(), cli.window.size),
+        Some(Command::Window(args)) => commands::window::run(&args.options.sources(), args.size),
+        Some(Command::Render(args)) => render_request(&args).and_then(|request| commands::render::run(&request)),
+        Some(Command::Bench(args)) => commands::bench::dispatch(&bench_arguments(args)),
+        Some(Command::Record(args)) => {
+            return match record_request(&args).and_then(|request| commands::record::run_until_stopped(&request)) {
+                Ok(code) => code,
+                Err(error) => failed(&error),
+            }
+        }
+        Some(Command::Serve(args)) => args.site.source().and_then(|source| commands::web::serve(source, args.port)),
+        Some(Command::ExportWeb(args)) => {
+            args.site.source().and_then(|source| commands::web::export(&args.dir, &source))
+        }
         Some(Command::ExampleConfig(args)) => {
             print_text(&if args.markdown { config::markdown_table() } else { config::example_config() })
         }
@@ -287,91 +285,53 @@ fn main() -> ExitCode {
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,
-        Err(error) => {
-            eprintln!("error: {error:#}");
-            ExitCode::FAILURE
-        }
+        Err(error) => failed(&error),
     }
 }
 
-fn run_window(args: &WindowArgs) -> anyhow::Result<()> {
-    let options = args.options.options()?;
-    // The file the options came from is watched: saving it applies the edit.
-    let watched = match &args.options.config {
-        Some(path) => Some(path.clone()),
-        None => Some(PathBuf::from(config::DEFAULT_CONFIG_FILE)).filter(|path| path.exists()),
-    };
-    window::run(WindowSetup {
-        options,
-        size: args.size.unwrap_or(window::DEFAULT_WINDOW_SIZE),
-        watch: watched.map(|path| ConfigWatcher::new(path, args.options.set.clone())),
-        shader: args.options.shader()?,
-        shader_file: args.options.shader.clone(),
-    })
+/// The one line a failure ends with, and exit code 1.
+fn failed(error: &anyhow::Error) -> ExitCode {
+    eprintln!("error: {error:#}");
+    ExitCode::FAILURE
 }
 
-fn run_render(args: &RenderArgs) -> anyhow::Result<()> {
-    spheres::commands::render::run(&RenderRequest {
-        options: args.options.options()?,
-        shader: args.options.shader()?,
+fn render_request(args: &RenderArgs) -> anyhow::Result<RenderRequest> {
+    let sources = args.options.sources();
+    Ok(RenderRequest {
+        options: sources.options()?,
+        shader: sources.shader()?,
         inputs: FrameInputs::new(args.time, args.size, args.mouse),
         accumulate: args.accumulate,
         out: args.out.clone(),
     })
 }
 
-fn run_bench(args: &BenchArgs) -> anyhow::Result<()> {
-    if args.sweep {
-        anyhow::ensure!(
-            args.options.shader.is_none(),
-            "the sweep measures the built-in shader; leave out --shader, or time one file without --sweep"
-        );
-        anyhow::ensure!(
-            args.options.set.is_empty() && args.options.config.is_none(),
-            "--sweep sets the options itself; leave out --set and --config"
-        );
-        let out = args.out.as_deref().expect("clap requires --out with --sweep");
-        if args.chart_only {
-            return spheres::commands::bench::redraw_sweep_chart(out);
+fn bench_arguments(args: BenchArgs) -> BenchArguments {
+    let mode = match (&args.error_table, &args.budget_chart) {
+        _ if args.sweep => {
+            let out = args.out.clone().expect("clap requires --out with --sweep");
+            BenchMode::Sweep { out, chart_only: args.chart_only }
         }
-        return spheres::commands::bench::sweep(args.size, args.frames, args.reference_grid, out);
-    }
-    if let Some(path) = &args.error_table {
-        anyhow::ensure!(
-            args.options.shader.is_none() && args.options.set.is_empty() && args.options.config.is_none(),
-            "--error-table measures the built-in shader with the options it sets itself; leave out --shader, \
-             --set and --config"
-        );
-        return spheres::commands::bench::error_table(args.size, args.frames, args.reference_grid, path);
-    }
-    if let Some(dir) = &args.budget_chart {
-        anyhow::ensure!(
-            args.options.shader.is_none() && args.options.set.is_empty() && args.options.config.is_none(),
-            "--budget-chart starts every budget from the seed's options with the built-in shader; leave out \
-             --shader, --set and --config"
-        );
-        return spheres::commands::bench::budget_chart(args.frames, args.reference_grid, dir);
-    }
-    spheres::commands::bench::run(&BenchRequest {
-        options: args.options.options()?,
-        shader: args.options.shader()?,
+        (Some(path), _) => BenchMode::ErrorTable(path.clone()),
+        (None, Some(dir)) => BenchMode::BudgetChart(dir.clone()),
+        (None, None) => BenchMode::Time,
+    };
+    BenchArguments {
+        mode,
+        sources: args.options.sources(),
         size: args.size,
         frames: args.frames,
-        entries: args.entry.clone(),
-        glsl_files: args.glsl.clone(),
-    })
+        entries: args.entry,
+        glsl_files: args.glsl,
+        reference_grid: args.reference_grid,
+    }
 }
 
-/// Set by Ctrl+C while a clip is recorded.
-static STOP: AtomicBool = AtomicBool::new(false);
-
-/// Exit code of a command stopped by Ctrl+C, as shells report SIGINT.
-const INTERRUPTED: u8 = 130;
-
-fn run_record(args: &RecordArgs) -> anyhow::Result<()> {
-    let request = RecordRequest {
-        options: args.options.options()?,
-        shader: args.options.shader()?,
+fn record_request(args: &RecordArgs) -> anyhow::Result<RecordRequest> {
+    let sources = args.options.sources();
+    Ok(RecordRequest {
+        options: sources.options()?,
+        shader: sources.shader()?,
         from: args.from,
         span: match args.to {
             Some(to) => Span::Until(to),
@@ -382,89 +342,5 @@ fn run_record(args: &RecordArgs) -> anyhow::Result<()> {
         mouse: args.mouse,
         out: args.out.clone(),
         crf: args.crf,
-    };
-    // A second Ctrl+C, or one before the handler is in place, ends the
-    // process as usual.
-    let _ = ctrlc::set_handler(|| STOP.store(true, Ordering::SeqCst));
-    match spheres::commands::record::run(&request, &STOP)? {
-        Recorded::Complete(frames) => {
-            let target =
-                if args.out.as_os_str() == "-" { "stdout".to_string() } else { args.out.display().to_string() };
-            eprintln!("wrote {frames} frames to {target} ({} fps, {}×{})", args.fps, args.size.0, args.size.1);
-        }
-        // The reader of a pipe went away: a pipe's normal end.
-        Recorded::ReaderLeft(_) => {}
-        Recorded::Stopped(frames) => {
-            let left = match ClipTarget::from_out(&args.out) {
-                Ok(ClipTarget::PngFolder(_)) => "the frames written so far are complete",
-                _ => "the partial clip was removed",
-            };
-            eprintln!("stopped by Ctrl+C after {frames} frames; {left}");
-            std::process::exit(i32::from(INTERRUPTED));
-        }
-    }
-    Ok(())
-}
-
-/// Writes `text` to stdout. A reader that stops early (`| head`) closed the
-/// pipe on purpose: that ends the output quietly, as it does for other
-/// tools; any other failure is reported.
-fn print_text(text: &str) -> anyhow::Result<()> {
-    use std::io::Write as _;
-    let mut stdout = std::io::stdout().lock();
-    match stdout.write_all(text.as_bytes()).and_then(|()| stdout.flush()) {
-        Err(error) if error.kind() != std::io::ErrorKind::BrokenPipe => {
-            Err(anyhow::Error::new(error).context("cannot write to stdout"))
-        }
-        _ => Ok(()),
-    }
-}
-
-fn run_serve(args: &ServeArgs) -> anyhow::Result<()> {
-    let source = args.site.source()?;
-    let from = match source {
-        spheres::web::SiteSource::Checkout(_) => format!("{} (re-read on every request)", source.describe()),
-        spheres::web::SiteSource::Embedded => source.describe(),
-    };
-    let server = spheres::web::PageServer::bind(source, args.port)?;
-    // The first line is the address, for people and for scripts. A reader
-    // that stops reading must not stop the server, so write errors are ignored.
-    let mut out = std::io::stdout();
-    let _ = writeln!(out, "serving {}", server.url());
-    let _ = writeln!(
-        out,
-        "from {from}; Ctrl+C stops it. Options go in the URL, for example ?DEPTH=5&ANTIALIASING_ENABLED=false"
-    );
-    server.run();
-    Ok(())
-}
-
-fn run_export_web(args: &ExportWebArgs) -> anyhow::Result<()> {
-    let source = args.site.source()?;
-    let files = spheres::web::export(&args.dir, &source)?;
-    let mut text = format!("wrote the page from {} into {}:\n", source.describe(), args.dir.display());
-    for file in &files {
-        text.push_str(&format!("  {:<16} {:>7} bytes\n", file.name, file.bytes.len()));
-    }
-    let total: usize = files.iter().map(|file| file.bytes.len()).sum();
-    text.push_str(&format!(
-        "  {:<16} {:>7} bytes\n\
-         Any file server hosts it, for example: python3 -m http.server -d {} 8000\n\
-         then open http://127.0.0.1:8000/ (WebGPU needs http://127.0.0.1, http://localhost or https).\n",
-        "in all",
-        total,
-        shell_word(&args.dir.display().to_string())
-    ));
-    print_text(&text)
-}
-
-/// `text` as one word of a POSIX shell command: as it is where it is plain,
-/// else in single quotes, so that a printed command can be pasted.
-fn shell_word(text: &str) -> String {
-    let plain = !text.is_empty() && text.chars().all(|c| c.is_ascii_alphanumeric() || "/._-+:,@%".contains(c));
-    if plain {
-        text.to_string()
-    } else {
-        format!("'{}'", text.replace('\'', "'\\''"))
-    }
+    })
 }

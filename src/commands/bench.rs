@@ -6,14 +6,84 @@ use std::path::{Path, PathBuf};
 
 use anyhow::Context as _;
 
+use super::options::OptionSources;
 use super::progress_bar;
 use crate::config::Options;
 use crate::gpu::Gpu;
 use crate::measure::bench::{self, Entry, NamedTracer};
 use crate::measure::{budget_run, error_table, sweep, sweep_results};
-use crate::render::resolve_pass;
-use crate::render::Drawn;
-use crate::render::WgslSource;
+use crate::render::{resolve_pass, Drawn, WgslSource};
+
+/// What `spheres bench` is asked to measure.
+#[derive(Debug, Clone)]
+pub enum BenchMode {
+    /// Tracers timed side by side (or, with `FRAME_BUDGET_MS`, the budget's
+    /// controller over the frames).
+    Time,
+    /// The speed/accuracy trade into a folder; `chart_only` draws its chart
+    /// again from an earlier sweep's results.
+    Sweep { out: PathBuf, chart_only: bool },
+    /// The frame budget's error table into a file.
+    ErrorTable(PathBuf),
+    /// The controller at eight budgets, charted into a folder.
+    BudgetChart(PathBuf),
+}
+
+/// `spheres bench`'s arguments.
+pub struct BenchArguments {
+    pub mode: BenchMode,
+    pub sources: OptionSources,
+    pub size: (u32, u32),
+    pub frames: u32,
+    pub entries: Vec<Entry>,
+    pub glsl_files: Vec<PathBuf>,
+    /// Samples per side of the converged reference's pixel grid.
+    pub reference_grid: u32,
+}
+
+/// Does what `arguments` ask, refusing combinations that mean nothing.
+pub fn dispatch(arguments: &BenchArguments) -> anyhow::Result<()> {
+    let sources = &arguments.sources;
+    let (size, frames, grid) = (arguments.size, arguments.frames, arguments.reference_grid);
+    match &arguments.mode {
+        BenchMode::Sweep { out, chart_only } => {
+            anyhow::ensure!(
+                sources.shader.is_none(),
+                "the sweep measures the built-in shader; leave out --shader, or time one file without --sweep"
+            );
+            anyhow::ensure!(sources.named_nothing(), "--sweep sets the options itself; leave out --set and --config");
+            if *chart_only {
+                redraw_sweep_chart(out)
+            } else {
+                sweep(size, frames, grid, out)
+            }
+        }
+        BenchMode::ErrorTable(path) => {
+            anyhow::ensure!(
+                sources.named_nothing(),
+                "--error-table measures the built-in shader with the options it sets itself; leave out --shader, \
+                 --set and --config"
+            );
+            error_table(size, frames, grid, path)
+        }
+        BenchMode::BudgetChart(dir) => {
+            anyhow::ensure!(
+                sources.named_nothing(),
+                "--budget-chart starts every budget from the seed's options with the built-in shader; leave out \
+                 --shader, --set and --config"
+            );
+            budget_chart(frames, grid, dir)
+        }
+        BenchMode::Time => run(&BenchRequest {
+            options: sources.options()?,
+            shader: sources.shader()?,
+            size,
+            frames,
+            entries: arguments.entries.clone(),
+            glsl_files: arguments.glsl_files.clone(),
+        }),
+    }
+}
 
 /// One configuration to time.
 pub struct BenchRequest {

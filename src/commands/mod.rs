@@ -6,8 +6,11 @@
 //! for a person to read; the floors below return typed errors.
 
 pub mod bench;
+pub mod options;
 pub mod record;
 pub mod render;
+pub mod web;
+pub mod window;
 
 /// A progress bar on stderr with an estimate of the time left.
 pub(crate) fn progress_bar(length: u64, message: &str) -> indicatif::ProgressBar {
@@ -35,5 +38,19 @@ fn note_budget_not_applied(options: &crate::config::Options, command: &str) {
 fn note_pass_fallback(choice: &crate::render::PassChoice) {
     if choice.fell_back {
         eprintln!("note: {}", choice.reason);
+    }
+}
+
+/// Writes `text` to stdout. A reader that stops early (`| head`) closed the
+/// pipe on purpose: that ends the output quietly, as it does for other
+/// tools; any other failure is reported.
+pub fn print_text(text: &str) -> anyhow::Result<()> {
+    use std::io::Write as _;
+    let mut stdout = std::io::stdout().lock();
+    match stdout.write_all(text.as_bytes()).and_then(|()| stdout.flush()) {
+        Err(error) if error.kind() != std::io::ErrorKind::BrokenPipe => {
+            Err(anyhow::Error::new(error).context("cannot write to stdout"))
+        }
+        _ => Ok(()),
     }
 }

@@ -99,6 +99,38 @@ impl RecordRequest {
     }
 }
 
+/// Set by Ctrl+C while a clip is recorded.
+static STOP: AtomicBool = AtomicBool::new(false);
+
+/// Exit code of a command stopped by Ctrl+C, as shells report SIGINT.
+const INTERRUPTED: u8 = 130;
+
+/// Records the clip with Ctrl+C stopping it (a second one, or one before
+/// the handler is in place, ends the process as usual), and says on stderr
+/// how it ended; the exit code is 130 after Ctrl+C, as shells report it.
+pub fn run_until_stopped(request: &RecordRequest) -> anyhow::Result<std::process::ExitCode> {
+    let _ = ctrlc::set_handler(|| STOP.store(true, Ordering::SeqCst));
+    match run(request, &STOP)? {
+        Recorded::Complete(frames) => {
+            let target =
+                if request.out.as_os_str() == "-" { "stdout".to_string() } else { request.out.display().to_string() };
+            let (width, height) = request.size;
+            eprintln!("wrote {frames} frames to {target} ({} fps, {width}×{height})", request.fps);
+        }
+        // The reader of a pipe went away: a pipe's normal end.
+        Recorded::ReaderLeft(_) => {}
+        Recorded::Stopped(frames) => {
+            let left = match ClipTarget::from_out(&request.out) {
+                Ok(ClipTarget::PngFolder(_)) => "the frames written so far are complete",
+                _ => "the partial clip was removed",
+            };
+            eprintln!("stopped by Ctrl+C after {frames} frames; {left}");
+            return Ok(std::process::ExitCode::from(INTERRUPTED));
+        }
+    }
+    Ok(std::process::ExitCode::SUCCESS)
+}
+
 /// How a recording ended, when it did not fail.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Recorded {

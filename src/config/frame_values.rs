@@ -16,6 +16,17 @@ pub enum FrameValueError {
     NotATime(String),
 }
 
+/// The original page's canvas: the window's size and the frames' of
+/// `render` and `record` unless `--size` says otherwise.
+pub const DEFAULT_FRAME_SIZE: (u32, u32) = (1000, 563);
+
+/// [`DEFAULT_FRAME_SIZE`] as `--size` writes it, for the command line's
+/// defaults.
+pub fn default_size_text() -> &'static str {
+    static TEXT: std::sync::OnceLock<String> = std::sync::OnceLock::new();
+    TEXT.get_or_init(|| format!("{}x{}", DEFAULT_FRAME_SIZE.0, DEFAULT_FRAME_SIZE.1))
+}
+
 /// `WIDTHxHEIGHT` in pixels, both at least 1.
 pub fn parse_size(text: &str) -> Result<(u32, u32), FrameValueError> {
     let bad = || FrameValueError::NotASize(text.to_string());

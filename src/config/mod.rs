@@ -15,7 +15,7 @@ mod table;
 mod text;
 pub mod watch;
 
-pub use frame_values::{parse_mouse, parse_size, parse_time, FrameValueError};
+pub use frame_values::{default_size_text, parse_mouse, parse_size, parse_time, FrameValueError, DEFAULT_FRAME_SIZE};
 pub use options::{
     AntialiasingMode, Intersection, MouseMode, Options, PresentMode, TracePass, FOV_LIMITS, OPTION_SPECS,
 };

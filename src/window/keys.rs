@@ -217,6 +217,16 @@ const BINDINGS: &[Binding] = &[
 
 /// The action of a pressed key with `modifiers` held; `repeat` is true for
 /// the presses a held key repeats, which only some actions follow.
+/// `DEPTH` one step up or down (`delta` ±1), within its range in the
+/// option table.
+pub fn depth_step(depth: u32, delta: i64) -> u32 {
+    let spec = crate::config::OPTION_SPECS.iter().find(|spec| spec.key == "DEPTH");
+    let Some(crate::config::ValueKind::Integer { min, max }) = spec.map(|spec| spec.kind) else {
+        unreachable!("DEPTH is a whole number of the option table")
+    };
+    (i64::from(depth) + delta).clamp(min, max) as u32
+}
+
 pub fn action_for(key: &Key, modifiers: ModifiersState, repeat: bool) -> Option<Action> {
     let matches = |name: &KeyName| match (name, key) {
         (KeyName::Named(named), Key::Named(pressed)) => named == pressed,

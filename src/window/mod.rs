@@ -6,17 +6,25 @@
 //! frames instead of failing, and stops redrawing while nothing is visible so
 //! that a minimized window does not spin the CPU.
 //!
-//! This file is the event loop; `state` holds the open window and draws,
-//! `surface` the GPU parts, `keys` the bindings, `title` the status line,
-//! `converge` the C key's average, `mouse` and `clock` Shadertoy's inputs.
-//! May import `config`, `gpu`, `render` and `output`.
+//! Two rooms, as wgpu's own examples keep their framework apart from the
+//! example: the host (`host`: the window, its surface and device, acquiring
+//! and presenting frames, a lost device) and the app (`app`: the options,
+//! the renderer, the frame budget, the keys, the panel, the title). This
+//! file is the event loop between them; `surface` holds the GPU parts,
+//! `keys` the bindings, `title` the status line, `frame_budget` the
+//! budget's life in the window, `converge` the C key's average,
+//! `screenshot` the S key, `mouse` and `clock` Shadertoy's inputs.
+//! May import `config`, `gpu`, `budget`, `render` and `output`.
 
+mod app;
 mod clock;
 mod converge;
+mod frame_budget;
+mod host;
 mod keys;
 mod mouse;
 mod panel;
-mod state;
+mod screenshot;
 mod surface;
 mod title;
 
@@ -25,8 +33,8 @@ use std::time::Instant;
 
 use anyhow::{anyhow, Context as _};
 use winit::application::ApplicationHandler;
-use winit::event::{ElementState, MouseButton, WindowEvent};
-use winit::event_loop::{ActiveEventLoop, ControlFlow, EventLoop};
+use winit::event::WindowEvent;
+use winit::event_loop::{ActiveEventLoop, ControlFlow};
 use winit::window::WindowId;
 
 pub use keys::key_help;
@@ -35,10 +43,8 @@ pub use mouse::ShadertoyMouse;
 use crate::config::watch::{ConfigChange, ConfigWatcher, FileWatcher, POLL_INTERVAL};
 use crate::config::Options;
 use crate::render::WgslSource;
-use state::WindowState;
-
-/// The original page's canvas size.
-pub const DEFAULT_WINDOW_SIZE: (u32, u32) = (1000, 563);
+use app::{DemoApp, Reply};
+use host::Host;
 
 /// What the window starts with.
 pub struct WindowSetup {
@@ -55,13 +61,13 @@ pub struct WindowSetup {
 /// Opens the window and runs until it is closed or Esc is pressed.
 pub fn run(setup: WindowSetup) -> anyhow::Result<()> {
     check_display()?;
-    let event_loop = EventLoop::new()
+    let event_loop = winit::event_loop::EventLoop::new()
         .map_err(|error| anyhow!("cannot open a window ({error}); to render without a display use `spheres render`"))?;
     event_loop.set_control_flow(ControlFlow::Poll);
     let shader_watch = setup.shader_file.clone().map(FileWatcher::new);
-    let mut app = App { setup, shader_watch, state: None, failure: None };
-    event_loop.run_app(&mut app).context("the window's event loop failed")?;
-    match app.failure {
+    let mut handler = EventLoop { setup, shader_watch, open: None, failure: None };
+    event_loop.run_app(&mut handler).context("the window's event loop failed")?;
+    match handler.failure {
         Some(error) => Err(error),
         None => Ok(()),
     }
@@ -82,24 +88,27 @@ fn check_display() -> anyhow::Result<()> {
     Ok(())
 }
 
-struct App {
+struct EventLoop {
     setup: WindowSetup,
     shader_watch: Option<FileWatcher>,
-    state: Option<WindowState>,
+    /// The host and its app, once the window is open.
+    open: Option<(Host, DemoApp)>,
     /// The error that ended the event loop, reported after it returns.
     failure: Option<anyhow::Error>,
 }
 
-impl ApplicationHandler for App {
+impl ApplicationHandler for EventLoop {
     fn resumed(&mut self, event_loop: &ActiveEventLoop) {
-        if self.state.is_some() {
+        if self.open.is_some() {
             return;
         }
-        let watched = self.setup.watch.as_ref().map(|watch| watch.path().to_path_buf());
-        match WindowState::new(event_loop, &self.setup.options, self.setup.size, &self.setup.shader, watched) {
-            Ok(state) => {
-                state.window.request_redraw();
-                self.state = Some(state);
+        let setup = &self.setup;
+        match Host::new(event_loop, setup.size, setup.options.present_mode) {
+            Ok(host) => {
+                let watched = setup.watch.as_ref().map(|watch| watch.path().to_path_buf());
+                let app = DemoApp::new(&host, &setup.options, &setup.shader, watched);
+                host.request_redraw();
+                self.open = Some((host, app));
             }
             Err(error) => {
                 self.failure = Some(error);
@@ -109,82 +118,61 @@ impl ApplicationHandler for App {
     }
 
     fn window_event(&mut self, event_loop: &ActiveEventLoop, _id: WindowId, event: WindowEvent) {
-        let Some(state) = self.state.as_mut() else { return };
-        // The panel first: a click or a key it takes is not the scene's.
-        let taken = state.panel_takes(&event);
-        match event {
-            WindowEvent::CloseRequested => event_loop.exit(),
-            WindowEvent::ModifiersChanged(modifiers) => state.modifiers = modifiers.state(),
-            // Synthetic presses are keys that were already down when the
-            // window gained focus: not presses meant for this window.
-            WindowEvent::KeyboardInput { event, is_synthetic: false, .. }
-                if event.state == ElementState::Pressed && !taken =>
-            {
-                if let Some(action) = keys::action_for(&event.logical_key, state.modifiers, event.repeat) {
-                    if !state.perform(action) {
-                        event_loop.exit();
-                    }
-                }
+        let Some((host, app)) = self.open.as_mut() else { return };
+        let shown_again = match event {
+            WindowEvent::CloseRequested => {
+                event_loop.exit();
+                None
             }
-            WindowEvent::Resized(size) => state.resize(size.width, size.height),
-            WindowEvent::ScaleFactorChanged { .. } => {
-                let size = state.window.inner_size();
-                state.resize(size.width, size.height);
-            }
-            WindowEvent::Occluded(occluded) => {
-                let has_area = state.parts.size().0 > 0;
-                state.set_visible(!occluded && has_area);
-            }
-            WindowEvent::CursorMoved { position, .. } => {
-                let height = state.window.inner_size().height;
-                state.mouse.cursor_moved(ShadertoyMouse::to_shadertoy(position.x, position.y, height));
-            }
-            WindowEvent::CursorLeft { .. } => state.mouse.cursor_left(),
-            // A press on the panel does not steer; a release always ends a drag.
-            WindowEvent::MouseInput { state: button_state, button: MouseButton::Left, .. } => match button_state {
-                ElementState::Pressed if !taken => state.mouse.button_pressed(),
-                ElementState::Pressed => {}
-                ElementState::Released => state.mouse.button_released(),
-            },
+            WindowEvent::Resized(size) => host.resize(size.width, size.height),
+            WindowEvent::ScaleFactorChanged { .. } => host.fit_to_window(),
+            WindowEvent::Occluded(occluded) => host.occluded(occluded),
             WindowEvent::RedrawRequested => {
-                if let Err(error) = state.draw() {
+                if let Err(error) = host.draw(app) {
                     self.failure = Some(error);
                     event_loop.exit();
                 }
+                None
             }
-            _ => {}
+            _ => {
+                if app.on_event(host, &event) == Reply::Quit {
+                    event_loop.exit();
+                }
+                None
+            }
+        };
+        if let Some(hidden) = shown_again {
+            host::App::shown_again(app, hidden);
         }
     }
 
     fn about_to_wait(&mut self, event_loop: &ActiveEventLoop) {
-        if let (Some(state), Some(watch)) = (self.state.as_mut(), self.setup.watch.as_mut()) {
+        if let (Some((host, app)), Some(watch)) = (self.open.as_mut(), self.setup.watch.as_mut()) {
             match watch.poll(Instant::now()) {
-                Some(ConfigChange::Applied(options)) => state.apply_config(options, watch.path()),
-                Some(ConfigChange::Refused(error)) => state.refuse_config(&error.to_string()),
+                Some(ConfigChange::Applied(options)) => app.apply_config(host, options, watch.path()),
+                Some(ConfigChange::Refused(error)) => app.refuse_config(&error.to_string()),
                 None => {}
             }
         }
-        if let (Some(state), Some(watch)) = (self.state.as_mut(), self.shader_watch.as_mut()) {
+        if let (Some((_, app)), Some(watch)) = (self.open.as_mut(), self.shader_watch.as_mut()) {
             if let Some(contents) = watch.poll(Instant::now()) {
                 let path = watch.path().display().to_string();
-                state.reload_shader(&path, contents);
+                app.reload_shader(&path, contents);
             }
         }
         // Animate while visible; otherwise sleep until an event arrives, or
         // until a watched file is due to be looked at again.
-        match self.state.as_ref() {
-            // MAX_FPS: wait until the next frame is due.
-            Some(state) if state.visible && state.next_frame_due().is_some_and(|due| due > Instant::now()) => {
-                let due = state.next_frame_due().expect("checked above");
-                event_loop.set_control_flow(ControlFlow::WaitUntil(due));
-            }
-            Some(state) if state.visible => {
-                event_loop.set_control_flow(ControlFlow::Poll);
-                state.window.request_redraw();
-            }
-            _ if self.setup.watch.is_some() || self.shader_watch.is_some() => {
-                event_loop.set_control_flow(ControlFlow::WaitUntil(Instant::now() + POLL_INTERVAL))
-            }
+        let watching = self.setup.watch.is_some() || self.shader_watch.is_some();
+        match self.open.as_ref() {
+            Some((host, app)) if host.visible() => match host.next_frame_due(app.max_fps()) {
+                // MAX_FPS: wait until the next frame is due.
+                Some(due) if due > Instant::now() => event_loop.set_control_flow(ControlFlow::WaitUntil(due)),
+                _ => {
+                    event_loop.set_control_flow(ControlFlow::Poll);
+                    host.request_redraw();
+                }
+            },
+            _ if watching => event_loop.set_control_flow(ControlFlow::WaitUntil(Instant::now() + POLL_INTERVAL)),
             _ => event_loop.set_control_flow(ControlFlow::Wait),
         }
     }

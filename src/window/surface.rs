@@ -1,6 +1,6 @@
-//! What the window needs from the GPU: the surface, its configuration, the
-//! device and the renderer, built at start and built again as a whole after
-//! a lost device.
+//! What the window's host needs from the GPU: the surface, its
+//! configuration and the device, built at start and built again as a whole
+//! after a lost device.
 
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::Arc;
@@ -8,29 +8,31 @@ use std::sync::Arc;
 use anyhow::{anyhow, Context as _};
 use winit::window::Window;
 
-use crate::config::{Options, PresentMode};
+use crate::config::PresentMode;
 use crate::gpu::{self, Gpu};
-use crate::render::{PassInForce, Renderer, Target, WgslSource, FRAME_FORMAT};
+use crate::render::{Target, FRAME_FORMAT};
 
 pub struct GpuParts {
     pub surface: wgpu::Surface<'static>,
     pub surface_config: wgpu::SurfaceConfiguration,
     /// The non-sRGB view format the renderer draws into.
     pub view_format: wgpu::TextureFormat,
+    /// What the renderer draws onto: the view format, and whether the
+    /// surface is a storage texture the compute pass writes directly.
+    pub target: Target,
     pub gpu: Gpu,
-    pub renderer: Renderer,
     /// Set by wgpu's device-lost callback.
     device_lost: Arc<AtomicBool>,
     /// Whether the surface accepts copies, which showing the average needs.
     pub surface_accepts_copies: bool,
     /// The present modes the surface offers.
     offered_present_modes: Vec<wgpu::PresentMode>,
-    /// Which pass traces, and why (`PASS = "auto"` chooses by the adapter).
-    pub pass: PassInForce,
+    /// The present mode asked for (the surface's may be its fallback).
+    wanted_present: PresentMode,
 }
 
 impl GpuParts {
-    pub fn new(window: &Arc<Window>, options: &Options, shader: &WgslSource) -> anyhow::Result<Self> {
+    pub fn new(window: &Arc<Window>, present: PresentMode) -> anyhow::Result<Self> {
         let instance = gpu::new_instance();
         let surface =
             instance.create_surface(Arc::clone(window)).context("cannot create a drawing surface for the window")?;
@@ -63,7 +65,7 @@ impl GpuParts {
         }
         let usage = target.usage(usage);
         let offered_present_modes = capabilities.present_modes.clone();
-        let (present_mode, _) = choose_present_mode(options.present_mode, &offered_present_modes);
+        let (present_mode, _) = choose_present_mode(present, &offered_present_modes);
         let surface_config = wgpu::SurfaceConfiguration {
             usage,
             format,
@@ -77,18 +79,16 @@ impl GpuParts {
                 .get_default_config(&gpu.adapter, physical.width.max(1), physical.height.max(1))
                 .ok_or_else(|| anyhow!("the adapter cannot present to this window"))?
         };
-        let (pass, drawn) = PassInForce::new(&gpu, options, shader);
-        let renderer = Renderer::new(&gpu.device, target, &drawn, shader);
         Ok(Self {
             surface,
             surface_config,
             view_format,
+            target,
             gpu,
-            renderer,
             device_lost,
             surface_accepts_copies,
             offered_present_modes,
-            pass,
+            wanted_present: present,
         })
     }
 
@@ -98,7 +98,13 @@ impl GpuParts {
     pub fn set_present_mode(&mut self, wanted: PresentMode) -> Option<String> {
         let (mode, note) = choose_present_mode(wanted, &self.offered_present_modes);
         self.surface_config.present_mode = mode;
+        self.wanted_present = wanted;
         note
+    }
+
+    /// The present mode asked for.
+    pub fn present_mode(&self) -> PresentMode {
+        self.wanted_present
     }
 
     /// Whether wgpu reported the device lost.

@@ -83,10 +83,8 @@ impl TitleBar {
         if now - self.last_refresh < TITLE_REFRESH || self.milliseconds.is_empty() {
             return None;
         }
-        let times = &mut self.milliseconds;
-        times.sort_by(f64::total_cmp);
-        let median = times[times.len() / 2];
-        times.clear();
+        let median = crate::statistics::median_of(&self.milliseconds);
+        self.milliseconds.clear();
         self.last_refresh = now;
         let status = match (&self.shader_error, &self.config_error, &self.message) {
             (Some(error), _, _) => format!("shader error, last good kept: {error}"),

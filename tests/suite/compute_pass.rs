@@ -60,13 +60,16 @@ fn one_compute_renderer_follows_the_frame_size() {
 /// The offscreen target takes storage writes, so `render` gets the frame
 /// without the copy; through the copy onto a render attachment it is the
 /// same to the bit, and the fragment pass's within a level, at a render
-/// scale too (where compute writes the 32-bit float scaled frame).
+/// scale too (where compute writes the 32-bit float scaled frame and the
+/// compute form of the filter writes the target: the same bytes as the
+/// full-screen filter onto the attachment).
 #[test]
 fn the_direct_write_and_the_copy_draw_the_same_bytes() {
     let gpu = gpu();
     for (options, size) in [
         (through(TracePass::Compute, true, 3), (99, 61)),
         (Options { render_scale: 0.5, ..through(TracePass::Compute, false, 4) }, (120, 70)),
+        (Options { render_scale: 1.5, ..through(TracePass::Compute, false, 3) }, (90, 50)),
         (
             Options {
                 antialiasing_mode: spheres::config::AntialiasingMode::Adaptive,

@@ -7,6 +7,7 @@
 use std::path::Path;
 
 use spheres::config::{Options, Reach, OPTION_SPECS};
+use spheres::render::forms::copy::{COPY, COPY_COMPUTE};
 use spheres::render::forms::pass::ModuleKind;
 use spheres::render::interface::bindings::{self, Binding, BindingKind};
 use spheres::render::interface::formats::{COMPUTE_WRITES, PROBE_FORMAT};
@@ -265,9 +266,16 @@ fn the_interfaces_bindings_and_formats_are_the_shaders() {
             &format!("the raytracer writing {output:?}"),
         );
     }
-    let copy = WgslSource::embedded().module_code(ModuleKind::Copy, FRAME_FORMAT);
-    let (module, _) = parse_and_validate(&copy, shader::COPY_PATH);
-    assert_declared_as(&module, &bindings::COPY_BINDINGS, "the copy pass");
+    for target in COMPUTE_WRITES {
+        let copy = WgslSource::embedded().module_code(ModuleKind::Copy, target);
+        let (module, _) = parse_and_validate(&copy, shader::COPY_PATH);
+        assert_declared_as(&module, &bindings::copy_bindings(target), &format!("the copy onto {target:?}"));
+        for pass in [COPY, COPY_COMPUTE] {
+            for entry in pass.entry.names() {
+                assert!(module.entry_points.iter().any(|point| point.name == entry), "{entry} in the copy");
+            }
+        }
+    }
     assert_eq!(
         bindings::PROBES.kind,
         BindingKind::StorageTexture { format: PROBE_FORMAT, access: wgpu::StorageTextureAccess::ReadOnly }

@@ -16,7 +16,7 @@
 //! of a warp has a full pixel to trace. Both forms draw the same pixels;
 //! the shader's parts explain the tests and the sharing.
 
-use super::pass::{DrawTarget, Entry, MarksUse, ModuleKind, Pass, Work};
+use super::pass::{DrawTarget, Entry, MarksUse, ModuleKind, Over, Pass, Work};
 use crate::render::interface::bindings::{
     COMPUTE_TARGET, FRAME_UNIFORMS, FULL_PATH_LIST, LISTED_PIXELS, MARKS, PROBES, PROBE_TARGET,
 };
@@ -100,19 +100,19 @@ pub const COMPUTE: [Pass; 3] = [
     Pass {
         entry: Entry::One("cs_probe"),
         module: ModuleKind::Raytracer,
-        work: Work::DispatchPerPixel,
+        work: Work::Dispatch(Over::TracedPixels),
         bindings: &[FRAME_UNIFORMS, PROBE_TARGET],
     },
     Pass {
         entry: Entry::One("cs_resolve_easy"),
         module: ModuleKind::Raytracer,
-        work: Work::DispatchPerPixel,
+        work: Work::Dispatch(Over::TracedPixels),
         bindings: &[FRAME_UNIFORMS, COMPUTE_TARGET, PROBES, FULL_PATH_LIST],
     },
     Pass {
         entry: Entry::One("cs_resolve_full"),
         module: ModuleKind::Raytracer,
-        work: Work::DispatchListed,
+        work: Work::Dispatch(Over::ListedPixels),
         bindings: &[FRAME_UNIFORMS, COMPUTE_TARGET, PROBES, LISTED_PIXELS],
     },
 ];

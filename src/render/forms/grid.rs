@@ -3,7 +3,7 @@
 //! full-screen fragment pass, or from a compute entry point for adapters
 //! that run compute far faster (both draw the same pixels).
 
-use super::pass::{DrawTarget, Entry, ModuleKind, Pass, Work};
+use super::pass::{DrawTarget, Entry, ModuleKind, Over, Pass, Work};
 use crate::render::interface::bindings::{COMPUTE_TARGET, FRAME_UNIFORMS};
 
 /// `fs_main` over one full-screen triangle.
@@ -19,6 +19,6 @@ pub const FRAGMENT: [Pass; 1] = [Pass {
 pub const COMPUTE: [Pass; 1] = [Pass {
     entry: Entry::One("cs_main"),
     module: ModuleKind::Raytracer,
-    work: Work::DispatchPerPixel,
+    work: Work::Dispatch(Over::TracedPixels),
     bindings: &[FRAME_UNIFORMS, COMPUTE_TARGET],
 }];

@@ -66,12 +66,21 @@ pub enum Work {
     /// with the marks' depth buffer as `marks` says. A pass that keeps the
     /// marks loads what `onto` holds; every other clears it.
     Draw { onto: DrawTarget, marks: Option<MarksUse> },
-    /// One invocation per traced pixel, in tiles of the entry point's
+    /// Compute invocations over `Over`.
+    Dispatch(Over),
+}
+
+/// What a dispatch's invocations cover.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Over {
+    /// One per traced pixel, in tiles of the entry point's
     /// `@workgroup_size` (read from the shader).
-    DispatchPerPixel,
+    TracedPixels,
+    /// One per pixel of the target, likewise: the copy.
+    TargetPixels,
     /// As many workgroups as the full-path list's header says, which the
     /// passes before it write.
-    DispatchListed,
+    ListedPixels,
 }
 
 /// Where a full-screen pass draws.
@@ -99,7 +108,7 @@ impl Pass {
     pub fn stage(&self) -> Stage {
         match self.work {
             Work::Draw { .. } => Stage::Fragment,
-            Work::DispatchPerPixel | Work::DispatchListed => Stage::Compute,
+            Work::Dispatch(_) => Stage::Compute,
         }
     }
 

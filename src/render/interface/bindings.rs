@@ -32,6 +32,8 @@ pub enum Resource {
     /// The compute form's list of pixels for the full path, with the
     /// indirect dispatch's arguments in its header.
     FullPathList,
+    /// The caller's target, as the copy pass's compute form writes it.
+    Target,
     /// The copy pass's block: the target's size.
     CopyUniforms,
     /// A host's own block (the Shadertoy host's inputs).
@@ -183,16 +185,37 @@ pub const COPY_UNIFORMS: Binding = Binding {
     read_by_vertex: false,
 };
 
-/// The copy pass's bindings.
-pub const COPY_BINDINGS: [Binding; 2] = [TRACED, COPY_UNIFORMS];
+/// The target as the copy's compute form writes it: a storage texture of
+/// the target's own format (one of `COMPUTE_WRITES`).
+pub const fn copy_target(format: wgpu::TextureFormat) -> Binding {
+    Binding {
+        slot: 2,
+        variable: "copy_target",
+        kind: BindingKind::StorageTexture { format, access: wgpu::StorageTextureAccess::WriteOnly },
+        resource: Resource::Target,
+        read_by_vertex: false,
+    }
+}
+
+/// The copy's compute target of an 8-bit frame.
+pub const COPY_TARGET: Binding = copy_target(FRAME_FORMAT);
+
+/// The copy pass's bindings, its compute form writing `target`.
+pub const fn copy_bindings(target: wgpu::TextureFormat) -> [Binding; 3] {
+    [TRACED, COPY_UNIFORMS, copy_target(target)]
+}
 
 impl Binding {
-    /// This binding where the output is of `format`: a storage texture of
-    /// the output takes its format; every other binding stays as it is.
-    pub fn for_output(self, format: wgpu::TextureFormat) -> Self {
-        match self.kind {
-            BindingKind::StorageTexture { access, .. } if self.resource == Resource::Output => {
-                Self { kind: BindingKind::StorageTexture { format, access }, ..self }
+    /// This binding for an output of `output`'s format onto a target of
+    /// `target`'s: a storage texture of either takes its format; every
+    /// other binding stays as it is.
+    pub fn for_formats(self, output: wgpu::TextureFormat, target: wgpu::TextureFormat) -> Self {
+        match (self.kind, self.resource) {
+            (BindingKind::StorageTexture { access, .. }, Resource::Output) => {
+                Self { kind: BindingKind::StorageTexture { format: output, access }, ..self }
+            }
+            (BindingKind::StorageTexture { access, .. }, Resource::Target) => {
+                Self { kind: BindingKind::StorageTexture { format: target, access }, ..self }
             }
             _ => self,
         }

@@ -9,11 +9,11 @@ use std::collections::HashMap;
 use super::frame_resources::{traced_size, FrameResources};
 use super::full_screen::{begin_full_screen, full_screen_pipeline, Depth};
 use super::tracer::{PassTimestamps, Tracer};
-use crate::render::forms::pass::{DrawTarget, Entry, MarksUse, ModuleKind, Pass, Work, VERTEX_ENTRY};
+use crate::render::forms::pass::{DrawTarget, Entry, MarksUse, ModuleKind, Over, Pass, Work, VERTEX_ENTRY};
 use crate::render::interface::bindings::{Resource, COPY_UNIFORMS, FRAME_UNIFORMS, LIST_HEADER};
 use crate::render::interface::formats::{COMPUTE_WRITES, FRAME_FORMAT, MARK_FORMAT, PROBE_FORMAT};
 use crate::render::interface::frame::{FrameInputs, LiveUniforms};
-use crate::render::shader::source::WgslSource;
+use crate::render::shader::source::{copy_workgroup_size, WgslSource};
 
 /// What a pass tracer is built of (a render plan hands it over).
 pub struct TracerSpec<'a> {
@@ -37,9 +37,10 @@ struct BuiltPass {
     workgroup: (u32, u32),
 }
 
+/// One pipeline per entry point the pass may run (see [`Entry`]).
 enum Pipelines {
     Render(Vec<wgpu::RenderPipeline>),
-    Compute(wgpu::ComputePipeline),
+    Compute(Vec<wgpu::ComputePipeline>),
 }
 
 /// A list of passes, built for one target format and one set of pipeline
@@ -74,9 +75,15 @@ impl PassTracer {
         scale: f64,
     ) -> Self {
         let output_format = spec.own_output.unwrap_or(spec.target_format);
-        // The format the module declares its compute target in: the
-        // output's where compute writes it, else any (no pass writes it).
-        let declared = if COMPUTE_WRITES.contains(&output_format) { output_format } else { FRAME_FORMAT };
+        // The format each module declares its compute target in: the
+        // raytracer its output's, the copy the target's, where compute
+        // writes them; else any (no pass writes it).
+        let writable =
+            |format: wgpu::TextureFormat| if COMPUTE_WRITES.contains(&format) { format } else { FRAME_FORMAT };
+        let declared = |kind: ModuleKind| match kind {
+            ModuleKind::Copy => writable(spec.target_format),
+            ModuleKind::Raytracer | ModuleKind::RaytracerWithVectorFullPath => writable(output_format),
+        };
         let mut modules: HashMap<ModuleKind, wgpu::ShaderModule> = HashMap::new();
         let passes = spec
             .passes
@@ -84,7 +91,7 @@ impl PassTracer {
             .map(|pass| {
                 let module = modules
                     .entry(pass.module)
-                    .or_insert_with(|| source.create_module(device, pass.module, declared))
+                    .or_insert_with(|| source.create_module(device, pass.module, declared(pass.module)))
                     .clone();
                 build_pass(device, &module, source, pass, spec, output_format)
             })
@@ -122,8 +129,9 @@ impl PassTracer {
     /// where the resources were, or where one binds the target and it
     /// changed.
     fn bind_groups(&mut self, target: &wgpu::TextureView) -> &[wgpu::BindGroup] {
-        let binds_target = self.own_output.is_none()
-            && self.passes.iter().any(|built| built.pass.bindings.iter().any(|b| b.resource == Resource::Output));
+        let binds_target = self.passes.iter().flat_map(|built| built.pass.bindings).any(|binding| {
+            binding.resource == Resource::Target || (binding.resource == Resource::Output && self.own_output.is_none())
+        });
         let key = binds_target.then(|| target.clone());
         if self.bound.as_ref().is_none_or(|(bound_to, _)| *bound_to != key) {
             let resources = self.resources.as_ref().expect("made before binding");
@@ -143,6 +151,7 @@ impl PassTracer {
                 let resource = match binding.resource {
                     Resource::FrameUniforms => self.frame_uniforms.as_entire_binding(),
                     Resource::Output => view(resources.output.as_ref().unwrap_or(target)),
+                    Resource::Target => view(target),
                     Resource::Probes => view(resources.probes.as_ref().expect("made for the list")),
                     Resource::Marks => view(resources.marks.as_ref().expect("made for the list")),
                     Resource::FullPathList => resources.list.as_ref().expect("made for the list").as_entire_binding(),
@@ -171,8 +180,11 @@ fn build_pass(
     output_format: wgpu::TextureFormat,
 ) -> BuiltPass {
     let stage = pass.stage();
-    let entries: Vec<wgpu::BindGroupLayoutEntry> =
-        pass.bindings.iter().map(|binding| binding.for_output(output_format).layout_entry(stage)).collect();
+    let entries: Vec<wgpu::BindGroupLayoutEntry> = pass
+        .bindings
+        .iter()
+        .map(|binding| binding.for_formats(output_format, spec.target_format).layout_entry(stage))
+        .collect();
     let label = Some(pass.label());
     let layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor { label, entries: &entries });
     let pipeline_layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
@@ -212,17 +224,29 @@ fn build_pass(
                 .collect();
             (Pipelines::Render(pipelines), (1, 1))
         }
-        Work::DispatchPerPixel | Work::DispatchListed => {
-            let entry = pass.label();
-            let pipeline = device.create_compute_pipeline(&wgpu::ComputePipelineDescriptor {
-                label,
-                layout: Some(&pipeline_layout),
-                module,
-                entry_point: Some(entry),
-                compilation_options: wgpu::PipelineCompilationOptions { constants, ..Default::default() },
-                cache: None,
-            });
-            (Pipelines::Compute(pipeline), source.workgroup_size(entry))
+        Work::Dispatch(_) => {
+            let pipelines = pass
+                .entry
+                .names()
+                .into_iter()
+                .map(|entry| {
+                    device.create_compute_pipeline(&wgpu::ComputePipelineDescriptor {
+                        label: Some(entry),
+                        layout: Some(&pipeline_layout),
+                        module,
+                        entry_point: Some(entry),
+                        compilation_options: wgpu::PipelineCompilationOptions { constants, ..Default::default() },
+                        cache: None,
+                    })
+                })
+                .collect();
+            // The copy's tiles are the copy shader's, every other pass's the
+            // source's (a --shader file may declare others).
+            let workgroup = match pass.module {
+                ModuleKind::Copy => copy_workgroup_size(pass.label()),
+                _ => source.workgroup_size(pass.label()),
+            };
+            (Pipelines::Compute(pipelines), workgroup)
         }
     };
     BuiltPass { pass: *pass, pipelines, layout, workgroup }
@@ -291,6 +315,11 @@ impl Tracer for PassTracer {
                 (false, false) => PassTimestamps { beginning: None, end: None, ..t },
             });
             let writes = writes.filter(|t| t.beginning.is_some() || t.end.is_some());
+            // Which of a pass's pipelines draws this frame.
+            let chosen = |built: &BuiltPass| match built.pass.entry {
+                Entry::One(_) => 0,
+                Entry::BySize { .. } => by_size(traced, inputs.size),
+            };
             if let Pipelines::Render(pipelines) = &self.passes[run.start].pipelines {
                 let built = &self.passes[run.start];
                 let Work::Draw { onto, marks } = built.pass.work else { unreachable!("a render pipeline draws") };
@@ -304,12 +333,8 @@ impl Tracer for PassTracer {
                     MarksUse::Written => Depth::Written(marks_view()),
                     MarksUse::Kept => Depth::Kept(marks_view()),
                 });
-                let pipeline = match built.pass.entry {
-                    Entry::One(_) => &pipelines[0],
-                    Entry::BySize { .. } => &pipelines[by_size(traced, inputs.size)],
-                };
                 let mut pass = begin_full_screen(encoder, view, depth, writes.map(PassTimestamps::render_pass));
-                pass.set_pipeline(pipeline);
+                pass.set_pipeline(&pipelines[chosen(built)]);
                 pass.set_bind_group(0, &groups[run.start], &[]);
                 pass.draw(0..3, 0..1);
                 continue;
@@ -320,16 +345,23 @@ impl Tracer for PassTracer {
             });
             for index in run {
                 let built = &self.passes[index];
-                let Pipelines::Compute(pipeline) = &built.pipelines else { unreachable!("a run of dispatches") };
-                pass.set_pipeline(pipeline);
+                let Pipelines::Compute(pipelines) = &built.pipelines else { unreachable!("a run of dispatches") };
+                pass.set_pipeline(&pipelines[chosen(built)]);
                 pass.set_bind_group(0, &groups[index], &[]);
-                match built.pass.work {
-                    Work::DispatchListed => {
+                let Work::Dispatch(over) = built.pass.work else { unreachable!("a compute pipeline dispatches") };
+                let (width, height) = built.workgroup;
+                let tiles = |(x, y): (u32, u32)| (x.div_ceil(width), y.div_ceil(height));
+                match over {
+                    Over::ListedPixels => {
                         pass.dispatch_workgroups_indirect(resources.list.as_ref().expect("made for the list"), 0)
                     }
-                    _ => {
-                        let (width, height) = built.workgroup;
-                        pass.dispatch_workgroups(traced.0.div_ceil(width), traced.1.div_ceil(height), 1);
+                    Over::TracedPixels => {
+                        let (x, y) = tiles(traced);
+                        pass.dispatch_workgroups(x, y, 1);
+                    }
+                    Over::TargetPixels => {
+                        let (x, y) = tiles(inputs.size);
+                        pass.dispatch_workgroups(x, y, 1);
                     }
                 }
             }

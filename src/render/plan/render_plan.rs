@@ -15,7 +15,7 @@
 use super::drawn::{Drawn, TracedPass};
 use crate::config::{AntialiasingMode, Options};
 use crate::render::forms::adaptive::FullPathSharing;
-use crate::render::forms::copy::COPY;
+use crate::render::forms::copy::{COPY, COPY_COMPUTE};
 use crate::render::forms::pass::Pass;
 use crate::render::forms::tracing::Tracing;
 use crate::render::interface::formats::{Target, FLOAT_FORMAT, FRAME_FORMAT};
@@ -80,11 +80,13 @@ impl RenderPlan {
     }
 
     /// The passes of the plan: its way of tracing's, then the copy where
-    /// the frame is copied.
+    /// the frame is copied: from compute where compute traces it and can
+    /// write the target, else by a full-screen triangle.
     pub fn passes(&self) -> Vec<Pass> {
         let mut passes = self.tracing.passes();
         if let Route::Copied(_) = self.route {
-            passes.push(COPY);
+            let by_compute = self.tracing.is_compute() && self.target.takes_compute_writes();
+            passes.push(if by_compute { COPY_COMPUTE } else { COPY });
         }
         passes
     }

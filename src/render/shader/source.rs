@@ -17,7 +17,7 @@ use super::parts::{
 };
 use crate::render::forms::pass::{ModuleKind, VERTEX_ENTRY};
 use crate::render::forms::tracing::Tracing;
-use crate::render::interface::bindings::{declarations, raytracer_bindings, Binding, COPY_BINDINGS};
+use crate::render::interface::bindings::{copy_bindings, declarations, raytracer_bindings, Binding};
 use crate::render::interface::formats::FRAME_FORMAT;
 
 /// The pipeline constant the host sets by the adapter rather than by the
@@ -116,7 +116,8 @@ impl WgslSource {
     }
 
     /// The code of module `kind`, its compute entry points writing
-    /// `output`: for the raytracer, this source's.
+    /// `output` (the raytracer's frame, the copy's target): for the
+    /// raytracer, this source's.
     pub fn module_code(&self, kind: ModuleKind, output: wgpu::TextureFormat) -> String {
         assembled(&self.code, kind, output)
     }
@@ -213,7 +214,7 @@ impl WgslSource {
 /// points writing `output`.
 fn assembled(code: &str, kind: ModuleKind, output: wgpu::TextureFormat) -> String {
     let bindings: Vec<Binding> = match kind {
-        ModuleKind::Copy => COPY_BINDINGS.to_vec(),
+        ModuleKind::Copy => copy_bindings(output).to_vec(),
         ModuleKind::Raytracer | ModuleKind::RaytracerWithVectorFullPath => raytracer_bindings(output).to_vec(),
     };
     let (code, appendix) = match kind {
@@ -223,6 +224,17 @@ fn assembled(code: &str, kind: ModuleKind, output: wgpu::TextureFormat) -> Strin
     };
     let appendix = if appendix.is_empty() { String::new() } else { format!("\n{appendix}") };
     format!("{code}{appendix}{}", declarations(&bindings))
+}
+
+/// The `@workgroup_size` (x and y) of the copy shader's compute entry point
+/// `entry`, read from the shader once per process.
+pub fn copy_workgroup_size(entry: &str) -> (u32, u32) {
+    static WORKGROUPS: OnceLock<Workgroups> = OnceLock::new();
+    let workgroups = WORKGROUPS.get_or_init(|| {
+        let code = assembled("", ModuleKind::Copy, FRAME_FORMAT);
+        workgroups_of(&naga::front::wgsl::parse_str(&code).expect("the copy shader parses (a test checks it)"))
+    });
+    workgroups.iter().find(|(name, _)| name == entry).map_or((1, 1), |(_, size)| *size)
 }
 
 /// The x and y of every compute entry point's `@workgroup_size` in `module`.
