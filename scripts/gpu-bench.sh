@@ -82,15 +82,14 @@ render() {
       --set PASS=$pass "${@:4}" >>"$out/render.log" 2>&1
   done
 }
-render t0_aa_depth3 0 0
-render t1_noaa_depth3 1 0 --set ANTIALIASING_ENABLED=false
-render t1_aa_depth3 1 0
-render t7.3_m250_aa_depth1 7.3 250 --set DEPTH=1
-render t42_m640_noaa_depth8 42 640 --set ANTIALIASING_ENABLED=false --set DEPTH=8
-render t3.9_m0_aa_depth3 3.9 0
-render t1_aa_depth3_textbook 1 0 --set INTERSECTION=textbook
-render t1_noaa_depth3_radius1e7 1 0 --set ANTIALIASING_ENABLED=false --set WALL_RADIUS=1e7
-for golden in t0_aa_depth3:0 t1_aa_depth3:1 t3.9_m0_aa_depth3:3.9; do
-  render "adaptive_${golden%%:*}" "${golden##*:}" 0 --set ANTIALIASING_MODE=adaptive
+# The cases of tests/golden/cases.txt: name, time, mouse x, then --set
+# options and +adaptive where the case is drawn in adaptive mode too.
+cases=$(dirname "$0")/../tests/golden/cases.txt
+grep -v '^#' "$cases" | while read -r name time mouse rest; do
+  [ -z "$name" ] && continue
+  sets=()
+  for word in $rest; do [ "$word" != "+adaptive" ] && sets+=(--set "$word"); done
+  render "$name" "$time" "$mouse" "${sets[@]}"
+  case " $rest " in *" +adaptive "*) render "adaptive_$name" "$time" "$mouse" "${sets[@]}" --set ANTIALIASING_MODE=adaptive;; esac
 done
 tar cf "$out/frames.tar" -C "$frames_dir" .

@@ -4,6 +4,9 @@
 #   fonts-dejavu-core    the font of `spheres bench --sweep`'s chart
 #   xvfb, xdotool, x11-apps  a virtual X server, input injection and xwd,
 #                        for the window tests (only with --tests)
+#   weston               a Wayland compositor with a headless backend and
+#                        weston-screenshooter, for the window's Wayland test
+#                        (only with --tests)
 #   chromium             headless Chromium with WebGPU on SwiftShader, for
 #                        the browser page's test (only with --tests)
 #   python3              `python3 -m http.server`, the static host the
@@ -23,6 +26,7 @@ if [ "${1:-}" = "--tests" ]; then
   command -v Xvfb >/dev/null 2>&1 || packages+=(xvfb)
   command -v xdotool >/dev/null 2>&1 || packages+=(xdotool)
   command -v xwd >/dev/null 2>&1 || packages+=(x11-apps)
+  command -v weston-screenshooter >/dev/null 2>&1 || packages+=(weston)
   command -v chromium >/dev/null 2>&1 || [ -n "${SPHERES_CHROMIUM:-}" ] || packages+=(chromium)
   command -v ffmpeg >/dev/null 2>&1 || packages+=(ffmpeg)
   python3 -c 'import http.server' >/dev/null 2>&1 || packages+=(python3)

@@ -257,11 +257,15 @@ fn options_help() -> String {
     )
 }
 
-/// wgpu_hal is silenced by default: with no Vulkan driver, its loader
-/// messages would bury the one line that says what to install (RUST_LOG
-/// brings them back).
+/// What is logged unless RUST_LOG says otherwise: warnings, without
+/// wgpu_hal's (with no Vulkan driver its loader messages would bury the one
+/// line that says what to install) and without the Wayland decorations'
+/// note that no desktop settings portal answered (it then draws its light
+/// theme, as it should on a desktop without one).
+const LOG_FILTER: &str = "warn,wgpu_hal=off,sctk_adwaita::config=off";
+
 fn main() -> ExitCode {
-    env_logger::Builder::from_env(env_logger::Env::default().default_filter_or("warn,wgpu_hal=off")).init();
+    env_logger::Builder::from_env(env_logger::Env::default().default_filter_or(LOG_FILTER)).init();
     let cli = Cli::parse();
     let result = match cli.command {
         None => commands::window::run(&cli.window.options.sources(), cli.window.size),

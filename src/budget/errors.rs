@@ -191,7 +191,8 @@ fn parse_size(text: &str) -> Option<(u32, u32)> {
 fn parse_row(line: &str) -> Option<TableRow> {
     let fields: Vec<&str> = line.split(',').map(str::trim).collect();
     let [samples, depth, scale, flip_mean, median_ms, at_1, at_2, at_3] = fields[..] else { return None };
-    let depth = depth.parse().ok().filter(|d| (1..=16).contains(d))?;
+    let (lowest, deepest) = crate::config::integer_range("DEPTH");
+    let depth = depth.parse().ok().filter(|d| (lowest..=deepest).contains(&i64::from(*d)))?;
     let config = Config { samples: Samples::from_name(samples)?, depth };
     let number = |text: &str| text.parse::<f64>().ok().filter(|value| value.is_finite() && *value >= 0.0);
     Some(TableRow {

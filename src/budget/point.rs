@@ -39,7 +39,11 @@ impl Samples {
             "1" => Some(Samples::One),
             "adaptive" => Some(Samples::Adaptive),
             "grid" => Some(Samples::Grid),
-            _ => name.strip_prefix("even")?.parse().ok().filter(|n| (1..=16).contains(n)).map(Samples::Even),
+            _ => {
+                let (_, finest) = crate::config::integer_range("SAMPLE_GRID");
+                let n: u32 = name.strip_prefix("even")?.parse().ok()?;
+                (1..=finest).contains(&i64::from(n)).then_some(Samples::Even(n))
+            }
         }
     }
 
@@ -108,13 +112,8 @@ pub struct Point {
 pub const UNSCALED: f64 = 1.0;
 
 /// The range of `RENDER_SCALE`, as the option table declares it.
-pub static SCALE_LIMITS: std::sync::LazyLock<(f64, f64)> = std::sync::LazyLock::new(|| {
-    let spec = crate::config::OPTION_SPECS.iter().find(|spec| spec.key == "RENDER_SCALE");
-    match spec.map(|spec| spec.kind) {
-        Some(crate::config::ValueKind::Number { min, max }) => (min, max),
-        _ => unreachable!("RENDER_SCALE is a number of the option table"),
-    }
-});
+pub static SCALE_LIMITS: std::sync::LazyLock<(f64, f64)> =
+    std::sync::LazyLock::new(|| crate::config::number_range("RENDER_SCALE"));
 
 impl Point {
     /// The point `options` draw.

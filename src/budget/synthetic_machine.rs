@@ -281,8 +281,7 @@ fn on_a_noisy_machine_the_configuration_changes_rarely() {
     // median's noise made 105 changes here.
     let changes = controller.changes() - settled;
     assert!(changes <= 90, "{changes} changes in a minute");
-    times.sort_by(f64::total_cmp);
-    let median = times[times.len() / 2];
+    let median = crate::statistics::median_of(&times);
     // While the machine is fast the frame rests at scale 1 under the
     // budget: the scales just above cost the scaled frame's 3 ms more.
     assert!((15.0..=21.0).contains(&median), "median {median} ms for a 20 ms budget at {:?}", controller.point());

@@ -17,9 +17,10 @@ pub mod watch;
 
 pub use frame_values::{default_size_text, parse_mouse, parse_size, parse_time, FrameValueError, DEFAULT_FRAME_SIZE};
 pub use options::{
-    AntialiasingMode, Intersection, MouseMode, Options, PresentMode, TracePass, FOV_LIMITS, OPTION_SPECS,
+    fov_limits, integer_range, number_range, AntialiasingMode, Intersection, MouseMode, Options, PresentMode,
+    TracePass, OPTION_SPECS,
 };
-pub use parse::{load, ConfigBuilder, ConfigError, Location, DEFAULT_CONFIG_FILE};
+pub use parse::{load, refusal_of, ConfigBuilder, ConfigError, Location, DEFAULT_CONFIG_FILE};
 pub use table::{format_number, OptionSpec, Reach, ValueKind};
 pub(crate) use table::{CheckedValue, OptionValue};
 pub use text::{describe_kind, example_config, help_text, markdown_table};

@@ -171,6 +171,12 @@ option_table! {
             reaches: Host,
             help: "Window: draw at most this many frames per second; 0 draws as fast as the present mode allows",
         }
+        FULLSCREEN {
+            field: fullscreen: bool = false,
+            kind: ValueKind::Boolean,
+            reaches: Host,
+            help: "Window: fill the screen (F or F11 toggles it); saving the config with another value switches it live",
+        }
         FRAME_BUDGET_MS {
             field: frame_budget_ms: f64 = 0.0,
             kind: ValueKind::Number { min: 0.0, max: 10000.0 },
@@ -191,9 +197,28 @@ option_table! {
     }
 }
 
-/// Smallest and largest field of view the oscillation may reach, in degrees.
-/// At 0° the projection plane moves to infinity, at 180° onto the camera.
-pub const FOV_LIMITS: (f64, f64) = (1.0, 179.0);
+/// The range of a number key of the table (`RENDER_SCALE`, say).
+pub fn number_range(key: &str) -> (f64, f64) {
+    match OPTION_SPECS.iter().find(|spec| spec.key == key).map(|spec| spec.kind) {
+        Some(ValueKind::Number { min, max }) => (min, max),
+        _ => unreachable!("{key} is a number of the option table"),
+    }
+}
+
+/// The range of a whole-number key of the table (`DEPTH`, say).
+pub fn integer_range(key: &str) -> (i64, i64) {
+    match OPTION_SPECS.iter().find(|spec| spec.key == key).map(|spec| spec.kind) {
+        Some(ValueKind::Integer { min, max }) => (min, max),
+        _ => unreachable!("{key} is a whole number of the option table"),
+    }
+}
+
+/// Smallest and largest field of view the oscillation may reach, in
+/// degrees: START_FOV's range (at 0° the projection plane moves to
+/// infinity, at 180° onto the camera).
+pub fn fov_limits() -> (f64, f64) {
+    number_range("START_FOV")
+}
 
 impl Options {
     /// Every option as `KEY = value` pairs, in [`OPTION_SPECS`] order: for

@@ -10,7 +10,7 @@ use std::collections::HashMap;
 use std::fmt;
 use std::path::Path;
 
-use super::{describe_kind, format_number, CheckedValue, OptionSpec, Options, ValueKind, FOV_LIMITS, OPTION_SPECS};
+use super::{describe_kind, format_number, fov_limits, CheckedValue, OptionSpec, Options, ValueKind, OPTION_SPECS};
 
 /// The file read from the working directory when no `--config` is given.
 pub const DEFAULT_CONFIG_FILE: &str = "spheres.toml";
@@ -42,6 +42,14 @@ impl fmt::Display for Location {
             Location::Panel(argument) => write!(f, "options panel {argument}"),
         }
     }
+}
+
+/// What the config itself says of `KEY=VALUE` (a value out of range, of the
+/// wrong type, an unknown key), without where it was written: the message
+/// every layer that reads options (a file, `--set`, the page's URL, the
+/// panel) puts its location before. `None` where the value is taken.
+pub fn refusal_of(setting: &str) -> Option<String> {
+    ConfigBuilder::new().apply_override(setting).err().map(|error| error.message)
 }
 
 /// A refused config: where, which key (when one is to blame) and why.
@@ -201,7 +209,7 @@ impl ConfigBuilder {
     /// Checks what only the combination of keys decides, and returns the options.
     pub fn finish(self) -> Result<Options, ConfigError> {
         let options = self.options;
-        let (lowest, highest) = FOV_LIMITS;
+        let (lowest, highest) = fov_limits();
         let narrowest = options.start_fov - options.variance_fov;
         let widest = options.start_fov + options.variance_fov;
         if narrowest < lowest || widest > highest {

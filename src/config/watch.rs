@@ -110,7 +110,8 @@ mod tests {
 
     #[test]
     fn applies_good_edits_and_refuses_broken_ones() {
-        let path = std::env::temp_dir().join(format!("spheres-watch-{}.toml", std::process::id()));
+        let scratch = tempfile::tempdir().unwrap();
+        let path = scratch.path().join("spheres.toml");
         std::fs::write(&path, "DEPTH = 3\n").unwrap();
         let mut watcher = ConfigWatcher::new(path.clone(), vec!["ANTIALIASING_ENABLED=false".into()]);
         let start = Instant::now();
@@ -132,12 +133,11 @@ mod tests {
         std::fs::write(&path, "DEPTH = 0\n").unwrap();
         assert_eq!(watcher.poll(later()), None);
         let Some(ConfigChange::Refused(error)) = watcher.poll(later()) else { panic!("a broken edit is refused") };
-        assert!(error.to_string().contains("DEPTH = 0 is out of range"), "{error}");
+        assert!(error.to_string().ends_with(&crate::config::refusal_of("DEPTH=0").unwrap()), "{error}");
         assert_eq!(watcher.poll(later()), None, "reported once, not on every poll");
 
         std::fs::write(&path, "DEPTH = 4\n").unwrap();
         assert_eq!(watcher.poll(later()), None);
         assert!(matches!(watcher.poll(later()), Some(ConfigChange::Applied(options)) if options.depth == 4));
-        std::fs::remove_file(path).ok();
     }
 }

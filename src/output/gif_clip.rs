@@ -2,6 +2,7 @@
 //! 256-colour palette chosen by NeuQuant from its pixels, the delay is the
 //! frame time in hundredths of a second, and the clip repeats forever.
 
+use image::RgbaImage;
 use std::fs::File;
 use std::io::BufWriter;
 use std::path::{Path, PathBuf};
@@ -57,12 +58,7 @@ impl GifClip {
 }
 
 impl FrameSink for GifClip {
-    fn write_frame(
-        &mut self,
-        _index: u64,
-        image: &image::RgbaImage,
-        _provenance: &Provenance,
-    ) -> Result<(), ClipError> {
+    fn write_frame(&mut self, _index: u64, image: &RgbaImage, _provenance: &Provenance) -> Result<(), ClipError> {
         let mut pixels = image.as_raw().clone();
         let mut frame =
             gif::Frame::from_rgba_speed(image.width() as u16, image.height() as u16, &mut pixels, QUANTIZER_SPEED);

@@ -1,6 +1,7 @@
 //! `--out -`: raw RGBA frames on stdout, top row first, one after another,
 //! for pipes into ffmpeg or anything else that reads `rawvideo`.
 
+use image::RgbaImage;
 use std::io::Write as _;
 
 use super::provenance::Provenance;
@@ -25,12 +26,7 @@ fn pipe_error(error: std::io::Error) -> ClipError {
 }
 
 impl FrameSink for RawFrames {
-    fn write_frame(
-        &mut self,
-        _index: u64,
-        image: &image::RgbaImage,
-        _provenance: &Provenance,
-    ) -> Result<(), ClipError> {
+    fn write_frame(&mut self, _index: u64, image: &RgbaImage, _provenance: &Provenance) -> Result<(), ClipError> {
         let mut out = self.stdout.lock();
         out.write_all(image.as_raw()).map_err(pipe_error)?;
         out.flush().map_err(pipe_error)

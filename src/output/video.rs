@@ -2,6 +2,7 @@
 //! on its stdin, writing a temporary file that is renamed when ffmpeg has
 //! finished it.
 
+use image::RgbaImage;
 use std::io::Write as _;
 use std::path::{Path, PathBuf};
 use std::process::{Child, ChildStdin, Command, Stdio};
@@ -141,12 +142,7 @@ impl VideoClip {
 }
 
 impl FrameSink for VideoClip {
-    fn write_frame(
-        &mut self,
-        _index: u64,
-        image: &image::RgbaImage,
-        _provenance: &Provenance,
-    ) -> Result<(), ClipError> {
+    fn write_frame(&mut self, _index: u64, image: &RgbaImage, _provenance: &Provenance) -> Result<(), ClipError> {
         let stdin = self.stdin.as_mut().expect("ffmpeg's stdin stays open until the clip ends");
         if stdin.write_all(image.as_raw()).is_err() {
             // ffmpeg stopped reading: what it said is the error.

@@ -32,7 +32,7 @@ pub use passes::pass_tracer::PassTracer;
 pub use passes::timing::{
     time_side_by_side, timed_frame_inputs, timing_target, FrameTimer, TimingError, TimingSource, WARM_UP_FRAMES,
 };
-pub use passes::tracer::{PassTimestamps, Tracer};
+pub use passes::tracer::{PassTimestamps, Recording, Tracer};
 pub use pixels::linear_to_rgba8;
 pub use plan::drawn::{Drawn, TracedPass};
 pub use plan::pass_choice::{resolve_pass, PassChoice, PassInForce};

@@ -6,7 +6,7 @@
 use super::interface::formats::{Target, FLOAT_FORMAT, FRAME_FORMAT};
 use super::interface::frame::FrameInputs;
 use super::passes::texture::create_frame_texture;
-use super::passes::tracer::Tracer;
+use super::passes::tracer::{Recording, Tracer};
 use super::plan::pass_choice::{PassChoice, PassInForce};
 use super::renderer::Renderer;
 use super::shader::source::WgslSource;
@@ -124,7 +124,7 @@ impl OffscreenRenderer {
         let inputs = FrameInputs::new(time, self.target.size, mouse);
         let renderer = &mut self.renderer;
         self.target
-            .render_bytes(gpu, |encoder, view| renderer.encode(&gpu.queue, encoder, view, &inputs, None))
+            .render_bytes(gpu, |encoder, target| renderer.encode(recording(gpu, encoder, target, &inputs)))
             .map(|pixels| self.target.to_image(pixels))
     }
 
@@ -149,7 +149,7 @@ impl OffscreenRenderer {
         inputs: &FrameInputs,
     ) -> Result<image::RgbaImage, OffscreenError> {
         self.target
-            .render_bytes(gpu, |encoder, view| tracer.encode(&gpu.queue, encoder, view, inputs, None))
+            .render_bytes(gpu, |encoder, target| tracer.encode(recording(gpu, encoder, target, inputs)))
             .map(|pixels| self.target.to_image(pixels))
     }
 
@@ -170,8 +170,9 @@ impl OffscreenRenderer {
         assert_eq!(self.target.format, FLOAT_FORMAT, "render_linear() reads a float target");
         let inputs = FrameInputs { jitter, ..FrameInputs::new(time, self.target.size, mouse) };
         let renderer = &mut self.renderer;
-        let bytes =
-            self.target.render_bytes(gpu, |encoder, view| renderer.encode(&gpu.queue, encoder, view, &inputs, None))?;
+        let bytes = self
+            .target
+            .render_bytes(gpu, |encoder, target| renderer.encode(recording(gpu, encoder, target, &inputs)))?;
         // The byte vector is not aligned for f32, so copy rather than cast.
         Ok(bytemuck::pod_collect_to_vec::<u8, [f32; 4]>(&bytes))
     }
@@ -237,6 +238,16 @@ impl ReadbackTarget {
         }
         Ok(pixels)
     }
+}
+
+/// A frame of `inputs` into `target` through `encoder`, untimed.
+fn recording<'a, 'encoder>(
+    gpu: &'a Gpu,
+    encoder: &'encoder mut wgpu::CommandEncoder,
+    target: &'a wgpu::TextureView,
+    inputs: &'a FrameInputs,
+) -> Recording<'a, 'encoder> {
+    Recording { queue: &gpu.queue, encoder, target, inputs, timestamps: None }
 }
 
 /// One frame of the built-in shader into an image, with a renderer made

@@ -13,9 +13,9 @@
 use std::time::Instant;
 
 use super::interface::formats::Target;
-use super::interface::frame::{FrameInputs, LiveUniforms};
+use super::interface::frame::LiveUniforms;
 use super::passes::pass_tracer::PassTracer;
-use super::passes::tracer::{PassTimestamps, Tracer};
+use super::passes::tracer::{Recording, Tracer};
 use super::plan::drawn::Drawn;
 use super::plan::render_plan::RenderPlan;
 use super::shader::source::{ShaderError, WgslSource};
@@ -156,14 +156,7 @@ impl Tracer for Renderer {
     /// The plan's tracer: into `target`, or at a `RENDER_SCALE` other than
     /// 1 into a texture of the scaled size that its last pass filters onto
     /// `target` (the timestamps bracket every pass).
-    fn encode(
-        &mut self,
-        queue: &wgpu::Queue,
-        encoder: &mut wgpu::CommandEncoder,
-        target: &wgpu::TextureView,
-        inputs: &FrameInputs,
-        timestamps: Option<PassTimestamps<'_>>,
-    ) {
-        self.tracer.encode(queue, encoder, target, inputs, timestamps);
+    fn encode(&mut self, frame: Recording<'_, '_>) {
+        self.tracer.encode(frame);
     }
 }

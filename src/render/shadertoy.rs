@@ -13,9 +13,9 @@ use std::borrow::Cow;
 use bytemuck::{Pod, Zeroable};
 
 use super::interface::bindings::{Binding, BindingKind, Resource, Stage};
-use super::interface::frame::{FrameInputs, LiveUniforms};
+use super::interface::frame::LiveUniforms;
 use super::passes::full_screen::{begin_full_screen, full_screen_pipeline};
-use super::passes::tracer::{PassTimestamps, Tracer};
+use super::passes::tracer::{PassTimestamps, Recording, Tracer};
 use crate::config::Options;
 
 /// The original's algorithm in GLSL, embedded at build time.
@@ -168,14 +168,8 @@ impl Tracer for ShadertoyHost {
 
     /// Like Shadertoy, the host hands the shader the raw time as an f32 (no
     /// reduction) and the mouse as given.
-    fn encode(
-        &mut self,
-        queue: &wgpu::Queue,
-        encoder: &mut wgpu::CommandEncoder,
-        target: &wgpu::TextureView,
-        inputs: &FrameInputs,
-        timestamps: Option<PassTimestamps<'_>>,
-    ) {
+    fn encode(&mut self, frame: Recording<'_, '_>) {
+        let Recording { queue, encoder, target, inputs, timestamps } = frame;
         let uniforms = ShadertoyInputs {
             resolution: [inputs.size.0 as f32, inputs.size.1 as f32, 1.0],
             time: inputs.time as f32,

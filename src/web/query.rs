@@ -150,7 +150,8 @@ mod tests {
     fn a_bad_query_is_refused_with_the_command_lines_message() {
         let message = |query: &str| parse_query(query).unwrap_err().to_string();
         let depth = message("DEPTH=99");
-        assert_eq!(depth, "URL parameter DEPTH=99: DEPTH = 99 is out of range: allowed is a whole number from 1 to 16");
+        let refusal = crate::config::refusal_of("DEPTH=99").unwrap();
+        assert_eq!(depth, format!("URL parameter DEPTH=99: {refusal}"), "the config's message after the parameter");
         let typo = message("DEPHT=3");
         assert!(typo.contains("did you mean DEPTH?"), "suggests the right key: {typo}");
         assert!(message("time=soon").starts_with("time:"));

@@ -12,7 +12,7 @@
 
 use std::path::{Path, PathBuf};
 
-use crate::config::{describe_kind, OptionSpec, Options, Reach, ValueKind, FOV_LIMITS, OPTION_SPECS};
+use crate::config::{describe_kind, fov_limits, OptionSpec, Options, Reach, ValueKind, OPTION_SPECS};
 use crate::render::forms::pass::ModuleKind;
 use crate::render::shader::parts::{concatenate, RAYTRACER_PARTS, RAYTRACER_PATH};
 use crate::render::shader::source::{WgslSource, CPU_ADAPTER};
@@ -181,7 +181,7 @@ pub fn description() -> serde_json::Value {
         "options": OPTION_SPECS.iter().map(option_description).collect::<Vec<_>>(),
         "internalConstants": internal,
         "cpuAdapterConstant": CPU_ADAPTER,
-        "fovLimits": [FOV_LIMITS.0, FOV_LIMITS.1],
+        "fovLimits": [fov_limits().0, fov_limits().1],
         "trackerParameters": { "prefix": TRACKER_PREFIX, "keys": TRACKER_KEYS },
         "animationPeriod": ANIMATION_PERIOD,
         "interface": page_interface(),
@@ -251,8 +251,8 @@ mod tests {
 
     #[test]
     fn an_export_refuses_a_folder_of_other_files_and_updates_its_own() {
-        let dir = std::env::temp_dir().join(format!("spheres-export-unit-{}", std::process::id()));
-        let _ = std::fs::remove_dir_all(&dir);
+        let scratch = tempfile::tempdir().unwrap();
+        let dir = scratch.path().join("site");
         let written = export(&dir, &SiteSource::Embedded).unwrap();
         assert_eq!(written.len(), site_file_names().len());
         export(&dir, &SiteSource::Embedded).expect("an earlier export is brought up to date");
@@ -260,7 +260,6 @@ mod tests {
         let error = export(&dir, &SiteSource::Embedded).unwrap_err().to_string();
         assert!(error.contains("notes.txt") && error.contains("empty or new folder"), "{error}");
         assert_eq!(std::fs::read_to_string(dir.join("notes.txt")).unwrap(), "mine", "nothing lost");
-        std::fs::remove_dir_all(&dir).unwrap();
         let error = SiteSource::checkout(Path::new("/nonexistent")).unwrap_err().to_string();
         assert!(error.contains("--root"), "{error}");
     }

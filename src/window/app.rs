@@ -22,7 +22,7 @@ use super::screenshot::save_screenshot;
 use super::title::{Activity, TitleBar};
 use crate::budget::Point;
 use crate::config::{AntialiasingMode, Options};
-use crate::render::{FrameInputs, PassInForce, Renderer, ShaderError, Tracer as _, WgslSource};
+use crate::render::{FrameInputs, PassInForce, Recording, Renderer, ShaderError, Tracer as _, WgslSource};
 
 /// What the window's input asks of the event loop.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -61,6 +61,8 @@ pub struct DemoApp {
 impl DemoApp {
     /// The app drawing `options` with `shader` onto `host`'s surface.
     pub fn new(host: &Host, options: &Options, shader: &WgslSource, watched: Option<std::path::PathBuf>) -> Self {
+        // (The host follows FULLSCREEN at once: the compositor's resize
+        // comes as an event.)
         let now = Instant::now();
         let mut title = TitleBar::new(now);
         let gpu = host.gpu();
@@ -87,6 +89,7 @@ impl DemoApp {
             watched,
         };
         app.update_budget(host, true);
+        host.set_fullscreen(options.fullscreen);
         app
     }
 
@@ -123,6 +126,7 @@ impl DemoApp {
             log::info!("options changed: {}", changes.join(", "));
         }
         let present_mode_changed = options.present_mode != self.asked.present_mode;
+        host.set_fullscreen(options.fullscreen);
         let point_changed = Point::of(options) != Point::of(&self.asked);
         self.asked = *options;
         self.update_budget(host, point_changed);
@@ -271,7 +275,7 @@ impl DemoApp {
             Action::ToggleBudget => options.frame_budget_ms = self.budget.toggled(options.frame_budget_ms),
             Action::Screenshot => self.save_screenshot(host),
             Action::ToggleConverging => self.toggle_converging(host),
-            Action::ToggleFullscreen => host.toggle_fullscreen(),
+            Action::ToggleFullscreen => options.fullscreen = !options.fullscreen,
             Action::LoseDevice => host.lose_device(),
             Action::Quit => return Reply::Quit,
         }
@@ -338,7 +342,8 @@ impl App for DemoApp {
         let now = Instant::now();
         let inputs = FrameInputs::new(self.clock.time(now), frame.size, self.mouse.uniform());
         if !self.show_converging(frame, &inputs) {
-            self.renderer.encode(&frame.gpu.queue, encoder, frame.view, &inputs, None);
+            let (queue, target) = (&frame.gpu.queue, frame.view);
+            self.renderer.encode(Recording { queue, encoder, target, inputs: &inputs, timestamps: None });
         }
         if let Some(interval_ms) = frame.interval_ms {
             if let Some(panel) = self.panel.as_mut() {

@@ -170,12 +170,12 @@ impl Host {
         self.window.request_redraw();
     }
 
-    pub fn toggle_fullscreen(&self) {
-        let fullscreen = match self.window.fullscreen() {
-            Some(_) => None,
-            None => Some(Fullscreen::Borderless(None)),
-        };
-        self.window.set_fullscreen(fullscreen);
+    /// Fills the screen, or goes back to a window; the compositor resizes
+    /// the surface, which arrives as an ordinary resize.
+    pub fn set_fullscreen(&self, fullscreen: bool) {
+        if fullscreen != self.window.fullscreen().is_some() {
+            self.window.set_fullscreen(fullscreen.then_some(Fullscreen::Borderless(None)));
+        }
     }
 
     /// Destroys the device, as a driver reset would (a test key).

@@ -220,10 +220,7 @@ const BINDINGS: &[Binding] = &[
 /// `DEPTH` one step up or down (`delta` ±1), within its range in the
 /// option table.
 pub fn depth_step(depth: u32, delta: i64) -> u32 {
-    let spec = crate::config::OPTION_SPECS.iter().find(|spec| spec.key == "DEPTH");
-    let Some(crate::config::ValueKind::Integer { min, max }) = spec.map(|spec| spec.kind) else {
-        unreachable!("DEPTH is a whole number of the option table")
-    };
+    let (min, max) = crate::config::integer_range("DEPTH");
     (i64::from(depth) + delta).clamp(min, max) as u32
 }
 

@@ -256,10 +256,10 @@ impl Panel {
 
     /// The last frames' times as a line, with their median.
     fn frame_time_graph(&self, ui: &mut egui::Ui) {
-        let mut sorted: Vec<f32> = self.frame_times.iter().copied().collect();
-        sorted.sort_by(f32::total_cmp);
-        let median = sorted.get(sorted.len() / 2).copied().unwrap_or(0.0);
-        let highest = sorted.last().copied().unwrap_or(1.0).max(1.0);
+        let mut sorted: Vec<f64> = self.frame_times.iter().map(|&ms| f64::from(ms)).collect();
+        sorted.sort_by(f64::total_cmp);
+        let median = if sorted.is_empty() { 0.0 } else { crate::statistics::median(&sorted) };
+        let highest = sorted.last().copied().unwrap_or(1.0).max(1.0) as f32;
         ui.label(format!(
             "frame time: median {median:.1} ms, at most {highest:.1} ms over the last {} frames",
             sorted.len()

@@ -130,10 +130,10 @@ mod tests {
         let shown = title.frame_presented(at(20), (4, 3), (2.5, -0.5), &options, Activity::Paused, "keys").unwrap();
         assert!(shown.contains("saved x.png") && shown.contains("4×3") && shown.contains("DEPTH 3"), "{shown}");
         assert!(shown.contains("t 2.50 s ×-0.5"), "time and speed: {shown}");
-        title.config_error = Some("DEPTH = 0 is out of range".into());
+        title.config_error = Some("a refused edit".into());
         title.refresh_soon(at(30));
         let shown = title.frame_presented(at(40), (4, 3), (2.5, 1.0), &options, Activity::Paused, "keys").unwrap();
-        assert!(shown.contains("config error, last good settings kept: DEPTH = 0"), "{shown}");
+        assert!(shown.contains("config error, last good settings kept: a refused edit"), "{shown}");
         title.config_error = None;
         let later = at(10) + MESSAGE_TIME + TITLE_REFRESH;
         let shown = title.frame_presented(later, (4, 3), (2.5, 1.0), &options, Activity::Paused, "keys").unwrap();

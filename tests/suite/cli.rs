@@ -1,7 +1,7 @@
 //! The `spheres` binary as a user runs it: help, offscreen renders with
 //! provenance, and clear refusals of bad input.
 
-use std::path::PathBuf;
+use crate::common::scratch_dir;
 use std::process::{Command, Output};
 
 fn spheres(args: &[&str]) -> Output {
@@ -17,12 +17,6 @@ fn spheres(args: &[&str]) -> Output {
 
 fn stderr(output: &Output) -> String {
     String::from_utf8_lossy(&output.stderr).into_owned()
-}
-
-fn scratch_dir(name: &str) -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("spheres-cli-test-{name}-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
-    dir
 }
 
 #[test]
@@ -48,7 +42,8 @@ fn every_command_has_help() {
 
 #[test]
 fn render_writes_a_png_that_says_how_to_render_it_again() {
-    let dir = scratch_dir("render");
+    let scratch = scratch_dir("render");
+    let dir = scratch.path();
     let first = dir.join("first.png");
     let output = spheres(&[
         "render",
@@ -85,19 +80,20 @@ fn render_writes_a_png_that_says_how_to_render_it_again() {
     let output = spheres(&args);
     assert!(output.status.success(), "{command}: {}", stderr(&output));
     assert_eq!(image::open(&second).unwrap().to_rgba8(), image, "re-rendering from the provenance chunk");
-    std::fs::remove_dir_all(dir).ok();
 }
 
 #[test]
 fn a_bad_config_is_refused_with_its_location_and_no_panic() {
-    let dir = scratch_dir("config");
+    let scratch = scratch_dir("config");
+    let dir = scratch.path();
     let config = dir.join("bad.toml");
+    let refused = |setting: &str| spheres::config::refusal_of(setting).expect("a refused value");
     for (text, expected) in [
-        ("DEPTH = 0\n", "bad.toml:1:1: DEPTH = 0 is out of range"),
-        ("\nSTART_FOV = 200\n", "bad.toml:2:1: START_FOV = 200 is out of range"),
-        ("DEPTH = [\n", "not valid TOML"),
-        ("COLOUR = 1\n", "unknown key `COLOUR`"),
-        ("DEPTH = \"3\"\n", "wrong type"),
+        ("DEPTH = 0\n", format!("bad.toml:1:1: {}", refused("DEPTH=0"))),
+        ("\nSTART_FOV = 200\n", format!("bad.toml:2:1: {}", refused("START_FOV=200"))),
+        ("DEPTH = [\n", "not valid TOML".to_string()),
+        ("COLOUR = 1\n", format!("bad.toml:1:1: {}", refused("COLOUR=1"))),
+        ("DEPTH = \"3\"\n", "wrong type".to_string()),
     ] {
         std::fs::write(&config, text).unwrap();
         for command in ["render", "window"] {
@@ -108,21 +104,21 @@ fn a_bad_config_is_refused_with_its_location_and_no_panic() {
             let output = spheres(&args);
             let message = stderr(&output);
             assert_eq!(output.status.code(), Some(1), "{command} with {text:?}: {message}");
-            assert!(message.contains(expected), "{command} with {text:?}: {message}");
+            assert!(message.contains(&expected), "{command} with {text:?}: {message}");
             assert!(!message.contains("panicked"), "{message}");
         }
     }
-    std::fs::remove_dir_all(dir).ok();
 }
 
 #[test]
 fn bad_arguments_are_refused_with_advice() {
+    let refused = format!("--set DEPTH=99: {}", spheres::config::refusal_of("DEPTH=99").unwrap());
     for (args, expected) in [
         (&["render", "--size", "0x10", "--out", "x.png"][..], "has no area"),
         (&["render", "--size", "big", "--out", "x.png"], "WIDTHxHEIGHT"),
         (&["render", "--mouse", "1", "--out", "x.png"], "X,Y"),
         (&["render", "--time", "nan", "--out", "x.png"], "not a time"),
-        (&["render", "--set", "DEPTH=99", "--out", "x.png"], "--set DEPTH=99: DEPTH = 99 is out of range"),
+        (&["render", "--set", "DEPTH=99", "--out", "x.png"], refused.as_str()),
         (&["render", "--size", "100000x10", "--out", "x.png"], "width and height must each be from 1 to"),
     ] {
         let output = spheres(args);
@@ -208,7 +204,8 @@ fn serve_and_export_web_refuse_a_root_that_is_no_checkout() {
 
 #[test]
 fn export_web_writes_the_site_says_how_to_host_it_and_keeps_other_files() {
-    let dir = scratch_dir("export-web");
+    let scratch = scratch_dir("export-web");
+    let dir = scratch.path();
     let site = dir.join("the site");
     let output = spheres(&["export-web", site.to_str().unwrap()]);
     let text = String::from_utf8_lossy(&output.stdout).into_owned();
@@ -231,7 +228,6 @@ fn export_web_writes_the_site_says_how_to_host_it_and_keeps_other_files() {
     assert_eq!(output.status.code(), Some(1));
     assert!(stderr(&output).contains("notes.txt"), "{}", stderr(&output));
     assert_eq!(std::fs::read_to_string(other.join("index.html")).unwrap(), "mine");
-    std::fs::remove_dir_all(&dir).unwrap();
 }
 
 /// `cargo install` into a fresh root, then the installed binary run from
@@ -241,7 +237,8 @@ fn export_web_writes_the_site_says_how_to_host_it_and_keeps_other_files() {
 /// the copies built into the binary.
 #[test]
 fn an_installed_binary_serves_and_exports_the_page_away_from_the_checkout() {
-    let dir = scratch_dir("install");
+    let scratch = scratch_dir("install");
+    let dir = scratch.path();
     let checkout = env!("CARGO_MANIFEST_DIR");
     // The test build's own target folder, so that nothing is compiled again.
     let target = std::path::Path::new(env!("CARGO_BIN_EXE_spheres")).parent().unwrap().parent().unwrap();
@@ -292,7 +289,6 @@ fn an_installed_binary_serves_and_exports_the_page_away_from_the_checkout() {
     let sizes: Vec<usize> = fetched.split_whitespace().map(|size| size.parse().unwrap()).collect();
     assert_eq!(sizes.len(), 3, "{fetched}");
     assert!(sizes.iter().all(|size| *size > 1000), "the page, the shader and site.json: {fetched}");
-    std::fs::remove_dir_all(&dir).unwrap();
 }
 
 #[test]
@@ -320,7 +316,8 @@ fn bench_times_one_configuration_through_each_entry_point() {
 
 #[test]
 fn bench_sweep_writes_table_csv_and_chart() {
-    let dir = scratch_dir("sweep");
+    let scratch = scratch_dir("sweep");
+    let dir = scratch.path();
     let output = spheres(&[
         "bench",
         "--sweep",
@@ -354,7 +351,8 @@ fn bench_sweep_writes_table_csv_and_chart() {
     // The CSV keeps times to 4 decimals, coarse for frames of 16×9 pixels:
     // their dots move by a few pixels, and the labels with them.
     assert!(differing * 10 < drawn, "{differing} of the {drawn} drawn pixels differ from the sweep's own chart");
-    std::fs::remove_dir_all(&dir).ok();
+    // Without the results there is nothing to draw from.
+    std::fs::remove_dir_all(dir).unwrap();
     let output = spheres(&["bench", "--sweep", "--out", dir.to_str().unwrap(), "--chart-only"]);
     assert!(!output.status.success());
     assert!(
@@ -366,7 +364,8 @@ fn bench_sweep_writes_table_csv_and_chart() {
 
 #[test]
 fn record_writes_every_frame_at_a_fixed_step() {
-    let dir = scratch_dir("record");
+    let scratch = scratch_dir("record");
+    let dir = scratch.path();
     let frames = dir.join("frames");
     let output = spheres(&[
         "record",
@@ -415,12 +414,12 @@ fn record_writes_every_frame_at_a_fixed_step() {
     assert_eq!(std::fs::read_dir(&tenths).unwrap().count(), 3, "0.1, 0.2 and 0.3, not 0.4");
     let output = spheres(&["record", "--from", "3", "--to", "1", "--out", frames.to_str().unwrap()]);
     assert!(stderr(&output).contains("must be later"), "{}", stderr(&output));
-    std::fs::remove_dir_all(dir).ok();
 }
 
 #[test]
 fn render_takes_a_shader_file_and_reports_its_errors_with_file_line_and_column() {
-    let dir = scratch_dir("shader");
+    let scratch = scratch_dir("shader");
+    let dir = scratch.path();
     // `spheres shader` prints the built-in shader, the starting point of a
     // --shader file.
     let printed = spheres(&["shader"]);
@@ -453,7 +452,6 @@ fn render_takes_a_shader_file_and_reports_its_errors_with_file_line_and_column()
     let line = shipped.lines().position(|line| line.starts_with("fn trace(")).unwrap() + 1;
     assert!(message.contains(&format!("broken.wgsl:{line}:10")), "names file, line and column: {message}");
     assert!(message.contains("expected identifier"), "{message}");
-    std::fs::remove_dir_all(dir).ok();
 }
 
 #[test]

@@ -5,7 +5,7 @@
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output, Stdio};
 
-use crate::common::gpu;
+use crate::common::{gpu, scratch_dir};
 use spheres::config::Options;
 use spheres::output::PALETTE_MEAN_ERROR_BOUND;
 use spheres::render::OffscreenRenderer;
@@ -18,13 +18,6 @@ fn spheres_command() -> Command {
 
 fn record(dir: &Path, args: &[&str]) -> Output {
     spheres_command().arg("record").args(args).current_dir(dir).output().expect("the spheres binary runs")
-}
-
-fn scratch_dir(name: &str) -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("spheres-clip-test-{name}-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&dir);
-    std::fs::create_dir_all(&dir).unwrap();
-    dir
 }
 
 /// The files in `dir`, hidden partial ones included.
@@ -73,7 +66,8 @@ fn psnr(a: &[u8], b: &[u8]) -> f64 {
 
 #[test]
 fn a_looped_gif_holds_one_period_and_its_first_frame_is_render_at_time_zero() {
-    let dir = scratch_dir("gif");
+    let scratch = scratch_dir("gif");
+    let dir = scratch.path();
     let output = record(&dir, &["--loop", "--fps", "10", "--size", "96x54", "--out", "clip.gif"]);
     assert!(output.status.success(), "{}", stderr(&output));
     assert_eq!(files(&dir), ["clip.gif"], "no partial file is left");
@@ -131,7 +125,8 @@ fn decoded_first_frame(path: &Path) -> Vec<u8> {
 
 #[test]
 fn looped_videos_hold_one_period_and_start_at_time_zero() {
-    let dir = scratch_dir("video");
+    let scratch = scratch_dir("video");
+    let dir = scratch.path();
     let expected = first_frame();
     for name in ["clip.mp4", "clip.webm"] {
         let output = record(&dir, &["--loop", "--fps", "10", "--size", "96x54", "--out", name]);
@@ -185,7 +180,8 @@ fn the_loop_closes_on_its_first_frame() {
 
 #[test]
 fn raw_frames_go_to_stdout_and_a_closed_pipe_ends_quietly() {
-    let dir = scratch_dir("raw");
+    let scratch = scratch_dir("raw");
+    let dir = scratch.path();
     let output = record(&dir, &["--from", "0", "--to", "0.3", "--fps", "10", "--size", "32x18", "--out", "-"]);
     assert!(output.status.success(), "{}", stderr(&output));
     assert_eq!(output.stdout.len(), 3 * 32 * 18 * 4, "exactly three frames of RGBA");
@@ -207,7 +203,8 @@ fn raw_frames_go_to_stdout_and_a_closed_pipe_ends_quietly() {
 
 #[test]
 fn a_clip_into_a_missing_folder_is_refused_and_leaves_nothing() {
-    let dir = scratch_dir("missing");
+    let scratch = scratch_dir("missing");
+    let dir = scratch.path();
     for name in ["no/such/folder/clip.gif", "no/such/folder/clip.mp4"] {
         let output = record(&dir, &["--loop", "--fps", "10", "--size", "32x18", "--out", name]);
         assert_eq!(output.status.code(), Some(1), "{name}");
@@ -224,7 +221,8 @@ fn a_clip_into_a_missing_folder_is_refused_and_leaves_nothing() {
 
 #[test]
 fn bad_clip_settings_are_refused_with_the_fix() {
-    let dir = scratch_dir("refusals");
+    let scratch = scratch_dir("refusals");
+    let dir = scratch.path();
     let cases: [(&[&str], &str); 5] = [
         (&["--loop", "--size", "33x18", "--out", "clip.mp4"], "try 34×18"),
         (&["--loop", "--size", "32x18", "--crf", "99", "--out", "clip.mp4"], "0 (lossless) to 51"),
@@ -242,7 +240,8 @@ fn bad_clip_settings_are_refused_with_the_fix() {
 
 #[test]
 fn without_ffmpeg_a_video_names_the_package_and_a_gif_still_works() {
-    let dir = scratch_dir("no-ffmpeg");
+    let scratch = scratch_dir("no-ffmpeg");
+    let dir = scratch.path();
     let run = |name: &str| {
         spheres_command()
             .args(["record", "--loop", "--fps", "5", "--size", "32x18", "--out", name])
@@ -260,7 +259,8 @@ fn without_ffmpeg_a_video_names_the_package_and_a_gif_still_works() {
 
 #[test]
 fn ctrl_c_stops_the_recording_and_leaves_no_partial_clip() {
-    let dir = scratch_dir("interrupt");
+    let scratch = scratch_dir("interrupt");
+    let dir = scratch.path();
     let mut child = spheres_command()
         .args(["record", "--loop", "--fps", "30", "--size", "320x180", "--out", "clip.mp4"])
         .current_dir(&dir)

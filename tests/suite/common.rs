@@ -53,6 +53,12 @@ pub fn render(gpu: &Gpu, options: &Options, size: (u32, u32), time: f64, mouse_x
     image
 }
 
+/// A scratch folder of the test's own, named after `name`, removed when
+/// the test ends, whether it passed or failed.
+pub fn scratch_dir(name: &str) -> tempfile::TempDir {
+    tempfile::Builder::new().prefix(&format!("spheres-{name}-")).tempdir().expect("a scratch folder")
+}
+
 pub fn golden_dir() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join("tests").join("golden")
 }

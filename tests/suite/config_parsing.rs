@@ -53,7 +53,7 @@ fn the_file_sets_every_key() {
          CAMERA_HEIGHT = 1.5\nRADIUS_OF_CAMERA_ORBIT = 3\nJUMP_HEIGHT = 0.5\n\
          WALL_RADIUS = 1e6\nSAMPLE_GRID = 4\nANTIALIASING_MODE = \"adaptive\"\nANTIALIASING_THRESHOLD = 2.5\n\
          ANTIALIASING_DEBUG = true\nINTERSECTION = \"textbook\"\nMOUSE_MODE = \"original\"\nRENDER_SCALE = 0.5\n\
-         PRESENT_MODE = \"mailbox\"\nMAX_FPS = 30\nFRAME_BUDGET_MS = 40\nPASS = \"compute\"\n",
+         PRESENT_MODE = \"mailbox\"\nMAX_FPS = 30\nFULLSCREEN = true\nFRAME_BUDGET_MS = 40\nPASS = \"compute\"\n",
     )
     .unwrap();
     assert_eq!(
@@ -77,6 +77,7 @@ fn the_file_sets_every_key() {
             render_scale: 0.5,
             present_mode: config::PresentMode::Mailbox,
             max_fps: 30.0,
+            fullscreen: true,
             frame_budget_ms: 40.0,
             pass: config::TracePass::Compute,
         }
@@ -186,7 +187,7 @@ fn bad_overrides_are_refused_with_the_argument_quoted() {
     let error = builder.apply_override("DEPTH=3..4").unwrap_err();
     assert!(error.message.contains("cannot read `3..4`"), "{error}");
     let error = builder.apply_override("DEPTH=0").unwrap_err();
-    assert!(error.message.contains("DEPTH = 0 is out of range"), "{error}");
+    assert_eq!(error.message, error_of("DEPTH = 0\n").message, "the file's message, after the argument");
     let error = builder.apply_override("FOV=90").unwrap_err();
     assert!(error.message.contains("unknown key `FOV`"), "{error}");
 }

@@ -8,7 +8,7 @@
 use std::process::Command;
 use std::sync::LazyLock;
 
-use crate::common::gpu;
+use crate::common::{gpu, scratch_dir};
 use spheres::budget::INSTANTS;
 use spheres::budget::{Config, ErrorTable, Point, Samples};
 use spheres::config::{Options, TracePass};
@@ -133,8 +133,8 @@ fn a_large_budget_prints_a_point_render_draws_closer_to_converged_than_the_seed(
     assert!(median <= 2000.0 * 1.15, "{median} ms against a 2000 ms budget");
     assert!(line("error: FLIP mean ").contains("error table"), "{report}");
     assert_eq!(line("next: "), "none (the chosen point is the error table's most exact)", "{report}");
-    let dir = std::env::temp_dir().join(format!("spheres-budget-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
+    let scratch = scratch_dir("budget");
+    let dir = scratch.path();
     let draw = |name: &str, sets: &[&str]| {
         let path = dir.join(name);
         let mut args = vec!["render", "--size", "320x180", "--time", "1", "--out", path.to_str().unwrap()];
@@ -149,7 +149,6 @@ fn a_large_budget_prints_a_point_render_draws_closer_to_converged_than_the_seed(
     let (chosen_flip, seed_flip) = (compare(&converged, &chosen, 0).flip_mean, compare(&converged, &seed, 0).flip_mean);
     eprintln!("against SAMPLE_GRID 8, DEPTH 16: the chosen point {chosen_flip:.5}, the seed {seed_flip:.5}");
     assert!(chosen_flip <= seed_flip, "{chosen_sets:?}: {chosen_flip} against the seed's {seed_flip}");
-    std::fs::remove_dir_all(dir).ok();
 }
 
 /// Budget 0, the default, is today's benchmark of the configured frame:

@@ -6,29 +6,50 @@
 //! quietly enshrine a bug of the GPU port.
 
 use crate::common::{check_golden, gpu, render, GOLDEN_SIZE, LAVAPIPE};
-use spheres::config::{Intersection, Options};
+use spheres::config::{ConfigBuilder, Options};
 
-fn options(antialiasing: bool, depth: u32) -> Options {
-    Options { antialiasing_enabled: antialiasing, depth, ..Options::default() }
+/// One golden case of `tests/golden/cases.txt`.
+#[derive(Debug, Clone)]
+pub struct Case {
+    pub name: String,
+    pub options: Options,
+    pub time: f64,
+    pub mouse_x: f32,
+    /// Also drawn in adaptive mode on other adapters (gpu_frames.rs).
+    pub adaptive_too: bool,
 }
 
-/// Every golden: its name, options, time and mouse x. Other adapters' frames
-/// of the same cases are checked against these in gpu_frames.rs.
-pub fn cases() -> [(&'static str, Options, f64, f32); 8] {
-    [
-        ("t0_aa_depth3", options(true, 3), 0.0, 0.0),
-        ("t1_noaa_depth3", options(false, 3), 1.0, 0.0),
-        ("t1_aa_depth3", options(true, 3), 1.0, 0.0),
-        ("t7.3_m250_aa_depth1", options(true, 1), 7.3, 250.0),
-        ("t42_m640_noaa_depth8", options(false, 8), 42.0, 640.0),
-        ("t3.9_m0_aa_depth3", options(true, 3), 3.9, 0.0),
-        ("t1_aa_depth3_textbook", Options { intersection: Intersection::Textbook, ..options(true, 3) }, 1.0, 0.0),
-        ("t1_noaa_depth3_radius1e7", Options { wall_radius: 1e7, ..options(false, 3) }, 1.0, 0.0),
-    ]
+/// Every golden case, as `tests/golden/cases.txt` lists them (the file
+/// `scripts/gpu-bench.sh` renders them on a GPU from). Other adapters'
+/// frames of the same cases are checked against these in gpu_frames.rs.
+pub fn cases() -> Vec<Case> {
+    let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/golden/cases.txt");
+    let text = std::fs::read_to_string(&path).expect("tests/golden/cases.txt");
+    text.lines()
+        .filter(|line| !line.starts_with('#') && !line.trim().is_empty())
+        .map(|line| {
+            let words: Vec<&str> = line.split_whitespace().collect();
+            let [name, time, mouse_x, rest @ ..] = &words[..] else {
+                panic!("a case is a name, time and mouse: {line}")
+            };
+            let mut builder = ConfigBuilder::new();
+            for setting in rest.iter().filter(|word| **word != "+adaptive") {
+                builder.apply_override(setting).unwrap_or_else(|error| panic!("{line}: {error}"));
+            }
+            Case {
+                name: name.to_string(),
+                options: builder.finish().expect("valid options"),
+                time: time.parse().expect("a time"),
+                mouse_x: mouse_x.parse().expect("a mouse x"),
+                adaptive_too: rest.contains(&"+adaptive"),
+            }
+        })
+        .collect()
 }
 
 fn golden(name: &str) {
-    let (_, options, time, mouse_x) = cases().into_iter().find(|case| case.0 == name).expect("a golden case");
+    let Case { options, time, mouse_x, .. } =
+        cases().into_iter().find(|case| case.name == name).expect("a golden case");
     let frame = render(&gpu(), &options, GOLDEN_SIZE, time, mouse_x);
     let difference = check_golden(name, &frame, LAVAPIPE);
     eprintln!("{name}: {difference}");

@@ -16,8 +16,6 @@ use spheres::measure::compare;
 /// The adapters whose frames are kept, as folder names.
 const ADAPTERS: [&str; 2] = ["nvidia-h100", "nvidia-h200"];
 const PASSES: [&str; 2] = ["fragment", "compute"];
-/// The golden cases also drawn in adaptive mode.
-const ADAPTIVE: [&str; 3] = ["t0_aa_depth3", "t1_aa_depth3", "t3.9_m0_aa_depth3"];
 
 fn frames_dir(adapter: &str) -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join("tests").join("gpu-frames").join(adapter)
@@ -33,13 +31,14 @@ fn load(adapter: &str, name: &str, pass: &str) -> image::RgbaImage {
 #[test]
 fn other_adapters_draw_the_golden_frames() {
     for adapter in ADAPTERS {
-        for (name, options, time, mouse_x) in golden_frames::cases() {
+        for case in golden_frames::cases() {
             for pass in PASSES {
+                let name = &case.name;
                 let frame = load(adapter, name, pass);
                 let label = format!("{adapter}_{name}__{pass}");
                 let difference = compare_with_golden(name, &label, &frame, LAVAPIPE);
                 eprintln!("{label} against the lavapipe golden: {difference}");
-                check_against_reference(&frame, &options, time, mouse_x, &label);
+                check_against_reference(&frame, &case.options, case.time, case.mouse_x, &label);
             }
         }
     }
@@ -48,7 +47,8 @@ fn other_adapters_draw_the_golden_frames() {
 #[test]
 fn other_adapters_adaptive_frames_match_their_grid() {
     for adapter in ADAPTERS {
-        for name in ADAPTIVE {
+        for case in golden_frames::cases().into_iter().filter(|case| case.adaptive_too) {
+            let name = &case.name;
             let grid = load(adapter, name, "fragment");
             for pass in PASSES {
                 let adapted = load(adapter, &format!("adaptive_{name}"), pass);

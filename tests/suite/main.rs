@@ -24,4 +24,5 @@ mod shader_validation;
 mod shadertoy_host;
 mod soak;
 mod web_chromium;
+mod window_wayland;
 mod window_xvfb;

@@ -127,7 +127,8 @@ fn field_of_view_at_its_limits() {
 
 #[test]
 fn every_depth_from_1_to_16() {
-    for depth in 1..=16 {
+    let (shallowest, deepest) = spheres::config::integer_range("DEPTH");
+    for depth in shallowest as u32..=deepest as u32 {
         let options = Options { antialiasing_enabled: false, depth, ..Options::default() };
         assert_matches_reference(&options, (160, 90), 3.9, 0.0, &format!("DEPTH {depth}"));
     }

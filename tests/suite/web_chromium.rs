@@ -38,16 +38,7 @@ struct Chromium {
     from_browser: BufReader<File>,
     next_id: u64,
     session: String,
-    _profile: TempDir,
-}
-
-/// A folder removed when dropped.
-struct TempDir(std::path::PathBuf);
-
-impl Drop for TempDir {
-    fn drop(&mut self) {
-        let _ = std::fs::remove_dir_all(&self.0);
-    }
+    _profile: tempfile::TempDir,
 }
 
 fn chromium_executable() -> String {
@@ -80,8 +71,7 @@ fn cloexec_pipe() -> (RawFd, RawFd) {
 impl Chromium {
     fn launch() -> Self {
         let executable = chromium_executable();
-        let profile = TempDir(std::env::temp_dir().join(format!("spheres-chromium-{}", std::process::id())));
-        std::fs::create_dir_all(&profile.0).expect("a profile folder");
+        let profile = crate::common::scratch_dir("chromium");
         let (browser_reads, we_write) = cloexec_pipe();
         let (we_read, browser_writes) = cloexec_pipe();
         let mut command = Command::new(&executable);
@@ -100,7 +90,7 @@ impl Chromium {
                 "--no-default-browser-check",
                 "--remote-debugging-pipe",
             ])
-            .arg(format!("--user-data-dir={}", profile.0.display()))
+            .arg(format!("--user-data-dir={}", profile.path().display()))
             .arg("about:blank")
             .stdin(Stdio::null())
             .stdout(Stdio::null())
@@ -235,8 +225,8 @@ impl Drop for Chromium {
 fn page_url() -> String {
     static URL: std::sync::OnceLock<String> = std::sync::OnceLock::new();
     URL.get_or_init(|| {
-        let site = std::env::temp_dir().join(format!("spheres-site-{}", std::process::id()));
-        let _ = std::fs::remove_dir_all(&site);
+        // The site lives as long as the test binary (the server serves it).
+        let site = crate::common::scratch_dir("site").keep();
         let exported = Command::new(env!("CARGO_BIN_EXE_spheres"))
             .arg("export-web")
             .arg(&site)

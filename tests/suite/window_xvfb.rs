@@ -7,6 +7,7 @@
 //! Needs `Xvfb`, `xdotool` and `xwd` (Debian: xvfb, xdotool, x11-apps);
 //! `scripts/test.sh` installs them.
 
+use crate::common::scratch_dir;
 use std::io::Read as _;
 use std::process::{Child, Command, Stdio};
 use std::time::{Duration, Instant};
@@ -207,8 +208,8 @@ impl Demo {
 fn the_keys_pause_steer_toggle_and_save_a_screenshot_that_reproduces() {
     let xvfb = Xvfb::start();
     let (width, height) = (320, 180);
-    let dir = std::env::temp_dir().join(format!("spheres-window-keys-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
+    let scratch = scratch_dir("window-keys");
+    let dir = scratch.path();
     let mut demo = Demo::launch(
         &xvfb,
         &["--size", &format!("{width}x{height}"), "--set", "ANTIALIASING_ENABLED=false"],
@@ -303,7 +304,6 @@ fn the_keys_pause_steer_toggle_and_save_a_screenshot_that_reproduces() {
     assert_ne!(on_screen, window_area(&xvfb.screenshot(), width, height), "resuming did not animate");
 
     demo.quit(&xvfb);
-    std::fs::remove_dir_all(dir).ok();
 }
 
 #[test]
@@ -372,8 +372,8 @@ fn the_compute_pass_shows_the_scene_through_resizes() {
 #[test]
 fn a_config_edit_applies_live_and_a_broken_one_is_reported_and_survived() {
     let xvfb = Xvfb::start();
-    let dir = std::env::temp_dir().join(format!("spheres-window-config-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
+    let scratch = scratch_dir("window-config");
+    let dir = scratch.path();
     let config = dir.join("live.toml");
     std::fs::write(&config, "ANTIALIASING_ENABLED = false\nDEPTH = 3\n").unwrap();
     let mut demo =
@@ -384,7 +384,8 @@ fn a_config_edit_applies_live_and_a_broken_one_is_reported_and_survived() {
     std::fs::write(&config, "ANTIALIASING_ENABLED = false\nDEPTH = 0\n").unwrap();
     wait_for_title(&xvfb, &window, "config error");
     let title = xvfb.xdotool(&["getwindowname", &window]);
-    assert!(title.contains("DEPTH = 0 is out of range") && title.contains("DEPTH 3"), "{title}");
+    let refusal = spheres::config::refusal_of("DEPTH=0").unwrap();
+    assert!(title.contains(&refusal) && title.contains("DEPTH 3"), "{title}");
     std::thread::sleep(Duration::from_millis(500));
     assert!(demo.app.try_wait().unwrap().is_none(), "a broken edit stopped spheres");
 
@@ -393,14 +394,14 @@ fn a_config_edit_applies_live_and_a_broken_one_is_reported_and_survived() {
     assert!(!xvfb.xdotool(&["getwindowname", &window]).contains("config error"));
 
     let stderr = demo.quit(&xvfb);
-    assert!(stderr.contains("live.toml:2:1: DEPTH = 0 is out of range"), "the error is on stderr too: {stderr}");
-    std::fs::remove_dir_all(dir).ok();
+    assert!(stderr.contains(&format!("live.toml:2:1: {refusal}")), "the error is on stderr too: {stderr}");
 }
 
 #[test]
 fn continuous_keys_apply_without_a_build_and_a_discrete_one_builds_once() {
     let xvfb = Xvfb::start();
-    let dir = scratch("live-keys");
+    let scratch = scratch_dir("window-live-keys");
+    let dir = scratch.path();
     let config = dir.join("live.toml");
     let contents =
         |fov: f64, depth: u32| format!("ANTIALIASING_ENABLED = false\nSTART_FOV = {fov:.1}\nDEPTH = {depth}\n");
@@ -428,14 +429,13 @@ fn continuous_keys_apply_without_a_build_and_a_discrete_one_builds_once() {
     assert_eq!(builds.len(), 2, "one build at start and one for DEPTH, none for START_FOV: {stderr}");
     assert!(builds[0].contains("for the first frame"), "{}", builds[0]);
     assert!(builds[1].contains("DEPTH 3 → 5") && builds[1].contains(" ms"), "{}", builds[1]);
-    std::fs::remove_dir_all(dir).ok();
 }
 
 #[test]
 fn a_shader_file_reloads_on_save_and_a_broken_one_keeps_the_last_good() {
     let xvfb = Xvfb::start();
-    let dir = std::env::temp_dir().join(format!("spheres-window-shader-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
+    let scratch = scratch_dir("window-shader");
+    let dir = scratch.path();
     let shader = dir.join("live.wgsl");
     let shipped = &spheres::render::WgslSource::embedded().listing();
     std::fs::write(&shader, shipped).unwrap();
@@ -479,7 +479,6 @@ fn a_shader_file_reloads_on_save_and_a_broken_one_keeps_the_last_good() {
     let stderr = demo.quit(&xvfb);
     let line = shipped.lines().position(|line| line.starts_with("fn trace(")).unwrap() + 1;
     assert!(stderr.contains(&format!("live.wgsl:{line}:10")), "naga's diagnostic on stderr: {stderr}");
-    std::fs::remove_dir_all(dir).ok();
 }
 
 #[test]
@@ -506,8 +505,8 @@ fn a_lost_device_is_recovered_and_the_scene_comes_back() {
 fn c_while_paused_converges_to_what_render_accumulate_draws() {
     let xvfb = Xvfb::start();
     let (width, height) = (160, 90);
-    let dir = std::env::temp_dir().join(format!("spheres-window-converge-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
+    let scratch = scratch_dir("window-converge");
+    let dir = scratch.path();
     let mut demo = Demo::launch(
         &xvfb,
         &["--size", &format!("{width}x{height}"), "--set", "ANTIALIASING_ENABLED=false"],
@@ -552,7 +551,6 @@ fn c_while_paused_converges_to_what_render_accumulate_draws() {
     key("space");
     wait_for_title(&xvfb, &window, "drag to steer");
     demo.quit(&xvfb);
-    std::fs::remove_dir_all(dir).ok();
 }
 
 /// The PNG that S wrote into `dir`, once it is complete, with its chunks.
@@ -582,17 +580,11 @@ fn assert_reproduces(dir: &std::path::Path, screenshot: &std::path::Path, chunks
     );
 }
 
-fn scratch(name: &str) -> std::path::PathBuf {
-    let dir = std::env::temp_dir().join(format!("spheres-window-{name}-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&dir);
-    std::fs::create_dir_all(&dir).unwrap();
-    dir
-}
-
 #[test]
 fn seeking_and_stepping_land_on_exact_render_frames() {
     let xvfb = Xvfb::start();
-    let dir = scratch("player");
+    let scratch = scratch_dir("window-player");
+    let dir = scratch.path();
     let mut demo = Demo::launch(&xvfb, &["--size", "320x180", "--set", "ANTIALIASING_ENABLED=false"], &dir, &[]);
     let window = demo.window.clone();
     let key = |name: &str| demo.press(&xvfb, name);
@@ -625,13 +617,13 @@ fn seeking_and_stepping_land_on_exact_render_frames() {
     key("period");
     wait_for_title(&xvfb, &window, "stepping works on a still frame");
     demo.quit(&xvfb);
-    std::fs::remove_dir_all(dir).ok();
 }
 
 #[test]
 fn a_render_scale_traces_fewer_pixels_and_the_window_still_fills() {
     let xvfb = Xvfb::start();
-    let dir = scratch("scale");
+    let scratch = scratch_dir("window-scale");
+    let dir = scratch.path();
     let (width, height) = (320, 180);
     let mut demo = Demo::launch(&xvfb, &["--size", "320x180", "--set", "RENDER_SCALE=0.5"], &dir, &[]);
     let window = demo.window.clone();
@@ -652,13 +644,13 @@ fn a_render_scale_traces_fewer_pixels_and_the_window_still_fills() {
     assert_eq!(image::open(&screenshot).unwrap().to_rgb8().dimensions(), (width, height));
     assert_reproduces(&dir, &screenshot, &chunks);
     demo.quit(&xvfb);
-    std::fs::remove_dir_all(dir).ok();
 }
 
 #[test]
 fn the_panel_changes_an_option_live_and_stays_out_of_screenshots() {
     let xvfb = Xvfb::start();
-    let dir = scratch("panel");
+    let scratch = scratch_dir("window-panel");
+    let dir = scratch.path();
     let (width, height) = (400, 300);
     let mut demo = Demo::launch(&xvfb, &["--size", "400x300", "--set", "ANTIALIASING_ENABLED=false"], &dir, &[]);
     let window = demo.window.clone();
@@ -685,7 +677,6 @@ fn the_panel_changes_an_option_live_and_stays_out_of_screenshots() {
     let panel_pixels = saved.pixels().zip(on_screen.pixels()).filter(|(a, b)| a != b).count();
     assert!(panel_pixels > (width * height / 10) as usize, "the panel is on screen but not in the PNG: {panel_pixels}");
     demo.quit(&xvfb);
-    std::fs::remove_dir_all(dir).ok();
 }
 
 /// The median frame time the title shows (`Bouncing spheres · 31.1 ms (32
@@ -696,16 +687,16 @@ fn title_frame_ms(xvfb: &Xvfb, window: &str) -> Option<f64> {
     unit.starts_with("ms").then(|| ms.parse().ok())?
 }
 
-/// The median of `values`.
-fn median_of(mut values: Vec<f64>) -> f64 {
-    values.sort_by(f64::total_cmp);
-    values[values.len() / 2]
+/// The median of `values`, by the project's one rule.
+fn median_of(values: Vec<f64>) -> f64 {
+    spheres::statistics::median_of(&values)
 }
 
 #[test]
 fn dragging_a_continuous_slider_in_the_panel_keeps_the_frame_rate() {
     let xvfb = Xvfb::start();
-    let dir = scratch("slider");
+    let scratch = scratch_dir("window-slider");
+    let dir = scratch.path();
     let (width, height) = (400, 300);
     let log = [("RUST_LOG", "spheres=info")];
     let mut demo = Demo::launch(&xvfb, &["--size", "400x300", "--set", "ANTIALIASING_ENABLED=false"], &dir, &log);
@@ -745,7 +736,6 @@ fn dragging_a_continuous_slider_in_the_panel_keeps_the_frame_rate() {
     let (steady, dragging) = (median_of(steady), median_of(dragging));
     eprintln!("median frame time: steady {steady:.1} ms, while dragging START_FOV {dragging:.1} ms");
     assert!(dragging <= 1.3 * steady, "dragging {dragging:.1} ms against steady {steady:.1} ms");
-    std::fs::remove_dir_all(dir).ok();
 }
 
 /// At 1000×563 under a 20 ms budget (on lavapipe one sample a pixel at a
@@ -760,7 +750,8 @@ fn dragging_a_continuous_slider_in_the_panel_keeps_the_frame_rate() {
 #[ignore = "timed: needs the machine to itself; scripts/test.sh runs it alone after the rest"]
 fn the_window_holds_a_frame_budget_and_t_switches_it() {
     let xvfb = Xvfb::start();
-    let dir = scratch("budget");
+    let scratch = scratch_dir("window-budget");
+    let dir = scratch.path();
     let log = [("RUST_LOG", "spheres=info")];
     let mut demo = Demo::launch(&xvfb, &["--size", "1000x563", "--set", "FRAME_BUDGET_MS=20"], &dir, &log);
     let window = demo.window.clone();
@@ -783,7 +774,6 @@ fn the_window_holds_a_frame_budget_and_t_switches_it() {
     wait_for_title(&xvfb, &window, "budget 20 ms: ");
     let stderr = demo.quit(&xvfb);
     assert!(stderr.contains("frame budget 20 ms: "), "the controller's moves are logged: {stderr}");
-    std::fs::remove_dir_all(dir).ok();
 }
 
 #[test]

@@ -8,11 +8,11 @@ use std::collections::HashMap;
 
 use super::frame_resources::{traced_size, FrameResources};
 use super::full_screen::{begin_full_screen, full_screen_pipeline, Depth};
-use super::tracer::{PassTimestamps, Tracer};
+use super::tracer::{PassTimestamps, Recording, Tracer};
 use crate::render::forms::pass::{DrawTarget, Entry, MarksUse, ModuleKind, Over, Pass, Work, VERTEX_ENTRY};
 use crate::render::interface::bindings::{Resource, COPY_UNIFORMS, FRAME_UNIFORMS, LIST_HEADER};
 use crate::render::interface::formats::{COMPUTE_WRITES, FRAME_FORMAT, MARK_FORMAT, PROBE_FORMAT};
-use crate::render::interface::frame::{FrameInputs, LiveUniforms};
+use crate::render::interface::frame::LiveUniforms;
 use crate::render::shader::source::{copy_workgroup_size, WgslSource};
 
 /// What a pass tracer is built of (a render plan hands it over).
@@ -270,14 +270,8 @@ impl Tracer for PassTracer {
     }
 
     /// The timestamps bracket every pass of the list.
-    fn encode(
-        &mut self,
-        queue: &wgpu::Queue,
-        encoder: &mut wgpu::CommandEncoder,
-        target: &wgpu::TextureView,
-        inputs: &FrameInputs,
-        timestamps: Option<PassTimestamps<'_>>,
-    ) {
+    fn encode(&mut self, frame: Recording<'_, '_>) {
+        let Recording { queue, encoder, target, inputs, timestamps } = frame;
         let traced = if self.scale == 1.0 { inputs.size } else { traced_size(inputs.size, self.scale) };
         if self.resources.as_ref().is_none_or(|resources| resources.size != traced) {
             let passes: Vec<Pass> = self.passes.iter().map(|built| built.pass).collect();

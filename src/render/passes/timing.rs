@@ -7,7 +7,7 @@
 use std::time::Instant;
 
 use super::texture::create_frame_view;
-use super::tracer::{PassTimestamps, Tracer};
+use super::tracer::{PassTimestamps, Recording, Tracer};
 use crate::gpu::Gpu;
 use crate::render::interface::formats::FRAME_FORMAT;
 use crate::render::interface::frame::FrameInputs;
@@ -81,7 +81,7 @@ impl FrameTimer {
         let mut encoder =
             gpu.device.create_command_encoder(&wgpu::CommandEncoderDescriptor { label: Some("timed frame") });
         let writes = self.timestamps.as_ref().map(|t| PassTimestamps::around(&t.query_set, 0, 1));
-        tracer.encode(&gpu.queue, &mut encoder, view, inputs, writes);
+        tracer.encode(Recording { queue: &gpu.queue, encoder: &mut encoder, target: view, inputs, timestamps: writes });
         if let Some(timestamps) = &self.timestamps {
             timestamps.resolve(&mut encoder);
         }

@@ -50,6 +50,18 @@ impl<'a> PassTimestamps<'a> {
     }
 }
 
+/// One frame to record: `inputs` into `encoder`, over all of `target`,
+/// which must be `inputs.size` and of the format the tracer was built for,
+/// the uniforms written through `queue`, and GPU timestamps around its
+/// passes where asked for.
+pub struct Recording<'a, 'encoder> {
+    pub queue: &'a wgpu::Queue,
+    pub encoder: &'encoder mut wgpu::CommandEncoder,
+    pub target: &'a wgpu::TextureView,
+    pub inputs: &'a FrameInputs,
+    pub timestamps: Option<PassTimestamps<'a>>,
+}
+
 /// Draws frames of the scene.
 ///
 /// A tracer is built for one set of pipeline constants (the discrete
@@ -59,18 +71,10 @@ pub trait Tracer {
     /// The continuous options for the frames recorded after this call.
     fn set_live(&mut self, live: &LiveUniforms);
 
-    /// Records one frame of `inputs` into `encoder`, over all of `target`,
-    /// which must be `inputs.size` and of the format the tracer was built
-    /// for. The tracer first fits its own textures to the size (made again
-    /// only when it changes) and writes the frame's uniforms through
-    /// `queue`, which takes effect at the next submit of any encoder: so
-    /// submit `encoder` before recording the next frame with this tracer.
-    fn encode(
-        &mut self,
-        queue: &wgpu::Queue,
-        encoder: &mut wgpu::CommandEncoder,
-        target: &wgpu::TextureView,
-        inputs: &FrameInputs,
-        timestamps: Option<PassTimestamps<'_>>,
-    );
+    /// Records one frame (see [`Recording`]). The tracer first fits its
+    /// own textures to the size (made again only when it changes) and
+    /// writes the frame's uniforms through the queue, which takes effect at
+    /// the next submit of any encoder: so submit the encoder before
+    /// recording the next frame with this tracer.
+    fn encode(&mut self, frame: Recording<'_, '_>);
 }
