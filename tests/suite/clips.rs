@@ -68,9 +68,9 @@ fn psnr(a: &[u8], b: &[u8]) -> f64 {
 fn a_looped_gif_holds_one_period_and_its_first_frame_is_render_at_time_zero() {
     let scratch = scratch_dir("gif");
     let dir = scratch.path();
-    let output = record(&dir, &["--loop", "--fps", "10", "--size", "96x54", "--out", "clip.gif"]);
+    let output = record(dir, &["--loop", "--fps", "10", "--size", "96x54", "--out", "clip.gif"]);
     assert!(output.status.success(), "{}", stderr(&output));
-    assert_eq!(files(&dir), ["clip.gif"], "no partial file is left");
+    assert_eq!(files(dir), ["clip.gif"], "no partial file is left");
     let mut options = gif::DecodeOptions::new();
     options.set_color_output(gif::ColorOutput::RGBA);
     let mut decoder = options.read_info(std::fs::File::open(dir.join("clip.gif")).unwrap()).unwrap();
@@ -129,7 +129,7 @@ fn looped_videos_hold_one_period_and_start_at_time_zero() {
     let dir = scratch.path();
     let expected = first_frame();
     for name in ["clip.mp4", "clip.webm"] {
-        let output = record(&dir, &["--loop", "--fps", "10", "--size", "96x54", "--out", name]);
+        let output = record(dir, &["--loop", "--fps", "10", "--size", "96x54", "--out", name]);
         assert!(output.status.success(), "{name}: {}", stderr(&output));
         assert_eq!(probe(&dir.join(name)), (96, 54, 63), "{name}: width, height and frames");
         let frame = decoded_first_frame(&dir.join(name));
@@ -147,7 +147,7 @@ fn looped_videos_hold_one_period_and_start_at_time_zero() {
             .unwrap();
         assert!(String::from_utf8_lossy(&comment.stdout).contains("spheres record --from=0 --loop"), "{name}");
     }
-    assert_eq!(files(&dir), ["clip.mp4", "clip.webm"], "no partial file is left");
+    assert_eq!(files(dir), ["clip.mp4", "clip.webm"], "no partial file is left");
 }
 
 #[test]
@@ -182,10 +182,10 @@ fn the_loop_closes_on_its_first_frame() {
 fn raw_frames_go_to_stdout_and_a_closed_pipe_ends_quietly() {
     let scratch = scratch_dir("raw");
     let dir = scratch.path();
-    let output = record(&dir, &["--from", "0", "--to", "0.3", "--fps", "10", "--size", "32x18", "--out", "-"]);
+    let output = record(dir, &["--from", "0", "--to", "0.3", "--fps", "10", "--size", "32x18", "--out", "-"]);
     assert!(output.status.success(), "{}", stderr(&output));
     assert_eq!(output.stdout.len(), 3 * 32 * 18 * 4, "exactly three frames of RGBA");
-    assert!(files(&dir).is_empty());
+    assert!(files(dir).is_empty());
     // A reader that takes 100 bytes and goes away.
     let mut child = spheres_command()
         .args(["record", "--from", "0", "--to", "20", "--fps", "30", "--size", "32x18", "--out", "-"])
@@ -206,15 +206,15 @@ fn a_clip_into_a_missing_folder_is_refused_and_leaves_nothing() {
     let scratch = scratch_dir("missing");
     let dir = scratch.path();
     for name in ["no/such/folder/clip.gif", "no/such/folder/clip.mp4"] {
-        let output = record(&dir, &["--loop", "--fps", "10", "--size", "32x18", "--out", name]);
+        let output = record(dir, &["--loop", "--fps", "10", "--size", "32x18", "--out", name]);
         assert_eq!(output.status.code(), Some(1), "{name}");
         let message = stderr(&output);
         assert!(message.contains("no/such/folder") && message.contains("does not exist"), "{message}");
         assert!(!message.contains("panicked"), "{message}");
     }
-    assert!(files(&dir).is_empty(), "nothing was created: {:?}", files(&dir));
+    assert!(files(dir).is_empty(), "nothing was created: {:?}", files(dir));
     // A folder nobody may write in, even root: /proc.
-    let output = record(&dir, &["--loop", "--fps", "10", "--size", "32x18", "--out", "/proc/clip.gif"]);
+    let output = record(dir, &["--loop", "--fps", "10", "--size", "32x18", "--out", "/proc/clip.gif"]);
     assert_eq!(output.status.code(), Some(1));
     assert!(stderr(&output).contains("cannot write /proc/"), "{}", stderr(&output));
 }
@@ -231,11 +231,11 @@ fn bad_clip_settings_are_refused_with_the_fix() {
         (&["--loop", "--to", "3", "--out", "clip.gif"], "cannot be used with"),
     ];
     for (args, expected) in cases {
-        let output = record(&dir, args);
+        let output = record(dir, args);
         assert!(!output.status.success(), "{args:?}");
         assert!(stderr(&output).contains(expected), "{args:?}: {}", stderr(&output));
     }
-    assert!(files(&dir).is_empty(), "{:?}", files(&dir));
+    assert!(files(dir).is_empty(), "{:?}", files(dir));
 }
 
 #[test]
@@ -246,7 +246,7 @@ fn without_ffmpeg_a_video_names_the_package_and_a_gif_still_works() {
         spheres_command()
             .args(["record", "--loop", "--fps", "5", "--size", "32x18", "--out", name])
             .env("PATH", "/nonexistent")
-            .current_dir(&dir)
+            .current_dir(dir)
             .output()
             .unwrap()
     };
@@ -254,7 +254,7 @@ fn without_ffmpeg_a_video_names_the_package_and_a_gif_still_works() {
     assert_eq!(video.status.code(), Some(1));
     assert!(stderr(&video).contains("apt-get install ffmpeg"), "{}", stderr(&video));
     assert!(run("clip.gif").status.success());
-    assert_eq!(files(&dir), ["clip.gif"]);
+    assert_eq!(files(dir), ["clip.gif"]);
 }
 
 #[test]
@@ -263,13 +263,13 @@ fn ctrl_c_stops_the_recording_and_leaves_no_partial_clip() {
     let dir = scratch.path();
     let mut child = spheres_command()
         .args(["record", "--loop", "--fps", "30", "--size", "320x180", "--out", "clip.mp4"])
-        .current_dir(&dir)
+        .current_dir(dir)
         .stderr(Stdio::piped())
         .spawn()
         .unwrap();
     // Wait until ffmpeg has started on the partial file.
     let started = std::time::Instant::now();
-    while !files(&dir).iter().any(|name| name.contains(".partial-")) {
+    while !files(dir).iter().any(|name| name.contains(".partial-")) {
         assert!(started.elapsed().as_secs() < 60, "no partial file appeared");
         std::thread::sleep(std::time::Duration::from_millis(50));
     }
@@ -280,5 +280,5 @@ fn ctrl_c_stops_the_recording_and_leaves_no_partial_clip() {
     std::io::Read::read_to_string(child.stderr.as_mut().unwrap(), &mut message).unwrap();
     assert_eq!(status.code(), Some(130), "{message}");
     assert!(message.contains("stopped by Ctrl+C") && message.contains("removed"), "{message}");
-    assert!(files(&dir).is_empty(), "nothing is left: {:?}", files(&dir));
+    assert!(files(dir).is_empty(), "nothing is left: {:?}", files(dir));
 }

@@ -210,12 +210,8 @@ fn the_keys_pause_steer_toggle_and_save_a_screenshot_that_reproduces() {
     let (width, height) = (320, 180);
     let scratch = scratch_dir("window-keys");
     let dir = scratch.path();
-    let mut demo = Demo::launch(
-        &xvfb,
-        &["--size", &format!("{width}x{height}"), "--set", "ANTIALIASING_ENABLED=false"],
-        &dir,
-        &[],
-    );
+    let mut demo =
+        Demo::launch(&xvfb, &["--size", &format!("{width}x{height}"), "--set", "ANTIALIASING_ENABLED=false"], dir, &[]);
     let window = demo.window.clone();
     let key = |name: &str| demo.press(&xvfb, name);
 
@@ -265,7 +261,7 @@ fn the_keys_pause_steer_toggle_and_save_a_screenshot_that_reproduces() {
     // the recorded command draws the same pixels.
     key("s");
     wait_for_title(&xvfb, &window, "saved spheres-");
-    let screenshot = find_screenshot(&dir).expect("a screenshot PNG in the working directory");
+    let screenshot = find_screenshot(dir).expect("a screenshot PNG in the working directory");
     let saved = image::open(&screenshot).unwrap().to_rgb8();
     let on_screen = window_area(&xvfb.screenshot(), width, height);
     assert_eq!(saved.dimensions(), (width, height));
@@ -290,8 +286,8 @@ fn the_keys_pause_steer_toggle_and_save_a_screenshot_that_reproduces() {
     key("r");
     std::thread::sleep(Duration::from_millis(300));
     key("s");
-    wait_until(Duration::from_secs(20), "a second screenshot", || find_screenshot(&dir).is_some());
-    let restarted = find_screenshot(&dir).unwrap();
+    wait_until(Duration::from_secs(20), "a second screenshot", || find_screenshot(dir).is_some());
+    let restarted = find_screenshot(dir).unwrap();
     wait_until(Duration::from_secs(10), "the screenshot to be written", || {
         spheres::output::read_png_text(&restarted).is_ok()
     });
@@ -407,7 +403,7 @@ fn continuous_keys_apply_without_a_build_and_a_discrete_one_builds_once() {
         |fov: f64, depth: u32| format!("ANTIALIASING_ENABLED = false\nSTART_FOV = {fov:.1}\nDEPTH = {depth}\n");
     std::fs::write(&config, contents(90.0, 3)).unwrap();
     let log = [("RUST_LOG", "spheres=info")];
-    let mut demo = Demo::launch(&xvfb, &["--size", "160x90", "--config", config.to_str().unwrap()], &dir, &log);
+    let mut demo = Demo::launch(&xvfb, &["--size", "160x90", "--config", config.to_str().unwrap()], dir, &log);
     // Paused, the frame changes only where an option changes it.
     demo.press(&xvfb, "space");
     wait_for_title(&xvfb, &demo.window, "paused");
@@ -442,7 +438,7 @@ fn a_shader_file_reloads_on_save_and_a_broken_one_keeps_the_last_good() {
     let mut demo = Demo::launch(
         &xvfb,
         &["--size", "160x90", "--set", "ANTIALIASING_ENABLED=false", "--shader", shader.to_str().unwrap()],
-        &dir,
+        dir,
         &[],
     );
     let window = demo.window.clone();
@@ -471,7 +467,7 @@ fn a_shader_file_reloads_on_save_and_a_broken_one_keeps_the_last_good() {
     // S saves what is on screen, the reloaded shader's frame, and records the file.
     demo.press(&xvfb, "s");
     wait_for_title(&xvfb, &window, "saved spheres-");
-    let saved = find_screenshot(&dir).expect("a screenshot");
+    let saved = find_screenshot(dir).expect("a screenshot");
     assert!(image::open(&saved).unwrap().to_rgb8().pixels().all(|pixel| pixel.0 == [255, 0, 255]));
     let chunks = spheres::output::read_png_text(&saved).unwrap();
     assert!(chunks.iter().any(|(k, v)| k == "spheres.shader" && v.ends_with("live.wgsl")), "{chunks:?}");
@@ -507,12 +503,8 @@ fn c_while_paused_converges_to_what_render_accumulate_draws() {
     let (width, height) = (160, 90);
     let scratch = scratch_dir("window-converge");
     let dir = scratch.path();
-    let mut demo = Demo::launch(
-        &xvfb,
-        &["--size", &format!("{width}x{height}"), "--set", "ANTIALIASING_ENABLED=false"],
-        &dir,
-        &[],
-    );
+    let mut demo =
+        Demo::launch(&xvfb, &["--size", &format!("{width}x{height}"), "--set", "ANTIALIASING_ENABLED=false"], dir, &[]);
     let window = demo.window.clone();
     let key = |name: &str| demo.press(&xvfb, name);
     // C while running only says to pause first.
@@ -522,7 +514,7 @@ fn c_while_paused_converges_to_what_render_accumulate_draws() {
     wait_for_title(&xvfb, &window, "paused");
     key("s");
     wait_for_title(&xvfb, &window, "saved spheres-");
-    let screenshot = find_screenshot(&dir).expect("a screenshot");
+    let screenshot = find_screenshot(dir).expect("a screenshot");
     let still = image::open(&screenshot).unwrap().to_rgb8();
     key("c");
     wait_for_title(&xvfb, &window, "converging: 64/64");
@@ -585,7 +577,7 @@ fn seeking_and_stepping_land_on_exact_render_frames() {
     let xvfb = Xvfb::start();
     let scratch = scratch_dir("window-player");
     let dir = scratch.path();
-    let mut demo = Demo::launch(&xvfb, &["--size", "320x180", "--set", "ANTIALIASING_ENABLED=false"], &dir, &[]);
+    let mut demo = Demo::launch(&xvfb, &["--size", "320x180", "--set", "ANTIALIASING_ENABLED=false"], dir, &[]);
     let window = demo.window.clone();
     let key = |name: &str| demo.press(&xvfb, name);
     key("space");
@@ -601,10 +593,10 @@ fn seeking_and_stepping_land_on_exact_render_frames() {
     let expected = ((((0.0 + 1.0) + 1.0) + 0.1) + 1.0 / 60.0 + 1.0 / 60.0) - 1.0 / 60.0;
     wait_for_title(&xvfb, &window, &format!("t {expected:.2} s"));
     key("s");
-    let (screenshot, chunks) = saved_screenshot(&dir);
+    let (screenshot, chunks) = saved_screenshot(dir);
     let time = chunks.iter().find(|(k, _)| k == "spheres.time").map(|(_, v)| v.clone()).unwrap();
     assert_eq!(time, expected.to_string(), "the stepped frame's time");
-    assert_reproduces(&dir, &screenshot, &chunks);
+    assert_reproduces(dir, &screenshot, &chunks);
     // Speed: doubling past ×64 is refused with the reason; B reverses.
     for _ in 0..7 {
         key("bracketright");
@@ -625,7 +617,7 @@ fn a_render_scale_traces_fewer_pixels_and_the_window_still_fills() {
     let scratch = scratch_dir("window-scale");
     let dir = scratch.path();
     let (width, height) = (320, 180);
-    let mut demo = Demo::launch(&xvfb, &["--size", "320x180", "--set", "RENDER_SCALE=0.5"], &dir, &[]);
+    let mut demo = Demo::launch(&xvfb, &["--size", "320x180", "--set", "RENDER_SCALE=0.5"], dir, &[]);
     let window = demo.window.clone();
     wait_for_title(&xvfb, &window, "320×180 at scale 0.5");
     assert_shows_the_scene(&xvfb.screenshot(), width, height, "render-scale");
@@ -639,10 +631,10 @@ fn a_render_scale_traces_fewer_pixels_and_the_window_still_fills() {
     demo.press(&xvfb, "space");
     wait_for_title(&xvfb, &window, "paused");
     demo.press(&xvfb, "s");
-    let (screenshot, chunks) = saved_screenshot(&dir);
+    let (screenshot, chunks) = saved_screenshot(dir);
     assert!(chunks.iter().any(|(k, v)| k == "spheres.RENDER_SCALE" && v == "0.5"), "{chunks:?}");
     assert_eq!(image::open(&screenshot).unwrap().to_rgb8().dimensions(), (width, height));
-    assert_reproduces(&dir, &screenshot, &chunks);
+    assert_reproduces(dir, &screenshot, &chunks);
     demo.quit(&xvfb);
 }
 
@@ -652,7 +644,7 @@ fn the_panel_changes_an_option_live_and_stays_out_of_screenshots() {
     let scratch = scratch_dir("window-panel");
     let dir = scratch.path();
     let (width, height) = (400, 300);
-    let mut demo = Demo::launch(&xvfb, &["--size", "400x300", "--set", "ANTIALIASING_ENABLED=false"], &dir, &[]);
+    let mut demo = Demo::launch(&xvfb, &["--size", "400x300", "--set", "ANTIALIASING_ENABLED=false"], dir, &[]);
     let window = demo.window.clone();
     demo.press(&xvfb, "space");
     wait_for_title(&xvfb, &window, "paused");
@@ -670,9 +662,9 @@ fn the_panel_changes_an_option_live_and_stays_out_of_screenshots() {
     std::thread::sleep(Duration::from_millis(500));
     let on_screen = window_area(&xvfb.screenshot(), width, height);
     demo.press(&xvfb, "s");
-    let (screenshot, chunks) = saved_screenshot(&dir);
+    let (screenshot, chunks) = saved_screenshot(dir);
     assert!(chunks.iter().any(|(k, v)| k == "spheres.ANTIALIASING_ENABLED" && v == "true"), "{chunks:?}");
-    assert_reproduces(&dir, &screenshot, &chunks);
+    assert_reproduces(dir, &screenshot, &chunks);
     let saved = image::open(&screenshot).unwrap().to_rgb8();
     let panel_pixels = saved.pixels().zip(on_screen.pixels()).filter(|(a, b)| a != b).count();
     assert!(panel_pixels > (width * height / 10) as usize, "the panel is on screen but not in the PNG: {panel_pixels}");
@@ -699,7 +691,7 @@ fn dragging_a_continuous_slider_in_the_panel_keeps_the_frame_rate() {
     let dir = scratch.path();
     let (width, height) = (400, 300);
     let log = [("RUST_LOG", "spheres=info")];
-    let mut demo = Demo::launch(&xvfb, &["--size", "400x300", "--set", "ANTIALIASING_ENABLED=false"], &dir, &log);
+    let mut demo = Demo::launch(&xvfb, &["--size", "400x300", "--set", "ANTIALIASING_ENABLED=false"], dir, &log);
     let window = demo.window.clone();
     let without = window_area(&xvfb.screenshot(), width, height);
     demo.press(&xvfb, "p");
@@ -753,7 +745,7 @@ fn the_window_holds_a_frame_budget_and_t_switches_it() {
     let scratch = scratch_dir("window-budget");
     let dir = scratch.path();
     let log = [("RUST_LOG", "spheres=info")];
-    let mut demo = Demo::launch(&xvfb, &["--size", "1000x563", "--set", "FRAME_BUDGET_MS=20"], &dir, &log);
+    let mut demo = Demo::launch(&xvfb, &["--size", "1000x563", "--set", "FRAME_BUDGET_MS=20"], dir, &log);
     let window = demo.window.clone();
     wait_for_title(&xvfb, &window, "budget 20 ms: ");
     std::thread::sleep(Duration::from_secs(10));
