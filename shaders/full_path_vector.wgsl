@@ -14,7 +14,7 @@
 /// the pixel takes the eight values through broadcasts. The quad form
 /// takes as many turns of two samples as the busier of the vector's quads
 /// has pixels to settle; this form one sample a turn for each pixel of
-/// both: 0.83 of the quad form's samples at 640×360. The sum is the one
+/// both, fewer samples in all (docs/speed.md, "Figures behind the code"). The sum is the one
 /// `others_total` takes, so the pixels are those of the quad and compute
 /// forms.
 ///

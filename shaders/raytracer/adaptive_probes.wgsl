@@ -120,8 +120,8 @@ fn probes_around(pixel: vec2<i32>) -> Neighbourhood {
 /// takes the five more it needs from the other three, through the fine
 /// derivatives, which subtract one pixel's value from its neighbour's in
 /// the quad, exactly for the carried probes (`quad_partner_carried_x`). On
-/// lavapipe a load costs a little more than passing one probe on: the
-/// cheap half took 1 % less of the adaptive frame.
+/// lavapipe a load costs a little more than passing one probe on
+/// (docs/speed.md, "Figures behind the code").
 fn probes_around_in_quad(pixel: vec2<i32>) -> Neighbourhood {
     let place = quad_place(pixel);
     let right = place.right;

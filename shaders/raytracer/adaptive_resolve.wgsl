@@ -170,8 +170,8 @@ fn quad_mark(pixel: vec2<i32>) -> u32 {
 /// derivatives. A quad whose pixels all need the full path traces eight
 /// samples in each as before; one with a single such pixel two. On
 /// lavapipe, whose 8-wide vectors hold two quads and run as long as their
-/// longest lane, 0.77 of the full path's samples are left at 640×360 (and
-/// there the whole vector shares them instead: `full_path_vector.wgsl`). The
+/// longest lane, most of the full path's samples are left (docs/speed.md, "Figures behind the code"; there
+/// the whole vector shares them instead: `full_path_vector.wgsl`). The
 /// pixels of the quad that the cheap half settled keep its colour.
 @fragment
 fn fs_resolve_full(vertex: FullScreenVertex) -> @location(0) vec4<f32> {

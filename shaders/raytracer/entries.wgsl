@@ -4,9 +4,10 @@
 
 /// What every pixel of a frame shares and only time, mouse and resolution
 /// change: the camera and the bouncing spheres' heights. Computing it takes
-/// about 15 sines and cosines; per pixel that was 18 % of a frame without
-/// antialiasing on lavapipe, so the vertex stage computes it (three times a
-/// frame) and hands it to every fragment unchanged.
+/// about 15 sines and cosines, a large share of a frame without
+/// antialiasing on lavapipe where each pixel did it (docs/speed.md), so the
+/// vertex stage computes it (three times a frame) and hands it to every
+/// fragment unchanged.
 struct FrameConstants {
     camera: Camera,
     bounce_heights: vec4<f32>,
@@ -86,7 +87,7 @@ fn pixel_colour(pixel_centre: vec2<f32>, constants: FrameConstants) -> vec3<f32>
         // The loop tests for its end last: lavapipe runs a loop's body until
         // its end before it looks whether any lane is left, so a loop that
         // tests first runs its body once more with none, here a trace's
-        // first bounce (the grid frame 4 % faster, bit for bit).
+        // first bounce (docs/speed.md, "Loops test for their end last").
         var index = 0u;
         loop {
             let direction = primary_ray_direction(frag_coord + grid_sample_offset(index), resolution, camera);

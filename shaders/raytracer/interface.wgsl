@@ -45,17 +45,15 @@ const INTERSECTION_ROBUST: u32 = 0u;
 /// Set by the host for a CPU adapter (lavapipe, SwiftShader), whose SIMD
 /// runs every case of a switch whose index varies across its lanes and
 /// evaluates `pow` with polynomials: there the hit sphere is carried
-/// through `closest_hit` and the specular power taken by squaring (13 % and
-/// 2 to 5 % faster on lavapipe). A GPU looks the sphere up and calls `pow`, which
-/// its hardware does faster (an H100's grid: 5.99 ms at 3840×2160 against
-/// 8.04 with both; docs/speed.md).
+/// through `closest_hit` and the specular power taken by squaring, which
+/// lavapipe runs faster; a GPU looks the sphere up and calls `pow`, which
+/// its hardware does faster (both sides measured: docs/speed.md).
 override CPU_ADAPTER: bool = false;
 /// Radius of the six spheres that form the room. Their surfaces stay where the
 /// seed puts them (y = 0 and 5, x = ±5, z = −5 and 15) at any radius: each
 /// centre lies WALL_RADIUS behind its surface. The one continuous option
 /// that stays a pipeline constant: every ray's wall tests fold it in, and as
-/// a uniform it cost lavapipe 4 % of the grid's instructions (docs/speed.md,
-/// "Live options").
+/// a uniform it cost lavapipe measurably (docs/speed.md, "Live options").
 override WALL_RADIUS: f32 = 9000.0;
 /// Whether shadow rays also test the six room spheres. They cannot occlude
 /// the light (see `occluder_count`) once the walls are flat enough, so the

@@ -115,8 +115,8 @@ fn closest_hit(scene: Scene, origin: vec3<f32>, direction: vec3<f32>) -> Hit {
         // ray's stretches inside them are disjoint, and the one it enters
         // first is the one whose stretch's middle, the vertex t* = −b',
         // comes first. So the root, with its square root and division, is
-        // taken once, for that sphere, instead of once for each: the grid
-        // frame 8 % faster on lavapipe, frames bit for bit. (The room's
+        // taken once, for that sphere, instead of once for each (faster on
+        // lavapipe: docs/speed.md, "Figures behind the code"), frames bit for bit. (The room's
         // spheres overlap beyond its corners, so they compare their roots.)
         // The nearest so far, its vertex −b' starting beyond the room.
         var nearest = Quadratic(-FAR, 0.0, 0.0);

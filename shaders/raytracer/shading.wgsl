@@ -12,8 +12,7 @@
 /// The robust form needs no root for that: the nearer root t₁ lies in
 /// (0, distance) exactly when it lies ahead (`meets_ahead`) and the ray
 /// enters the sphere on that stretch (`nearest_approach` below 0). The same decision as comparing t₁, without
-/// its square root and division, four times a bounce: the grid frame took
-/// 11 to 13 % less time on lavapipe.
+/// its square root and division, four times a bounce (docs/speed.md, "Figures behind the code").
 fn in_shadow(scene: Scene, point: vec3<f32>, light: Lighting) -> bool {
     var occluded = false;
     for (var index = 0u; index < occluder_count(); index++) {
@@ -60,8 +59,8 @@ fn lighting(sphere: Sphere, point: vec3<f32>, normal: vec3<f32>, camera_position
     let to_camera = normalize(camera_position - point);
     // R = reflect(−L, N) = 2(N·L)N − L has unit length already (the
     // original normalises it again), so R·V = 2(N·L)(N·V) − L·V: three dot
-    // products instead of building R and normalising it: the grid frame
-    // 5 to 8 % faster on lavapipe, a level's change in a few pixels.
+    // products instead of building R and normalising it: faster on
+    // lavapipe, a level's change in a few pixels (docs/speed.md, "Figures behind the code").
     let along_normal = dot(normal, to_light);
     let highlight_cosine = 2.0 * along_normal * dot(normal, to_camera) - dot(to_light, to_camera);
     let specular = specular_power(max(0.0, highlight_cosine), sphere.shininess);
@@ -142,8 +141,7 @@ fn trace_ray(scene: Scene, camera_position: vec3<f32>,
     // The sphere the ray leaves (none for the primary ray).
     var left_sphere = -1;
     // DEPTH is at least 1; the loop tests for its end last (see
-    // `pixel_colour`: the grid frame another 4 % faster on lavapipe, bit
-    // for bit).
+    // `pixel_colour`).
     var bounce = 0u;
     loop {
         let hit = closest_hit(scene, origin, direction);

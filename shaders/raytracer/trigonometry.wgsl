@@ -3,8 +3,8 @@
 
 // WGSL leaves the precision of sin, cos and tan to the implementation, and
 // they differ: SwiftShader's (Chromium's software WebGPU) moved the camera
-// and the spheres enough that 0.5 % of a frame's pixels changed by more than
-// two levels, where lavapipe's matched the f64 reference to 0.007 %. These
+// and the spheres enough to change many pixels by more than two levels,
+// where lavapipe's matched the f64 reference (docs/speed.md, "Figures behind the code"). These
 // use only +, − and ×, so every device computes the frame's camera and sphere
 // positions to within an ulp or two. They run once per vertex of the
 // full-screen triangle (see `FrameConstants`), not per pixel.

@@ -127,8 +127,8 @@ impl ErrorTable {
     /// target (stretched below 1, supersampled above) and blurred as its
     /// neighbour on its own side is, so between 1 and its neighbour the
     /// neighbour's error holds. On either side the error moves smoothly
-    /// with the scale (320×180 at 1.6, 1 sample, `DEPTH` 6: 0.0123 measured,
-    /// 0.0124 interpolated between 1.5 and 1.75), and a step between two
+    /// with the scale (interpolated errors against measured ones: docs/speed.md, "Figures behind the code"),
+    /// and a step between two
     /// measured scales would make the controller's choice between two
     /// configurations hinge on a scale crossing it. `None` for a
     /// configuration the table lacks.

@@ -141,12 +141,9 @@ impl Measurement {
 
 /// Frames of one configuration whose slowest took more than this many
 /// times the fastest make medians, and their ratios, that move from run to
-/// run. Measured on lavapipe, adaptive against the grid (docs/adaptive.md,
-/// "How fast"): on an idle host at 1 to 8 rasterizer threads a run's frames
-/// lay within 1 to 24 % of each other and its ratio within 0.01 of the next
-/// run's; at 16 threads 14 to 44 % apart, the ratios up to 0.04; on this
-/// project's VM, which shares its two cores, 17 to 82 %, the ratios up to
-/// 0.17.
+/// run: on lavapipe, adaptive against the grid, the spread of a run's
+/// frames followed how far its ratio moved from the next run's
+/// (docs/speed.md, "Figures behind the code").
 pub const WIDE_SPREAD: f64 = 1.25;
 
 /// A warning for the report where any of `measurements` spread more than

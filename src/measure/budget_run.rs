@@ -123,7 +123,7 @@ pub struct ChartRun {
 pub fn chart_budgets(table: &ErrorTable, count: usize) -> Vec<f64> {
     let times: Vec<f64> = table.rows().map(|row| row.median_ms).filter(|ms| *ms > 0.0).collect();
     // Well above the cheapest point: the smallest frames are mostly the
-    // fixed cost of a submission (2 to 3 ms on lavapipe), which no point
+    // fixed cost of a submission (milliseconds on lavapipe), which no point
     // avoids and the controller's cost per traced pixel does not model.
     let low = times.iter().copied().fold(f64::INFINITY, f64::min) * 5.0;
     let high = times.iter().copied().fold(0.0, f64::max) * 1.2;

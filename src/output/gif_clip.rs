@@ -10,8 +10,8 @@ use std::path::{Path, PathBuf};
 use super::provenance::Provenance;
 use super::sink::{partial_path, publish, ClipError, ClipSettings, FrameSink};
 
-/// NeuQuant's sampling: 1 looks at every pixel, 30 at a thirtieth. At 96×54
-/// the first frame's mean error was 2.5 levels at 1, 3.2 at 3 and 4.1 at 10.
+/// NeuQuant's sampling: 1 looks at every pixel, 30 at a thirtieth; the
+/// least error of the choices (docs/speed.md, "Figures behind the code").
 const QUANTIZER_SPEED: i32 = 1;
 
 /// How far a GIF frame may lie from the frame it was made of: the mean
