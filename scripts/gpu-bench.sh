@@ -5,7 +5,8 @@
 # GLSL and, when given, the original shader itself through the Shadertoy
 # host, side by side in one `spheres bench` each; antialiasing on and off at
 # the seed's DEPTH 3, and on at DEPTH 8; what `PASS = "auto"` chooses; and
-# the frame budget's choice at 4K for 4 and 16.7 ms.
+# the frame budget's choice at 4K for 4, 8 and 16.7 ms, each from an empty
+# cost cache (so each start measures the adapter's costs first).
 # Then the golden frames and a few adaptive ones rendered on this adapter
 # through each pass (tar'd into OUT_DIR/frames.tar), for
 # tests/suite/gpu_frames.rs to compare with the goldens once unpacked into
@@ -65,11 +66,12 @@ for size in $sizes; do
     --set ANTIALIASING_MODE=adaptive
   run "$spheres" bench --size "$size" --frames "$frames" --set ANTIALIASING_MODE=adaptive
 done
-# The frame budget at 4K (docs/tradeoff.md): the point chosen for a 4 ms
-# and a 16.7 ms frame, its error and the median.
+# The frame budget at 4K (docs/speed.md): the point chosen for a 4, 8 and
+# 16.7 ms frame, its error and the median, before and after a change.
 if [ -z "${FRAMES_ONLY:-}" ]; then
-  for budget in 4 16.7; do
-    run "$spheres" bench --size 3840x2160 --frames 60 --set FRAME_BUDGET_MS=$budget
+  for budget in 4 8 16.7; do
+    [ -n "$before" ] && run "$before" bench --size 3840x2160 --frames 600 --set FRAME_BUDGET_MS=$budget
+    SPHERES_CACHE_DIR=$(mktemp -d) run "$spheres" bench --size 3840x2160 --frames 600 --set FRAME_BUDGET_MS=$budget
   done
 fi
 

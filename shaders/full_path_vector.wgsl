@@ -2,21 +2,23 @@
 // to raytracer.wgsl, whose functions it uses, where the adapter runs
 // fragments in subgroups of eight lanes and the device has subgroup
 // operations (lavapipe on a CPU with 256-bit vectors; `FullPathSharing` in
-// src/render/adaptive.rs). Kept apart because a module that uses subgroup
+// src/render/forms/adaptive.rs). Kept apart because a module that uses subgroup
 // operations is refused where the device lacks them; the quad form in
 // raytracer.wgsl (`fs_resolve_full`) serves everywhere else, and both draw
 // the same pixels to the bit.
 
 /// The full path in a fragment shader, for a vector of eight lanes (two
-/// 2 × 2 quads on lavapipe) of which at least one pixel needs it. One loop
-/// turn for each such pixel: all eight lanes trace one of its eight other
-/// samples each, lane l the grid's sample l, or l + 1 past the centre, and
-/// the pixel takes the eight values through broadcasts. The quad form
-/// takes as many turns of two samples as the busier of the vector's quads
-/// has pixels to settle; this form one sample a turn for each pixel of
-/// both, fewer samples in all (docs/speed.md, "Figures behind the code"). The sum is the one
-/// `others_total` takes, so the pixels are those of the quad and compute
-/// forms.
+/// 2 × 2 quads on lavapipe) of which at least one pixel needs it. Turns of
+/// eight samples for each such pixel: in turn t lane l traces its other
+/// sample 8t + l (`other_sample_offset`; none where that is past the last),
+/// and the pixel takes the eight values through broadcasts (one turn for
+/// the seed's eight). The quad form takes as many turns of a quarter of the
+/// samples as the busier of the vector's quads has pixels to settle; this
+/// form an eighth a turn for each pixel of both, fewer samples in all
+/// (docs/speed.md, "Figures behind the code"). Each position's share is
+/// summed in the order `traced_share` sums it, and the shares as
+/// `others_total` adds them, so the pixels are those of the quad and
+/// compute forms.
 ///
 /// It counts on what lavapipe does: every lane of a vector runs, also one
 /// whose quad failed the depth test or lies past the frame's edge (the
@@ -33,24 +35,36 @@ fn fs_resolve_full_vector(vertex: FullScreenVertex, @builtin(subgroup_invocation
     let needs_full = ((quad_mark(pixel) >> own) & 1u) == 1u && inside;
     let constants = vertex_constants(vertex);
     let scene = build_scene(constants.bounce_heights);
-    let offset = grid_sample_offset(lane + u32(lane >= 4u));
     let coord = shadertoy_coord(vertex.position);
-    // (A vector that passed the depth test has at least one such pixel; the
-    // test comes last, see `pixel_colour`.)
+    let others_count = other_sample_count();
+    let turns = (others_count + 7u) / 8u;
+    // (A vector that passed the depth test has at least one such pixel, and
+    // every pixel one turn or more; the tests come last, see `pixel_colour`.)
     var others = vec3<f32>(0.0);
     var left_to_trace = subgroupBallot(needs_full).x;
     loop {
         let owner = firstTrailingBit(left_to_trace);
         left_to_trace &= left_to_trace - 1u;
         let at = subgroupShuffle(coord, owner);
-        let sample = trace(scene, constants.camera.position,
-                           primary_ray_direction(at + offset, frame.resolution, constants.camera));
-        // The pairs of `traced_pair`: samples p and p + 5, lanes p and p + 4.
-        let pairs = array<vec3<f32>, 4>(subgroupBroadcast(sample, 0u) + subgroupBroadcast(sample, 4u),
-                                        subgroupBroadcast(sample, 1u) + subgroupBroadcast(sample, 5u),
-                                        subgroupBroadcast(sample, 2u) + subgroupBroadcast(sample, 6u),
-                                        subgroupBroadcast(sample, 3u) + subgroupBroadcast(sample, 7u));
-        others = select(others, others_total(pairs, own), lane == owner);
+        // Position p's share: lanes p and p + 4 of every turn, in turn.
+        var shares = array<vec3<f32>, 4>(vec3<f32>(0.0), vec3<f32>(0.0), vec3<f32>(0.0), vec3<f32>(0.0));
+        var turn = 0u;
+        loop {
+            let other = 8u * turn + lane;
+            let offset = other_sample_offset(min(other, others_count - 1u));
+            let traced = trace(scene, constants.camera.position,
+                               primary_ray_direction(at + offset, frame.resolution, constants.camera));
+            let sample = select(vec3<f32>(0.0), traced, other < others_count);
+            shares = array<vec3<f32>, 4>((shares[0] + subgroupBroadcast(sample, 0u)) + subgroupBroadcast(sample, 4u),
+                                         (shares[1] + subgroupBroadcast(sample, 1u)) + subgroupBroadcast(sample, 5u),
+                                         (shares[2] + subgroupBroadcast(sample, 2u)) + subgroupBroadcast(sample, 6u),
+                                         (shares[3] + subgroupBroadcast(sample, 3u)) + subgroupBroadcast(sample, 7u));
+            turn++;
+            if turn >= turns {
+                break;
+            }
+        }
+        others = select(others, others_total(shares, own), lane == owner);
         if left_to_trace == 0u {
             break;
         }

@@ -210,7 +210,7 @@ struct BenchArgs {
     #[arg(long, default_value_t = 30, value_parser = clap::value_parser!(u32).range(1..=100_000))]
     frames: u32,
     /// What traces the frame: the product's fragment pass in one pass (with antialiasing: the seed's grid),
-    /// adaptive antialiasing's two passes, the same functions from compute (PASS = "compute"), or the
+    /// adaptive antialiasing's three passes, the same functions from compute (PASS = "compute"), or the
     /// original's algorithm restated in GLSL through a Shadertoy host. Repeat it to time several side by
     /// side, frame by frame in one run; the last line is then the first entry's median. Default: what the
     /// options choose (PASS and ANTIALIASING_MODE).

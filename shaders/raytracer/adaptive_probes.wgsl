@@ -82,7 +82,7 @@ fn probe_pixel(frag_coord: vec2<f32>, constants: FrameConstants) -> vec4<u32> {
     // One pixel spans 1 / (distance · height) radians at the screen's centre
     // (the plane is 1 high) and less away from it.
     let pixel_angle = 1.0 / (camera.distance_to_plane * frame.resolution.y);
-    let traced = trace_ray(scene, camera.position, direction, true, Cone(0.0, CONE_PIXELS * pixel_angle));
+    let traced = trace_ray(scene, camera.position, direction, true, Cone(0.0, sample_cone_pixels() * pixel_angle));
     return bitcast<vec4<u32>>(vec4<f32>(traced.colour, carried_path_word(traced.path, traced.near_edge)));
 }
 

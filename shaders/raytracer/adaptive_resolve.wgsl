@@ -3,24 +3,24 @@
 //! and marks the rest, and the full path (`fs_resolve_full`).
 
 /// Pass 2's cheap half at `pixel` (WGSL's rows, origin top-left): whether
-/// the centre sample stands for all nine, and then the pixel's colour.
+/// the centre sample stands for all the pixel's samples, and then the
+/// pixel's colour.
 struct EasyPixel {
     agrees: bool,
     colour: vec3<f32>,
 }
 
-/// A pixel whose cone met no edge sees one path in all nine samples (the
+/// A pixel whose cone met no edge sees one path in all its samples (the
 /// cone's tests are conservative), so its samples' colours change smoothly,
-/// and the nine samples' mean is the centre plus 0.03 times the Laplacian
-/// (the samples lie 0.3 px apart, so their squared offsets average 0.06 in
-/// x and in y; exact for colours that change quadratically, whatever their
-/// slope), each direction's second difference taken only where both
-/// neighbours share the path. It stands for the grid where the centres of
-/// the neighbours of the same path stay within ANTIALIASING_THRESHOLD
-/// levels, or within twice that where, with all eight on the path, the
-/// colour is nearly quadratic: its second differences and their change
-/// from row to row and column to column, scaled by the correction's 0.03,
-/// stay under a third of the threshold (smooth shading across a near
+/// and their mean is the centre plus `curvature_weight()` times the
+/// Laplacian (0.03 for the seed's nine; exact for colours that change
+/// quadratically, whatever their slope), each direction's second difference
+/// taken only where both neighbours share the path. It stands for the grid
+/// where the centres of the neighbours of the same path stay within
+/// ANTIALIASING_THRESHOLD levels, or within twice that where, with all
+/// eight on the path, the colour is nearly quadratic: its second
+/// differences and their change from row to row and column to column,
+/// scaled by the correction's weight, stay under a third of the threshold (smooth shading across a near
 /// sphere changes by many levels, but not in that way). Steeper change
 /// than that is left to the grid: in frames of a few dozen pixels the
 /// estimate of a steep slope came out a level off in one pixel of a hundred.
@@ -60,27 +60,40 @@ fn resolve_easy(neighbourhood: Neighbourhood) -> EasyPixel {
              + abs(around[0] + around[6] - 2.0 * around[3] - along_y)
              + abs(around[2] + around[8] - 2.0 * around[5] - along_y);
     let nearly_quadratic = sharing == 0x1ffu && all(range <= vec3<f32>(2.0 * threshold))
-                         && all(0.03 * 255.0 * bend <= vec3<f32>(threshold / 3.0));
+                         && all(curvature_weight() * 255.0 * bend <= vec3<f32>(threshold / 3.0));
     let agrees = !carried_near_edge(centre) && (within_range || nearly_quadratic);
     let row_shares = (sharing & 0x28u) == 0x28u;
     let column_shares = (sharing & 0x82u) == 0x82u;
     let correction = select(vec3<f32>(0.0), along_x, row_shares) + select(vec3<f32>(0.0), along_y, column_shares);
     // The curvature from the carried colours (0 where they agree, as they
     // do in a flat patch), added to the pixel's own colour as it is.
-    return EasyPixel(agrees, neighbourhood.colour + 0.03 * correction);
+    return EasyPixel(agrees, neighbourhood.colour + curvature_weight() * correction);
 }
 
-/// The two of the eight other samples of the pixel at `frag_coord` that
-/// quad position `position` traces: the grid's samples `position` and
-/// `position` + 5 (the centre, 4, is the probe's), summed.
-fn traced_pair(frag_coord: vec2<f32>, position: u32, scene: Scene, camera: Camera) -> vec3<f32> {
-    let first = primary_ray_direction(frag_coord + grid_sample_offset(position), frame.resolution, camera);
-    let second = primary_ray_direction(frag_coord + grid_sample_offset(position + 5u), frame.resolution, camera);
-    return trace(scene, camera.position, first) + trace(scene, camera.position, second);
+/// The full path's samples of the pixel at `frag_coord` that quad position
+/// `position` traces, summed in order: its other samples `position`,
+/// `position` + 4, `position` + 8, … (`other_sample_offset`; the seed's
+/// samples `position` and `position` + 5, since 4 is the probe's). Every
+/// form sums a position's share so, starting from zero, so that their
+/// pixels agree to the bit.
+fn traced_share(frag_coord: vec2<f32>, position: u32, scene: Scene, camera: Camera) -> vec3<f32> {
+    var share = vec3<f32>(0.0);
+    // (At least one a position: four others or more; the test comes last,
+    // see `pixel_colour`.)
+    var other = position;
+    loop {
+        let direction = primary_ray_direction(frag_coord + other_sample_offset(other), frame.resolution, camera);
+        share += trace(scene, camera.position, direction);
+        other += 4u;
+        if other >= other_sample_count() {
+            break;
+        }
+    }
+    return share;
 }
 
-/// The sum of the eight other samples of the pixel at quad position `own`
-/// from their four pairs, `pairs[p]` traced by quad position p. Every form
+/// The sum of the full path's samples of the pixel at quad position `own`
+/// from their four shares, `pairs[p]` traced by quad position p. Every form
 /// adds in this one order, so their pixels agree to the bit: the pixel's own
 /// pair and its row partner's, then its column partner's and the diagonal
 /// one's. (Picked by selects: an array indexed by a value that varies across
@@ -89,10 +102,11 @@ fn others_total(pairs: array<vec3<f32>, 4>, own: u32) -> vec3<f32> {
     return (picked(pairs, own) + picked(pairs, own ^ 1u)) + (picked(pairs, own ^ 2u) + picked(pairs, own ^ 3u));
 }
 
-/// The full path's pixel: the mean of the nine samples, the centre from the
-/// probe (tinted for ANTIALIASING_DEBUG).
+/// The full path's pixel: the mean of all its samples, the centre from the
+/// probe where it is one (tinted for ANTIALIASING_DEBUG).
 fn full_path_colour(others: vec3<f32>, centre: vec3<f32>) -> vec3<f32> {
-    return tinted_for_debug((others + centre) / 9.0);
+    let total = select(others, others + centre, centre_is_a_sample());
+    return tinted_for_debug(total / f32(adaptive_sample_count()));
 }
 
 /// `colour`, or with ANTIALIASING_DEBUG tinted magenta: it took the full path.
@@ -110,7 +124,7 @@ fn resolve_full(frag_coord: vec2<f32>, own: u32, centre: vec3<f32>, constants: F
     let scene = build_scene(constants.bounce_heights);
     var pairs: array<vec3<f32>, 4>;
     for (var position = 0u; position < 4u; position++) {
-        pairs[position] = traced_pair(frag_coord, position, scene, constants.camera);
+        pairs[position] = traced_share(frag_coord, position, scene, constants.camera);
     }
     return full_path_colour(others_total(pairs, own), centre);
 }
@@ -164,15 +178,16 @@ fn quad_mark(pixel: vec2<i32>) -> u32 {
 }
 
 /// The full path in a fragment shader, for a quad of which at least one
-/// pixel needs it. The quad's four pixels share the work: each traces two
-/// of the eight other samples (`traced_pair`) of every pixel of the quad
-/// that needs them, and the pairs travel to their pixel through the
-/// derivatives. A quad whose pixels all need the full path traces eight
-/// samples in each as before; one with a single such pixel two. On
-/// lavapipe, whose 8-wide vectors hold two quads and run as long as their
-/// longest lane, most of the full path's samples are left (docs/speed.md, "Figures behind the code"; there
-/// the whole vector shares them instead: `full_path_vector.wgsl`). The
-/// pixels of the quad that the cheap half settled keep its colour.
+/// pixel needs it. The quad's four pixels share the work: each traces a
+/// quarter of the other samples (`traced_share`) of every pixel of the
+/// quad that needs them, and the shares travel to their pixel through the
+/// derivatives. A quad whose pixels all need the full path traces all of
+/// them in each, as the grid would; one with a single such pixel a quarter.
+/// On lavapipe, whose 8-wide vectors hold two quads and run as long as
+/// their longest lane, most of the full path's samples are left
+/// (docs/speed.md, "Figures behind the code"; there the whole vector
+/// shares them instead: `full_path_vector.wgsl`). The pixels of the quad
+/// that the cheap half settled keep its colour.
 @fragment
 fn fs_resolve_full(vertex: FullScreenVertex) -> @location(0) vec4<f32> {
     let pixel = vec2<i32>(vertex.position.xy);
@@ -192,7 +207,7 @@ fn fs_resolve_full(vertex: FullScreenVertex) -> @location(0) vec4<f32> {
         let position = firstTrailingBit(left_to_trace);
         left_to_trace &= left_to_trace - 1u;
         let at = quad_corner + vec4<f32>(f32(position & 1u), f32(position >> 1u), 0.0, 0.0);
-        let pair = traced_pair(shadertoy_coord(at), own, scene, constants.camera);
+        let pair = traced_share(shadertoy_coord(at), own, scene, constants.camera);
         for (var slot = 0u; slot < 4u; slot++) {
             mine[slot] = select(mine[slot], pair, slot == position);
         }

@@ -16,10 +16,11 @@ struct Cone {
     spread: f32,
 }
 
-/// The cone's radius at the screen, in pixels: the samples lie 0.3 px from
-/// the centre in x and y, √(0.3² + 0.3²) = 0.4243 px on the diagonal. Up to
-/// the first curved bounce this holds them exactly: the primary rays and
-/// their mirror images in the flat-enough walls stay within it.
+/// The cone's radius at the screen for the seed's samples, in pixels: they
+/// lie 0.3 px from the centre in x and y, √(0.3² + 0.3²) = 0.4243 px on the
+/// diagonal (an n × n grid's: `sample_cone_pixels`). Up to the first curved
+/// bounce this holds them exactly: the primary rays and their mirror images
+/// in the flat-enough walls stay within it.
 const CONE_PIXELS: f32 = 0.43;
 /// What a curved surface does to the cone is taken to first order: across a
 /// footprint of length l a sphere of radius r turns the normals by l / r.

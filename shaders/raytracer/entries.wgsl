@@ -55,6 +55,14 @@ fn grid_sample_offset(index: u32) -> vec2<f32> {
     return vec2<f32>(f32(i32(index / 3u) - 1) * 0.3, f32(i32(index % 3u) - 1) * 0.3);
 }
 
+/// Offset in pixels of `SAMPLE_GRID`'s sample `index` (0 to n² − 1) from the
+/// pixel's centre: the centre of cell (index / n, index % n) of an n × n
+/// split of the pixel.
+fn even_grid_offset(index: u32, n: u32) -> vec2<f32> {
+    let cell = vec2<u32>(index / n, index % n);
+    return (vec2<f32>(cell) + 0.5) / f32(n) - 0.5;
+}
+
 /// Colour of the pixel whose centre is at `frag_coord` (Shadertoy's
 /// convention: origin bottom-left), shared by both entry points.
 fn pixel_colour(pixel_centre: vec2<f32>, constants: FrameConstants) -> vec3<f32> {
@@ -72,9 +80,7 @@ fn pixel_colour(pixel_centre: vec2<f32>, constants: FrameConstants) -> vec3<f32>
         let cells = f32(n);
         var sample = 0u;
         loop {
-            let cell = vec2<u32>(sample / n, sample % n);
-            let offset = (vec2<f32>(cell) + 0.5) / cells - 0.5;
-            let direction = primary_ray_direction(frag_coord + offset, resolution, camera);
+            let direction = primary_ray_direction(frag_coord + even_grid_offset(sample, n), resolution, camera);
             colour += trace(scene, camera.position, direction);
             sample++;
             if sample >= n * n {

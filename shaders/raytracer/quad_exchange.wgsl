@@ -12,9 +12,8 @@
 /// Where a pixel sits in its 2 × 2 quad: `position` 0 top-left, 1
 /// top-right, 2 bottom-left, 3 bottom-right (bit 0 `right`, bit 1
 /// `lower`). The quad's pixels share the full path's samples
-/// (`fs_resolve_full`): the one at position p traces the samples p and
-/// p + 4 of the eight others (`traced_pair`) of every pixel of the quad
-/// that needs them.
+/// (`fs_resolve_full`): the one at position p traces the others p, p + 4,
+/// … (`traced_share`) of every pixel of the quad that needs them.
 struct QuadPlace {
     position: u32,
     right: bool,

@@ -15,35 +15,50 @@ pub enum Samples {
     Grid,
     /// `SAMPLE_GRID = n`: n × n spread evenly over the pixel.
     Even(u32),
+    /// `SAMPLE_GRID = n` in adaptive mode: the n × n where they can change
+    /// the pixel.
+    AdaptiveEven(u32),
 }
 
 impl Samples {
-    /// Every kind of sampling the budget chooses from, cheapest first.
-    pub const CHOICES: [Samples; 6] =
-        [Samples::One, Samples::Adaptive, Samples::Grid, Samples::Even(2), Samples::Even(4), Samples::Even(8)];
+    /// Every kind of sampling the budget chooses from, cheapest first
+    /// within each family.
+    pub const CHOICES: [Samples; 9] = [
+        Samples::One,
+        Samples::Adaptive,
+        Samples::Grid,
+        Samples::Even(2),
+        Samples::Even(4),
+        Samples::Even(8),
+        Samples::AdaptiveEven(2),
+        Samples::AdaptiveEven(4),
+        Samples::AdaptiveEven(8),
+    ];
 
     /// Its name in the error table and the title: `1`, `adaptive`, `grid`,
-    /// `even2`.
+    /// `even2`, `adaptive4`.
     pub fn name(self) -> String {
         match self {
             Samples::One => "1".to_string(),
             Samples::Adaptive => "adaptive".to_string(),
             Samples::Grid => "grid".to_string(),
             Samples::Even(n) => format!("even{n}"),
+            Samples::AdaptiveEven(n) => format!("adaptive{n}"),
         }
     }
 
     /// The sampling of [`Samples::name`].
     pub fn from_name(name: &str) -> Option<Self> {
+        let (_, finest) = crate::config::integer_range("SAMPLE_GRID");
+        let grid = |prefix: &str, least: i64| {
+            let n: u32 = name.strip_prefix(prefix)?.parse().ok()?;
+            (least..=finest).contains(&i64::from(n)).then_some(n)
+        };
         match name {
             "1" => Some(Samples::One),
             "adaptive" => Some(Samples::Adaptive),
             "grid" => Some(Samples::Grid),
-            _ => {
-                let (_, finest) = crate::config::integer_range("SAMPLE_GRID");
-                let n: u32 = name.strip_prefix("even")?.parse().ok()?;
-                (1..=finest).contains(&i64::from(n)).then_some(Samples::Even(n))
-            }
+            _ => grid("even", 1).map(Samples::Even).or_else(|| grid("adaptive", 2).map(Samples::AdaptiveEven)),
         }
     }
 
@@ -52,8 +67,13 @@ impl Samples {
         match self {
             Samples::One => 1,
             Samples::Adaptive | Samples::Grid => 9,
-            Samples::Even(n) => n * n,
+            Samples::Even(n) | Samples::AdaptiveEven(n) => n * n,
         }
+    }
+
+    /// Whether it adapts: the samples only where they can change the pixel.
+    pub fn adapts(self) -> bool {
+        matches!(self, Samples::Adaptive | Samples::AdaptiveEven(_))
     }
 
     /// The sampling `options` ask for.
@@ -62,6 +82,7 @@ impl Samples {
             (0, false, _) => Samples::One,
             (0, true, AntialiasingMode::Grid) => Samples::Grid,
             (0, true, AntialiasingMode::Adaptive) => Samples::Adaptive,
+            (n, _, AntialiasingMode::Adaptive) if n >= 2 => Samples::AdaptiveEven(n),
             (n, _, _) => Samples::Even(n),
         }
     }
@@ -93,6 +114,7 @@ impl Config {
             Samples::Adaptive => "9 spp adaptive".to_string(),
             Samples::Grid => "9 spp grid".to_string(),
             Samples::Even(n) => format!("{} spp", n * n),
+            Samples::AdaptiveEven(n) => format!("{} spp adaptive", n * n),
         };
         format!("{samples}, DEPTH {}", self.depth)
     }
@@ -128,14 +150,15 @@ impl Point {
             Samples::One => (false, 0, options.antialiasing_mode),
             Samples::Adaptive => (true, 0, AntialiasingMode::Adaptive),
             Samples::Grid => (true, 0, AntialiasingMode::Grid),
-            Samples::Even(n) => (options.antialiasing_enabled, n, options.antialiasing_mode),
+            Samples::Even(n) => (options.antialiasing_enabled, n, AntialiasingMode::Grid),
+            Samples::AdaptiveEven(n) => (options.antialiasing_enabled, n, AntialiasingMode::Adaptive),
         };
         options.antialiasing_enabled = enabled;
         options.sample_grid = grid;
         options.antialiasing_mode = mode;
         // Adaptive antialiasing at its default threshold, whose frames the
         // sweep measured as the grid's to the digits shown (docs/tradeoff.md).
-        if self.config.samples == Samples::Adaptive {
+        if self.config.samples.adapts() {
             options.antialiasing_threshold = Options::default().antialiasing_threshold;
         }
         options
@@ -145,9 +168,9 @@ impl Point {
     /// render` (or the window) draw it.
     pub fn set_arguments(&self) -> Vec<String> {
         let options = self.apply(&Options::default());
-        let mut keys = vec!["ANTIALIASING_ENABLED", "SAMPLE_GRID", "DEPTH", "RENDER_SCALE"];
-        if self.config.samples == Samples::Adaptive {
-            keys.extend(["ANTIALIASING_MODE", "ANTIALIASING_THRESHOLD"]);
+        let mut keys = vec!["ANTIALIASING_ENABLED", "SAMPLE_GRID", "DEPTH", "RENDER_SCALE", "ANTIALIASING_MODE"];
+        if self.config.samples.adapts() {
+            keys.push("ANTIALIASING_THRESHOLD");
         }
         keys.iter()
             .map(|key| {

@@ -10,6 +10,10 @@
 //! clearly less error than the one in force, and the last such change is a
 //! while ago, or at once where the one in force went over the budget and
 //! another that fits is clearly more exact than it is at a smaller scale.
+//! Where more than a fifth of the budget is left, any more exact point
+//! predicted to fit is worth the change. It remembers nothing of the
+//! conditions (the cost model does, and forgets a transient when it ends),
+//! so after one it goes back to what it would choose from a fresh start.
 
 use super::cost_model::CostModel;
 use super::errors::ErrorTable;
@@ -21,11 +25,18 @@ pub const AIM: f64 = 0.92;
 const OVER: f64 = 1.05;
 /// Below this share it goes up, amortised.
 const UNDER: f64 = 0.85;
+/// Below this share of the budget, any more exact configuration that is
+/// predicted to fit is taken (above it, only a clearly more exact one).
+const UNSPENT: f64 = 0.8;
 /// The most the traced pixels grow in one evaluation.
 const MAX_GROWTH: f64 = 1.3;
 /// A new configuration must promise at most this share of the error of
 /// the one in force at its own best scale.
 pub const SWITCH_GAIN: f64 = 0.9;
+/// …or at most this share where the budget is left unspent and the new
+/// one takes at least [`UNSPENT_GROWTH`] times the time of the one in force.
+const UNSPENT_SWITCH_GAIN: f64 = 0.99;
+const UNSPENT_GROWTH: f64 = 1.05;
 /// Evaluations in a row that must propose the same new configuration.
 const SWITCH_PROPOSALS: u32 = 2;
 /// Frames between two changes of configuration, at least.
@@ -33,10 +44,6 @@ const SWITCH_COOLDOWN: usize = 12;
 /// A smaller scale is taken for its error only below this share of the
 /// error at the scale in force.
 const SCALE_GAIN: f64 = 0.98;
-/// After a median over the budget, the scale stays under the one that
-/// caused it for this many evaluations (then it may try again, in case the
-/// machine got faster).
-const CEILING_EVALUATIONS: u32 = 15;
 /// Scale changes smaller than this fraction are not made.
 const SCALE_DEAD_BAND: f64 = 0.02;
 
@@ -47,22 +54,21 @@ pub struct Policy {
     /// The configuration proposed last, and how many evaluations in a row.
     proposal: Option<(Config, u32)>,
     frames_since_switch: usize,
-    /// A scale of the configuration in force whose frames took more than
-    /// the budget, and for how many more evaluations it caps increases.
-    ceiling: Option<(f64, u32)>,
 }
 
-/// The best scale of one configuration: where, whether it fits, its error.
+/// The best scale of one configuration: where, its predicted time,
+/// whether that fits, its error.
 #[derive(Debug, Clone, Copy)]
 struct Best {
     scale: f64,
+    ms: f64,
     fits: bool,
     error: f64,
 }
 
 impl Policy {
     pub fn new(budget_ms: f64) -> Self {
-        Self { budget_ms, proposal: None, frames_since_switch: SWITCH_COOLDOWN, ceiling: None }
+        Self { budget_ms, proposal: None, frames_since_switch: SWITCH_COOLDOWN }
     }
 
     pub fn budget_ms(&self) -> f64 {
@@ -88,7 +94,7 @@ impl Policy {
     fn best_scale(&self, model: &CostModel, table: &ErrorTable, config: Config) -> Best {
         let aim = AIM * self.budget_ms;
         let affordable = model.affordable_scale(config, aim);
-        let predicted = |scale: f64| model.predicted_ms(config, scale).unwrap_or(f64::INFINITY);
+        let predicted = |scale: f64| model.predicted_ms(config, scale);
         // Scale 1 draws without the scaled frame's extra cost, so it may fit
         // where the scales just below it do not.
         let unscaled = predicted(UNSCALED) <= aim;
@@ -101,40 +107,55 @@ impl Policy {
             // and more traced pixels are never less exact below 1.
             .min_by(|&a, &b| error(a).total_cmp(&error(b)).then(b.total_cmp(&a)))
             .unwrap_or(affordable);
-        Best { scale: best, fits: predicted(best) <= OVER * self.budget_ms, error: error(best) }
+        let ms = predicted(best);
+        Best { scale: best, ms, fits: ms <= OVER * self.budget_ms, error: error(best) }
+    }
+
+    /// The most exact point predicted to fit, over every configuration, or
+    /// where none does the cheapest configuration at the smallest scale.
+    fn best(&self, model: &CostModel, table: &ErrorTable) -> Option<(Config, Best)> {
+        let candidates: Vec<(Config, Best)> =
+            table.configs().map(|config| (config, self.best_scale(model, table, config))).collect();
+        candidates
+            .iter()
+            .filter(|(_, best)| best.fits)
+            .min_by(|a, b| a.1.error.total_cmp(&b.1.error))
+            .or_else(|| {
+                candidates
+                    .iter()
+                    .min_by(|a, b| model.per_pixel_ms(a.0, UNSCALED).total_cmp(&model.per_pixel_ms(b.0, UNSCALED)))
+            })
+            .copied()
+    }
+
+    /// The point a fresh start chooses: the most exact predicted to fit.
+    pub fn choose(&self, model: &CostModel, table: &ErrorTable) -> Option<Point> {
+        self.best(model, table).map(|(config, best)| Point { config, scale: best.scale })
     }
 
     /// The point to move to from `point`, whose frames the model just
     /// learned from; `None` to stay.
     pub fn decide(&mut self, model: &CostModel, table: &ErrorTable, point: Point) -> Option<Point> {
         let current = point.config;
-        // The best point within the budget, over every configuration.
-        let candidates: Vec<(Config, Best)> =
-            table.configs().map(|config| (config, self.best_scale(model, table, config))).collect();
-        let (best, chosen) = candidates
-            .iter()
-            .filter(|(_, best)| best.fits)
-            .min_by(|a, b| a.1.error.total_cmp(&b.1.error))
-            .or_else(|| {
-                // Nothing fits: the cheapest configuration at the smallest scale.
-                candidates.iter().min_by(|a, b| model.relative_cost(a.0).total_cmp(&model.relative_cost(b.0)))
-            })
-            .copied()?;
+        let (best, chosen) = self.best(model, table)?;
         let own = self.best_scale(model, table, current);
 
-        // What the point in force takes by the costs learned: the median,
-        // averaged with the ones before where they differ by noise alone.
-        // Decisions rest on it, so that one median of four does not move
+        // What the point in force takes by the costs learned: the fit over
+        // the recent evaluations, so that one median of four does not move
         // the scale up and down.
-        let smoothed_ms = model.predicted_ms(current, point.scale)?;
+        let smoothed_ms = model.predicted_ms(current, point.scale);
         let over = smoothed_ms > OVER * self.budget_ms;
-        if over {
-            self.ceiling = Some((point.scale, CEILING_EVALUATIONS));
-        } else if let Some((scale, left)) = self.ceiling {
-            self.ceiling = (left > 1).then_some((scale, left - 1));
-        }
-        let cheaper = model.relative_cost(best) < model.relative_cost(current);
-        let clearly_better = chosen.error < SWITCH_GAIN * own.error || (!own.fits && (chosen.fits || cheaper));
+        // Where the budget is left unspent and the configuration in force
+        // cannot grow into it, one that does (it takes more of the
+        // budget) and is more exact at all is worth the change; one that
+        // takes no more would be a coin toss between two, which the noise
+        // would turn back and forth.
+        let unspent = smoothed_ms < UNSPENT * self.budget_ms && own.scale <= point.scale * (1.0 + SCALE_DEAD_BAND);
+        let spends_it = unspent && chosen.ms > UNSPENT_GROWTH * smoothed_ms;
+        let cheaper = model.per_pixel_ms(best, chosen.scale) < model.per_pixel_ms(current, own.scale);
+        let clearly_better = chosen.error < SWITCH_GAIN * own.error
+            || (spends_it && chosen.error < UNSPENT_SWITCH_GAIN * own.error)
+            || (!own.fits && (chosen.fits || cheaper));
         // Over the budget, a configuration that fits and is clearly more
         // exact than the one in force at its smaller scale is a correction,
         // taken at once; an upgrade waits to be proposed again and for the
@@ -149,7 +170,6 @@ impl Policy {
             if correction || (count >= SWITCH_PROPOSALS && self.frames_since_switch >= SWITCH_COOLDOWN) {
                 self.proposal = None;
                 self.frames_since_switch = 0;
-                self.ceiling = None;
                 return Some(Point { config: best, scale: chosen.scale });
             }
         } else {
@@ -159,24 +179,26 @@ impl Policy {
     }
 
     /// Within the configuration: the scale. Down at once when over the
-    /// budget or when a smaller scale is more exact; up, amortised, only
-    /// when well under the budget, straight to the best scale where the
-    /// scales on the way are less exact.
+    /// budget or when a smaller scale is more exact; at once to a scale
+    /// both more exact and predicted cheaper (1 from just below it, which
+    /// pays the scaled frame's filter); else up, amortised, only when well
+    /// under the budget, straight to the best scale where the scales on
+    /// the way are less exact.
     fn scale_step(&self, table: &ErrorTable, point: Point, own: Best, smoothed_ms: f64, over: bool) -> Option<Point> {
         let scale = point.scale;
         let error = |scale: f64| table.error(point.config, scale).unwrap_or(f64::INFINITY);
-        let cap = self.ceiling.map_or(SCALE_LIMITS.1, |(ceiling, _)| ceiling * (1.0 - 2.0 * SCALE_DEAD_BAND));
         let wanted = if over {
             own.scale.min(scale)
-        } else if own.scale < scale && own.error < SCALE_GAIN * error(scale) {
+        } else if (own.scale < scale && own.error < SCALE_GAIN * error(scale))
+            || (own.scale > scale && own.error < error(scale) && own.ms <= smoothed_ms)
+        {
             own.scale
-        } else if smoothed_ms < UNDER * self.budget_ms && own.scale.min(cap) > scale {
-            let reachable = own.scale.min(cap);
-            let step = reachable.min(scale * MAX_GROWTH.sqrt());
+        } else if smoothed_ms < UNDER * self.budget_ms && own.scale > scale {
+            let step = own.scale.min(scale * MAX_GROWTH.sqrt());
             if error(step) <= error(scale) {
                 step
-            } else if error(reachable) < error(scale) {
-                reachable
+            } else if own.error < error(scale) {
+                own.scale
             } else {
                 // Never up to a less exact scale (just above 1), which the
                 // next evaluation would leave again.

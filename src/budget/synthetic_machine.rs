@@ -51,7 +51,7 @@ fn run(controller: &mut BudgetController, frames: usize, load: f64) -> Vec<Point
 #[test]
 fn it_settles_within_the_budget_and_then_stays() {
     let start = Point { config: config(Samples::One, 1), scale: 1.0 };
-    let mut controller = BudgetController::new(10.0, &table(), start, (100, 100));
+    let mut controller = BudgetController::new(10.0, &table(), start, (100, 100), None);
     run(&mut controller, 120, 0.001);
     let settled = controller.changes();
     let tail = run(&mut controller, 200, 0.001);
@@ -64,7 +64,7 @@ fn it_settles_within_the_budget_and_then_stays() {
 #[test]
 fn a_busier_machine_steps_down_and_a_quieter_one_back_up() {
     let start = Point { config: config(Samples::One, 8), scale: 1.0 };
-    let mut controller = BudgetController::new(10.0, &table(), start, (100, 100));
+    let mut controller = BudgetController::new(10.0, &table(), start, (100, 100), None);
     run(&mut controller, 150, 0.001);
     let calm = controller.point();
     let busy = run(&mut controller, 150, 0.004);
@@ -79,11 +79,11 @@ fn a_busier_machine_steps_down_and_a_quieter_one_back_up() {
 #[test]
 fn a_large_budget_buys_the_most_exact_point_and_a_tiny_one_the_cheapest() {
     let start = Point { config: config(Samples::One, 1), scale: 1.0 };
-    let mut rich = BudgetController::new(1.0e6, &table(), start, (100, 100));
+    let mut rich = BudgetController::new(1.0e6, &table(), start, (100, 100), None);
     run(&mut rich, 200, 0.001);
     assert_eq!(rich.point(), Point { config: config(Samples::Grid, 8), scale: SCALE_LIMITS.1 });
     let mut poor =
-        BudgetController::new(1.0e-6, &table(), Point { config: config(Samples::Grid, 8), ..start }, (100, 100));
+        BudgetController::new(1.0e-6, &table(), Point { config: config(Samples::Grid, 8), ..start }, (100, 100), None);
     run(&mut poor, 200, 0.001);
     assert_eq!(poor.point(), Point { config: config(Samples::One, 1), scale: SCALE_LIMITS.0 });
 }
@@ -94,13 +94,13 @@ fn a_large_budget_buys_the_most_exact_point_and_a_tiny_one_the_cheapest() {
 #[test]
 fn the_next_more_exact_point_is_what_the_budget_cannot_afford() {
     let start = Point { config: config(Samples::One, 1), scale: 1.0 };
-    let mut controller = BudgetController::new(10.0, &table(), start, (100, 100));
+    let mut controller = BudgetController::new(10.0, &table(), start, (100, 100), None);
     assert_eq!(controller.next_more_exact(), None, "nothing learned before the first evaluation");
     run(&mut controller, 200, 0.001);
     let (next, error, predicted_ms) = controller.next_more_exact().expect("the table holds more exact points");
     assert!(error < SWITCH_GAIN * controller.error().unwrap(), "{next:?} at {error} against {:?}", controller.point());
     assert!(predicted_ms > AIM * 10.0, "{next:?} predicted at {predicted_ms} ms would fit the 10 ms budget");
-    let mut rich = BudgetController::new(1.0e6, &table(), start, (100, 100));
+    let mut rich = BudgetController::new(1.0e6, &table(), start, (100, 100), None);
     run(&mut rich, 200, 0.001);
     assert_eq!(rich.next_more_exact(), None, "{:?} is the most exact", rich.point());
 }
@@ -108,8 +108,8 @@ fn the_next_more_exact_point_is_what_the_budget_cannot_afford() {
 #[test]
 fn noisy_frames_inside_the_dead_band_change_nothing() {
     let start = Point { config: config(Samples::One, 8), scale: 1.0 };
-    let mut controller = BudgetController::new(3.2, &table(), start, (100, 100));
-    run(&mut controller, 200, 0.0001);
+    let mut controller = BudgetController::new(3.2, &table(), start, (100, 100), None);
+    run(&mut controller, 2000, 0.0001);
     let (settled, point) = (controller.changes(), controller.point());
     // ±8 % around the settled time stays inside the band.
     for index in 0..400 {
@@ -119,12 +119,12 @@ fn noisy_frames_inside_the_dead_band_change_nothing() {
     assert_eq!(controller.changes(), settled, "{point:?} → {:?}", controller.point());
 }
 
-/// The grid costs more than its prior says (300 ms at scale 1 here,
-/// predicted 180): the controller tries it at the scale the prior
-/// affords, finds it over the budget, corrects its cost and settles
-/// within the budget without going back and forth.
+/// The grid costs more than the table says (300 ms at scale 1 here,
+/// the table's ratios 180): it is measured before it is chosen, so once
+/// measured the controller goes straight to a point within the budget
+/// and stays, without trying the table's guess.
 #[test]
-fn a_configuration_dearer_than_the_table_says_is_corrected_at_once() {
+fn a_configuration_dearer_than_the_table_says_is_measured_not_guessed() {
     let dear = |point: Point| {
         let ms = frame_ms(point, 0.001);
         if point.config.samples == Samples::Grid {
@@ -134,18 +134,19 @@ fn a_configuration_dearer_than_the_table_says_is_corrected_at_once() {
         }
     };
     let start = Point { config: config(Samples::One, 8), scale: 1.0 };
-    let mut controller = BudgetController::new(250.0, &table(), start, (100, 100));
-    let mut configs = Vec::new();
-    for _ in 0..400 {
-        let point = controller.point();
-        if configs.last() != Some(&point.config) {
-            configs.push(point.config);
-        }
-        controller.frame(dear(point));
+    let mut controller = BudgetController::new(250.0, &table(), start, (100, 100), None);
+    while controller.calibrating().is_some() {
+        controller.frame(dear(controller.point()));
     }
-    assert!(configs.contains(&config(Samples::Grid, 8)), "the prior makes the grid worth a try: {configs:?}");
-    assert!(configs.len() <= 3, "no back and forth: {configs:?}");
-    assert!(dear(controller.point()) <= 250.0 * 1.05, "settled within the budget: {:?}", controller.point());
+    let measured = controller.model().unwrap().per_pixel_ms(config(Samples::Grid, 8), 1.0);
+    assert!((measured - 0.03).abs() < 1e-9, "the grid's 300 ms over 10 000 pixels: {measured}");
+    let mut points = Vec::new();
+    for _ in 0..400 {
+        points.push(controller.point());
+        controller.frame(dear(controller.point()));
+    }
+    assert!(points.iter().all(|point| dear(*point) <= 250.0 * 1.05), "within the budget from the start: {points:?}");
+    assert!(controller.changes() <= 2, "{} changes: {points:?}", controller.changes());
 }
 
 /// Frames that cost 2.5 ms whatever their pixels (lavapipe's submission
@@ -155,7 +156,7 @@ fn a_configuration_dearer_than_the_table_says_is_corrected_at_once() {
 fn a_fixed_cost_per_frame_is_learned_and_the_budget_still_held() {
     let with_fixed = |point: Point| 2.5 + frame_ms(point, 0.0002);
     let start = Point { config: config(Samples::Grid, 8), scale: 1.0 };
-    let mut controller = BudgetController::new(6.0, &table(), start, (100, 100));
+    let mut controller = BudgetController::new(6.0, &table(), start, (100, 100), None);
     for _ in 0..300 {
         let point = controller.point();
         controller.frame(with_fixed(point));
@@ -173,7 +174,7 @@ fn a_fixed_cost_per_frame_is_learned_and_the_budget_still_held() {
     // Frames at 1 and one other scale cannot tell a fixed cost from the
     // extra of scaled frames; what a scaled frame costs beyond its
     // pixels, the two together, is what it learns.
-    let learned = controller.model().scaled_overhead_ms();
+    let learned = controller.model().unwrap().scaled_overhead_ms();
     assert!((learned - 2.5).abs() < 0.3, "learned {learned} ms beyond the pixels of a scaled frame");
 }
 
@@ -195,7 +196,7 @@ fn the_extra_cost_of_a_scaled_frame_is_learned_without_going_back_and_forth() {
         let machine =
             |point: Point| 2.5 + if point.scale == 1.0 { 0.0 } else { extra_ms } + 30.0 * point.scale * point.scale;
         let start = Point { config: one, scale: 1.0 };
-        let mut controller = BudgetController::new(60.0, &table, start, (100, 100));
+        let mut controller = BudgetController::new(60.0, &table, start, (100, 100), None);
         for _ in 0..200 {
             controller.frame(machine(controller.point()));
         }
@@ -230,27 +231,11 @@ fn the_extra_cost_of_a_scaled_frame_is_learned_without_going_back_and_forth() {
 #[test]
 fn on_a_noisy_machine_the_configuration_changes_rarely() {
     let table = ErrorTable::shipped();
-    let size = (1000, 563);
-    // A deterministic scatter (xorshift), log-uniform within a factor
-    // of e^±0.3.
-    let mut state = 0x9e37_79b9_7f4a_7c15_u64;
-    let mut noise = move || {
-        state ^= state << 13;
-        state ^= state >> 7;
-        state ^= state << 17;
-        let unit = (state >> 11) as f64 / (1u64 << 53) as f64;
-        (0.3 * (2.0 * unit - 1.0)).exp()
-    };
+    let size = super::synthetic_transients::SIZE;
+    let mut noise = super::synthetic_transients::scatter(0.3);
     let start = Point { config: Config { samples: Samples::One, depth: 16 }, scale: 1.0 };
-    let one_16 = table.relative_cost(start.config);
-    let machine = |point: Point| {
-        let off = 1.0 + 0.2 * (f64::from(point.config.depth) * 0.7).sin();
-        let pixels = f64::from(size.0) * f64::from(size.1) * point.scale * point.scale;
-        let extra = if point.scale == 1.0 { 0.0 } else { 3.0 };
-        // One sample a pixel at DEPTH 16 and scale 1 takes 30 ms.
-        2.5 + extra + 27.5 * table.relative_cost(point.config) / one_16 * off * pixels / (1000.0 * 563.0)
-    };
-    let mut controller = BudgetController::new(20.0, table, start, size);
+    let machine = |point: Point| super::synthetic_transients::lavapipe_like(point, size);
+    let mut controller = BudgetController::new(20.0, table, start, size, None);
     let mut frame = |controller: &mut BudgetController, index: usize| {
         let spike = if index.is_multiple_of(23) { 1.6 } else { 1.0 };
         // The machine's speed drifts by a fifth over ten seconds.
@@ -291,7 +276,7 @@ fn on_a_noisy_machine_the_configuration_changes_rarely() {
 fn every_point_stays_within_the_limits() {
     for budget in [0.01, 0.5, 3.0, 20.0, 1.0e4] {
         let start = Point { config: config(Samples::Grid, 8), scale: 2.0 };
-        let mut controller = BudgetController::new(budget, &table(), start, (100, 100));
+        let mut controller = BudgetController::new(budget, &table(), start, (100, 100), None);
         for point in run(&mut controller, 200, 0.001) {
             assert!((SCALE_LIMITS.0..=SCALE_LIMITS.1).contains(&point.scale), "{point:?}");
             assert!(table().error(point.config, 1.0).is_some(), "a configuration of the table: {point:?}");

@@ -168,9 +168,30 @@ fn run_budget(gpu: &Gpu, drawn: &Drawn, request: &BenchRequest, pass: &str) -> a
         run.source.describe()
     );
     println!("pass: {pass}");
+    match (run.calibration_frames, run.calibrated) {
+        (0, _) => println!("costs: kept from an earlier start (SPHERES_CACHE_DIR, else ~/.cache/spheres)"),
+        (frames, true) => {
+            println!("costs: measured in {frames} frames ({:.1} s) before the counted ones", run.calibration_seconds)
+        }
+        (frames, false) => println!(
+            "costs: still measuring after {frames} frames ({:.1} s): the counted frames go on measuring",
+            run.calibration_seconds
+        ),
+    }
     println!("start: {}", run.start.describe());
     for change in &run.changes {
         println!("after frame {:>3} ({:.2} ms): {}", change.frame, change.frame_ms, change.point.describe());
+    }
+    for prediction in &run.predictions {
+        let frames: Vec<String> = prediction.frames_ms.iter().map(|ms| format!("{ms:.2}")).collect();
+        println!(
+            "predicted {:.3} ms, drawn {:.3} ms ({:+.1} %): {} (frames {})",
+            prediction.predicted_ms,
+            prediction.drawn_ms,
+            100.0 * (prediction.drawn_ms / prediction.predicted_ms - 1.0),
+            prediction.point.describe(),
+            frames.join(" ")
+        );
     }
     println!("chosen: {}", run.chosen.describe());
     println!("chosen_set: {}", run.chosen.set_arguments().join(" "));

@@ -21,12 +21,13 @@ choice_enum! {
 }
 
 choice_enum! {
-    /// Where antialiasing traces its nine samples.
+    /// Where antialiasing traces a pixel's samples (the seed's nine, or
+    /// `SAMPLE_GRID`'s).
     pub enum AntialiasingMode {
-        /// The seed's 3×3 grid in every pixel.
+        /// Every sample in every pixel.
         Grid = "grid",
-        /// The centre sample first, the other eight only where they can
-        /// change the pixel.
+        /// The centre sample first, the others only where they can change
+        /// the pixel.
         Adaptive = "adaptive",
     }
 }
@@ -121,25 +122,25 @@ option_table! {
             field: sample_grid: u32 = 0,
             kind: ValueKind::Integer { min: 0, max: 16 },
             reaches: Constant,
-            help: "Samples per pixel: 0 keeps the seed's (1, or 9 with ANTIALIASING_ENABLED); n from 1 to 16 takes n × n spread evenly over the pixel",
+            help: "Samples per pixel: 0 keeps the seed's (1, or 9 with ANTIALIASING_ENABLED); n from 1 to 16 takes n × n spread evenly over the pixel, in every pixel or, with ANTIALIASING_MODE = \"adaptive\" and n from 2, only where they can change it",
         }
         ANTIALIASING_MODE {
             field: antialiasing_mode: AntialiasingMode = "grid",
             kind: AntialiasingMode::KIND,
             reaches: Constant,
-            help: "With ANTIALIASING_ENABLED: \"grid\" traces the seed's nine samples in every pixel, \"adaptive\" the centre sample first and the other eight only where they can change the pixel (edges, shadows, highlights, fast change)",
+            help: "\"grid\" traces a pixel's samples (the seed's nine with ANTIALIASING_ENABLED, or SAMPLE_GRID's) in every pixel, \"adaptive\" the centre sample first and the others only where they can change the pixel (edges, shadows, highlights, fast change)",
         }
         ANTIALIASING_THRESHOLD {
             field: antialiasing_threshold: f64 = 6.0,
             kind: ValueKind::Number { min: 0.0, max: 255.0 },
             reaches: Uniform,
-            help: "Adaptive antialiasing: how many 8-bit levels a pixel's neighbourhood may vary by (or a third of that for how far it bends from a quadratic) for its centre sample to stand for all nine; 0 traces all nine wherever the colour changes, higher is faster and less exact",
+            help: "Adaptive antialiasing: how many 8-bit levels a pixel's neighbourhood may vary by (or a third of that for how far it bends from a quadratic) for its centre sample to stand for all its samples; 0 traces them all wherever the colour changes, higher is faster and less exact",
         }
         ANTIALIASING_DEBUG {
             field: antialiasing_debug: bool = false,
             kind: ValueKind::Boolean,
             reaches: Constant,
-            help: "Adaptive antialiasing: tint the pixels that traced all nine samples magenta, to show where the work goes",
+            help: "Adaptive antialiasing: tint the pixels that traced all their samples magenta, to show where the work goes",
         }
         INTERSECTION {
             field: intersection: Intersection = "robust",

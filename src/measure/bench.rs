@@ -14,12 +14,12 @@ use crate::statistics::median;
 /// The built-in tracers `spheres bench --entry` names.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
 pub enum Entry {
-    /// The product's full-screen fragment pass, in one pass: with
-    /// antialiasing, the seed's grid in every pixel.
+    /// The product's full-screen fragment pass, in one pass: every sample
+    /// of the options' sampling in every pixel.
     Fragment,
-    /// `ANTIALIASING_MODE = "adaptive"` (with antialiasing on): the centre
-    /// samples, then the other eight only where they can change the pixel;
-    /// both passes timed.
+    /// `ANTIALIASING_MODE = "adaptive"`: the centre samples, then the
+    /// others only where they can change the pixel (the options'
+    /// `SAMPLE_GRID`, or the seed's nine); all three passes timed.
     Adaptive,
     /// `PASS = "compute"`: the same functions from `cs_main` into a storage
     /// texture. Only that pass is timed, not the copy onto the target that
@@ -85,12 +85,13 @@ impl Entry {
             Entry::Window => return Box::new(Renderer::new(device, target, drawn, source)),
             Entry::Glsl => return Box::new(ShadertoyHost::original(device, FRAME_FORMAT, options)),
         };
-        let adaptive = mode == AntialiasingMode::Adaptive;
+        // Adaptive antialiasing adapts the options' SAMPLE_GRID, or the
+        // seed's nine where they have no grid of 2 × 2 or more.
+        let seeds = mode == AntialiasingMode::Adaptive && options.sample_grid < 2;
         let alone = Options {
             antialiasing_mode: mode,
-            // Adaptive antialiasing whatever the options said.
-            antialiasing_enabled: options.antialiasing_enabled || adaptive,
-            sample_grid: if adaptive { 0 } else { options.sample_grid },
+            antialiasing_enabled: options.antialiasing_enabled || seeds,
+            sample_grid: if seeds { 0 } else { options.sample_grid },
             render_scale: 1.0,
             ..*options
         };

@@ -2,10 +2,12 @@
 //! over the benchmark's frames. Each frame is drawn by the renderer at the
 //! point in force (the window's path, `RENDER_SCALE`'s filter included),
 //! timed as the benchmark times frames, and handed to the controller, which
-//! moves the point as it does in the window.
+//! moves the point as it does in the window. Where this adapter's costs
+//! are not kept yet, the controller measures them first, in frames that
+//! are not counted.
 
 use super::bench::{check_frames_and_size, measure_side_by_side, Entry, MeasureError, NamedTracer};
-use crate::budget::{BudgetController, ErrorTable, Point};
+use crate::budget::{AdapterBudget, CostKey, ErrorTable, KeptCosts, Point};
 use crate::config::Options;
 use crate::gpu::Gpu;
 use crate::render::{
@@ -24,10 +26,35 @@ pub struct PointChange {
     pub point: Point,
 }
 
+/// A point the controller moved to: the time it predicted, the time it
+/// took.
+#[derive(Debug, Clone)]
+pub struct Prediction {
+    pub point: Point,
+    pub predicted_ms: f64,
+    /// The median of its frames up to the next change (at most
+    /// [`PREDICTION_FRAMES`] after the first, which settles).
+    pub drawn_ms: f64,
+    /// Those frames' times, the first included.
+    pub frames_ms: Vec<f64>,
+}
+
+/// Frames of a new point whose median is compared with its prediction.
+pub const PREDICTION_FRAMES: usize = 8;
+
 /// What the run measured.
 #[derive(Debug, Clone)]
 pub struct BudgetRun {
     pub start: Point,
+    /// Frames spent measuring this adapter's costs (not counted), and how
+    /// long they took; 0 where they were kept from an earlier start.
+    pub calibration_frames: usize,
+    pub calibration_seconds: f64,
+    /// Whether the measurement finished before the counted frames.
+    pub calibrated: bool,
+    /// Each point moved to, and the chosen one at the end, predicted
+    /// against drawn.
+    pub predictions: Vec<Prediction>,
     pub changes: Vec<PointChange>,
     /// The point in force at the end.
     pub chosen: Point,
@@ -67,35 +94,57 @@ pub fn run(
     let table = ErrorTable::shipped();
     let options = drawn.options();
     let start = Point::of(options);
-    let mut controller = BudgetController::new(options.frame_budget_ms, table, start, size);
+    let key = CostKey::new(&gpu.adapter_description(), source.code());
+    let mut budget =
+        AdapterBudget::start(options.frame_budget_ms, table, start, size, key, KeptCosts::from_environment());
     let target = Target::storage(FRAME_FORMAT);
     let at_point = |point: Point| drawn.with_options(&point.apply(options));
-    let mut renderer = Renderer::new(&gpu.device, target, &at_point(controller.point()), source);
+    let mut renderer = Renderer::new(&gpu.device, target, &at_point(budget.controller.point()), source);
     let view = timing_target(&gpu.device, size);
     let timer = FrameTimer::new(gpu);
+    for index in 0..WARM_UP_FRAMES {
+        timer.time_frame(gpu, &mut renderer, &view, &timed_frame_inputs(index, size))?;
+    }
+    let measuring = std::time::Instant::now();
+    let mut calibration_frames = 0;
+    while budget.controller.calibrating().is_some() && measuring.elapsed() < MOST_CALIBRATION_TIME {
+        let inputs = timed_frame_inputs(calibration_frames, size);
+        let frame_ms = timer.time_frame(gpu, &mut renderer, &view, &inputs)?;
+        calibration_frames += 1;
+        if let Some(point) = budget.frame(frame_ms) {
+            renderer.set_options(&at_point(point));
+        }
+    }
+    let calibration_seconds = if calibration_frames > 0 { measuring.elapsed().as_secs_f64() } else { 0.0 };
+    let calibrated = budget.controller.calibrating().is_none();
     let mut times_ms = Vec::with_capacity(frames);
     let mut changes = Vec::new();
     let mut recent = Vec::new();
-    for index in 0..WARM_UP_FRAMES + frames {
-        let inputs = timed_frame_inputs(index, size);
+    let mut predicted = vec![(0, budget.controller.point(), predicted_ms(&budget))];
+    for index in 0..frames {
+        let inputs = timed_frame_inputs(WARM_UP_FRAMES + index, size);
         let frame_ms = timer.time_frame(gpu, &mut renderer, &view, &inputs)?;
-        if index < WARM_UP_FRAMES {
-            continue;
-        }
         times_ms.push(frame_ms);
         recent.push(frame_ms);
-        if let Some(point) = controller.frame(frame_ms) {
-            changes.push(PointChange { frame: index - WARM_UP_FRAMES, frame_ms: median_of(&recent), point });
+        if let Some(point) = budget.frame(frame_ms) {
+            changes.push(PointChange { frame: index, frame_ms: median_of(&recent), point });
+            predicted.push((index + 1, point, predicted_ms(&budget)));
             recent.clear();
             renderer.set_options(&at_point(point));
         }
     }
+    let controller = &budget.controller;
     let errors = gpu.take_errors();
     if !errors.is_empty() {
         return Err(MeasureError::Validation(errors.join("; ")));
     }
+    let predictions = predictions(&predicted, &times_ms);
     Ok(BudgetRun {
         start,
+        calibration_frames,
+        calibration_seconds,
+        calibrated,
+        predictions,
         changes,
         chosen: controller.point(),
         error: controller.error(),
@@ -103,6 +152,36 @@ pub fn run(
         times_ms,
         source: timer.source(),
     })
+}
+
+/// The longest a measurement of the costs may take before the run goes on
+/// without it (it says so).
+const MOST_CALIBRATION_TIME: std::time::Duration = std::time::Duration::from_secs(180);
+
+/// What the controller predicts for the point in force.
+fn predicted_ms(budget: &AdapterBudget) -> f64 {
+    let point = budget.controller.point();
+    budget.controller.model().map_or(f64::NAN, |model| model.predicted_ms(point.config, point.scale))
+}
+
+/// Each point's prediction against the median of its frames (from the
+/// second: the first settles) up to the next change; points with fewer
+/// than two such frames are left out.
+fn predictions(predicted: &[(usize, Point, f64)], times_ms: &[f64]) -> Vec<Prediction> {
+    predicted
+        .iter()
+        .enumerate()
+        .filter_map(|(index, &(first, point, predicted_ms))| {
+            let end = predicted.get(index + 1).map_or(times_ms.len(), |next| next.0);
+            let frames = times_ms.get(first..end.min(first + 1 + PREDICTION_FRAMES))?;
+            (frames.len() >= 3 && predicted_ms.is_finite()).then(|| Prediction {
+                point,
+                predicted_ms,
+                drawn_ms: median_of(&frames[1..]),
+                frames_ms: frames.to_vec(),
+            })
+        })
+        .collect()
 }
 
 /// One budget of `bench --budget-chart`: its run and the error of the

@@ -81,8 +81,8 @@ pub struct SweepRow {
 }
 
 /// The default sweep at `size`: samples per pixel, DEPTH 1 to 8, adaptive
-/// antialiasing at three thresholds, the two intersections, and half and
-/// double the resolution.
+/// antialiasing at three thresholds and at every even grid, the two
+/// intersections, and half and double the resolution.
 pub fn default_cases(size: (u32, u32)) -> Vec<SweepCase> {
     let seed = Options::default();
     let case = |group, name: String, options: Options, case_size: (u32, u32)| SweepCase {
@@ -118,6 +118,12 @@ pub fn default_cases(size: (u32, u32)) -> Vec<SweepCase> {
                 ..seed
             };
             cases.push(case("adaptive", format!("9 spp adaptive ≤{threshold} levels, DEPTH {depth}"), options, size));
+        }
+        // …and every even grid where it can change the pixel, at the
+        // default threshold.
+        for (grid, label) in [(2, "4 spp"), (4, "16 spp"), (8, "64 spp")] {
+            let options = Options { antialiasing_mode: AntialiasingMode::Adaptive, sample_grid: grid, depth, ..seed };
+            cases.push(case("adaptive", format!("{label} adaptive, DEPTH {depth}"), options, size));
         }
     }
     cases.push(case(
@@ -414,6 +420,10 @@ pub(crate) mod tests {
         }
         assert!(cases.iter().any(|c| c.options.intersection == Intersection::Textbook));
         assert!(cases.iter().any(|c| c.options.antialiasing_mode == AntialiasingMode::Adaptive && c.measure_error));
+        for grid in [2, 4, 8] {
+            let adaptive = |c: &&SweepCase| c.options.antialiasing_mode == AntialiasingMode::Adaptive;
+            assert!(cases.iter().filter(adaptive).any(|c| c.options.sample_grid == grid), "{grid}×{grid} adaptive");
+        }
         assert!(cases.iter().any(|c| c.size != (320, 180) && !c.measure_error));
     }
 }

@@ -20,7 +20,7 @@ use super::mouse::ShadertoyMouse;
 use super::panel::{Panel, PanelRequest, PanelView};
 use super::screenshot::save_screenshot;
 use super::title::{Activity, TitleBar};
-use crate::budget::Point;
+use crate::budget::{CostKey, Point};
 use crate::config::{AntialiasingMode, Options};
 use crate::render::{FrameInputs, PassInForce, Recording, Renderer, ShaderError, Tracer as _, WgslSource};
 
@@ -141,7 +141,8 @@ impl DemoApp {
 
     /// Starts, retunes or ends the frame budget, then draws its point.
     fn update_budget(&mut self, host: &Host, point_changed: bool) {
-        if self.budget.update(&self.asked, point_changed, host.size()) {
+        let key = CostKey::new(&host.gpu().adapter_description(), self.shader().code());
+        if self.budget.update(&self.asked, point_changed, host.size(), key) {
             let refresh_ms = host
                 .window()
                 .current_monitor()
@@ -366,8 +367,7 @@ impl App for DemoApp {
             budget: budget_text.as_deref(),
             budget_next: budget_next.as_deref(),
         };
-        let gpu = frame.gpu;
-        self.requests = panel.draw(frame.window, &gpu.device, &gpu.queue, encoder, frame.view, frame.size, &view);
+        self.requests = panel.draw(frame, encoder, &view);
     }
 
     /// The panel's requests, the budget's new point, and the title.

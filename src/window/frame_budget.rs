@@ -3,7 +3,7 @@
 //! set), the frames it is handed, and its state in words for the title and
 //! the panel.
 
-use crate::budget::{BudgetController, ErrorTable, Point};
+use crate::budget::{AdapterBudget, CostKey, ErrorTable, KeptCosts, Point};
 use crate::config::{Options, PresentMode};
 
 /// The budget T switches on when none was set: a 60 Hz display's frame.
@@ -11,7 +11,7 @@ const DEFAULT_BUDGET_MS: f64 = 1000.0 / 60.0;
 
 /// The window's budget: its controller while `FRAME_BUDGET_MS` is above 0.
 pub struct WindowBudget {
-    controller: Option<BudgetController>,
+    controller: Option<AdapterBudget>,
     /// The budget the T key switches back on: the last one in force.
     to_restore: f64,
 }
@@ -25,7 +25,7 @@ impl WindowBudget {
     /// runs.
     pub fn drawn(&self, asked: &Options) -> Options {
         match &self.controller {
-            Some(controller) => controller.point().apply(asked),
+            Some(budget) => budget.controller.point().apply(asked),
             None => *asked,
         }
     }
@@ -33,8 +33,9 @@ impl WindowBudget {
     /// `FRAME_BUDGET_MS` of `asked` for frames of `size`: starts, retunes or
     /// ends the controller. A point the user set while it runs (DEPTH,
     /// antialiasing, the scale), `point_changed`, is where it starts again
-    /// from. Returns whether a new controller started.
-    pub fn update(&mut self, asked: &Options, point_changed: bool, size: (u32, u32)) -> bool {
+    /// from. `key` names the adapter and shader whose costs it uses.
+    /// Returns whether a new controller started.
+    pub fn update(&mut self, asked: &Options, point_changed: bool, size: (u32, u32), key: CostKey) -> bool {
         let budget_ms = asked.frame_budget_ms;
         if budget_ms <= 0.0 {
             self.controller = None;
@@ -42,12 +43,14 @@ impl WindowBudget {
         }
         self.to_restore = budget_ms;
         match self.controller.as_mut() {
-            Some(controller) if !point_changed => {
-                controller.set_budget(budget_ms);
+            Some(budget) if !point_changed => {
+                budget.set_budget(budget_ms);
                 false
             }
             _ => {
-                self.controller = Some(BudgetController::new(budget_ms, ErrorTable::shipped(), Point::of(asked), size));
+                let table = ErrorTable::shipped();
+                let kept = KeptCosts::from_environment();
+                self.controller = Some(AdapterBudget::start(budget_ms, table, Point::of(asked), size, key, kept));
                 true
             }
         }
@@ -66,16 +69,24 @@ impl WindowBudget {
     /// Hands the interval since the last frame, of `size`, to the
     /// controller; the point to draw from now on where it moves.
     pub fn frame(&mut self, frame_ms: f64, size: (u32, u32)) -> Option<Point> {
-        let controller = self.controller.as_mut()?;
-        controller.set_size(size);
-        let point = controller.frame(frame_ms)?;
-        log::info!("frame budget {} ms: {}", controller.budget_ms(), point.describe());
+        let budget = self.controller.as_mut()?;
+        budget.controller.set_size(size);
+        let point = budget.frame(frame_ms)?;
+        if budget.controller.calibrating().is_none() {
+            log::info!("frame budget {} ms: {}", budget.controller.budget_ms(), point.describe());
+        }
         Some(point)
     }
 
     /// The budget in force in words, for the title and the panel.
     pub fn text(&self) -> Option<String> {
-        let controller = self.controller.as_ref()?;
+        let controller = &self.controller.as_ref()?.controller;
+        if let Some((done, total)) = controller.calibrating() {
+            return Some(format!(
+                "budget {} ms: measuring this adapter's costs ({done} of {total})",
+                controller.budget_ms()
+            ));
+        }
         let error = controller.error().map_or_else(|| "error unknown".to_string(), |error| format!("FLIP {error:.4}"));
         Some(format!("budget {} ms: {}, {error}", controller.budget_ms(), controller.point().describe()))
     }
@@ -83,7 +94,7 @@ impl WindowBudget {
     /// What a larger budget would buy next, in words: why a budget may be
     /// left unspent.
     pub fn next_text(&self) -> Option<String> {
-        let (point, error, predicted_ms) = self.controller.as_ref()?.next_more_exact()?;
+        let (point, error, predicted_ms) = self.controller.as_ref()?.controller.next_more_exact()?;
         Some(format!("next more exact: {} (FLIP {error:.4}) at about {predicted_ms:.1} ms", point.describe()))
     }
 }

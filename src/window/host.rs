@@ -28,6 +28,8 @@ pub struct Frame<'a> {
     pub size: (u32, u32),
     /// The surface's own format (the view's may drop its sRGB suffix).
     pub surface_format: wgpu::TextureFormat,
+    /// Whether the surface's texture takes copies.
+    pub accepts_copies: bool,
     /// Milliseconds since the last frame was presented; `None` for the
     /// first frame and after a pause in drawing.
     pub interval_ms: Option<f64>,
@@ -253,6 +255,7 @@ impl Host {
             view: &view,
             size: self.parts.size(),
             surface_format: self.parts.surface_config.format,
+            accepts_copies: self.parts.surface_accepts_copies,
             interval_ms: self.last_present.map(|last| (now - last).as_secs_f64() * 1000.0),
         };
         let gpu = &self.parts.gpu;

@@ -24,6 +24,7 @@ mod host;
 mod keys;
 mod mouse;
 mod panel;
+mod panel_layer;
 mod screenshot;
 mod surface;
 mod title;

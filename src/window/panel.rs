@@ -7,17 +7,31 @@
 //! change through the same checks as the config file and `--set`; a refusal
 //! is shown in the panel and the options stay. It also shows the time, the
 //! playback speed and the frame time as a small graph.
+//!
+//! egui lays the panel out and draws it only when it changes: an input it
+//! answers, an animation of its own, an option or the budget's point
+//! changed, or [`REFRESH`] since the last time (the clock and the graph);
+//! in between, the frame gets the kept layer (`panel_layer`).
 
 use std::collections::VecDeque;
 use std::path::Path;
+use std::time::{Duration, Instant};
 
 use winit::window::Window;
 
+use super::host::Frame;
 use super::keys::{key_help_lines, Action};
+use super::panel_layer::PanelLayer;
 use crate::config::{describe_kind, ConfigBuilder, Options, ValueKind, OPTION_SPECS};
 
 /// Frame times the graph shows.
 const GRAPH_FRAMES: usize = 120;
+
+/// How often the panel is drawn again for what changes by itself (the
+/// time, the frame-time graph) when nothing else changed.
+/// On lavapipe a drawing takes about 16 ms at 1000×563: twice a second
+/// keeps the clock readable and costs a frame that much twice a second.
+pub const REFRESH: Duration = Duration::from_millis(500);
 
 /// What the panel asks the window to do after a frame.
 #[derive(Debug, Clone, PartialEq)]
@@ -45,12 +59,17 @@ pub struct PanelView<'a> {
 pub struct Panel {
     context: egui::Context,
     state: egui_winit::State,
-    renderer: egui_wgpu::Renderer,
+    layer: PanelLayer,
     pub open: bool,
     pub help_open: bool,
     /// Why the last edit was refused, until the next one.
     refusal: Option<String>,
     frame_times: VecDeque<f32>,
+    /// When egui lays out and draws the panel again at the latest (an
+    /// input or an animation brings it forward); `None`: at once.
+    redraw_at: Option<Instant>,
+    /// What the last drawing showed that does not change by itself.
+    drawn_state: String,
 }
 
 impl Panel {
@@ -68,6 +87,15 @@ impl Panel {
             fonts.families.entry(family).or_default().push("DejaVu Sans".into());
         }
         context.set_fonts(fonts);
+        // Square windows without shadows: each an opaque rectangle, which
+        // the layer copies over the frame (`panel_layer`).
+        context.all_styles_mut(|style| {
+            let visuals = &mut style.visuals;
+            visuals.window_shadow = egui::Shadow::NONE;
+            visuals.popup_shadow = egui::Shadow::NONE;
+            visuals.window_corner_radius = egui::CornerRadius::ZERO;
+            visuals.menu_corner_radius = egui::CornerRadius::ZERO;
+        });
         let max_texture_side = device.limits().max_texture_dimension_2d as usize;
         let state = egui_winit::State::new(
             context.clone(),
@@ -77,15 +105,16 @@ impl Panel {
             None,
             Some(max_texture_side),
         );
-        let renderer = egui_wgpu::Renderer::new(device, format, egui_wgpu::RendererOptions::default());
         Ok(Self {
             context,
             state,
-            renderer,
+            layer: PanelLayer::new(device, format),
             open: false,
             help_open: false,
             refusal: None,
             frame_times: VecDeque::new(),
+            redraw_at: None,
+            drawn_state: String::new(),
         })
     }
 
@@ -100,7 +129,11 @@ impl Panel {
         if !self.shown() {
             return false;
         }
-        self.state.on_window_event(window, event).consumed
+        let response = self.state.on_window_event(window, event);
+        if response.repaint {
+            self.redraw_at = None;
+        }
+        response.consumed
     }
 
     pub fn record_frame_time(&mut self, milliseconds: f64) {
@@ -110,62 +143,62 @@ impl Panel {
         }
     }
 
-    /// Lays the panel out and draws it over `target` (the frame, already
-    /// drawn) in `encoder`; returns what its widgets asked for.
-    #[allow(clippy::too_many_arguments)] // One frame of a UI: its inputs, its target.
+    /// Lays the panel out and draws it into its layer where it changed,
+    /// then lays the layer over `target` (the frame, already drawn) in
+    /// `encoder`; returns what its widgets asked for.
     pub fn draw(
         &mut self,
-        window: &Window,
-        device: &wgpu::Device,
-        queue: &wgpu::Queue,
+        frame: &Frame<'_>,
         encoder: &mut wgpu::CommandEncoder,
-        target: &wgpu::TextureView,
-        size: (u32, u32),
         view: &PanelView<'_>,
     ) -> Vec<PanelRequest> {
-        let input = self.state.take_egui_input(window);
+        let (window, device, queue, size) = (frame.window, &frame.gpu.device, &frame.gpu.queue, frame.size);
+        let now = Instant::now();
+        let state = format!(
+            "{size:?} {} {} {:?} {:?} {:?} {:?} {:?}",
+            self.open,
+            self.help_open,
+            view.options.key_values(),
+            view.budget,
+            view.budget_next,
+            view.paused,
+            self.refusal
+        );
+        let due = self.redraw_at.is_none_or(|at| now >= at) || state != self.drawn_state;
         let mut requests = Vec::new();
-        let context = self.context.clone();
-        let mut output = context.run_pass(input, |context| {
-            if self.open {
-                self.options_window(context, view, &mut requests);
-            }
-            if self.help_open {
-                help_window(context);
-            }
-        });
-        self.state.handle_platform_output(window, output.platform_output);
-        let pixels_per_point = output.pixels_per_point;
-        let jobs = self.context.tessellate(output.shapes, pixels_per_point);
-        let screen = egui_wgpu::ScreenDescriptor { size_in_pixels: [size.0, size.1], pixels_per_point };
-        // New and changed textures before painting, freed ones after.
-        for (id, deltas) in output.textures_delta.set.drain() {
-            for delta in deltas {
-                self.renderer.update_texture(device, queue, id, &delta);
-            }
-        }
-        let extra = self.renderer.update_buffers(device, queue, encoder, &jobs, &screen);
-        queue.submit(extra);
-        {
-            let pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
-                label: Some("options panel"),
-                color_attachments: &[Some(wgpu::RenderPassColorAttachment {
-                    view: target,
-                    depth_slice: None,
-                    resolve_target: None,
-                    // Over the frame, which is already there.
-                    ops: wgpu::Operations { load: wgpu::LoadOp::Load, store: wgpu::StoreOp::Store },
-                })],
-                depth_stencil_attachment: None,
-                timestamp_writes: None,
-                occlusion_query_set: None,
-                multiview_mask: None,
+        if due {
+            let input = self.state.take_egui_input(window);
+            let context = self.context.clone();
+            let mut output = context.run_pass(input, |context| {
+                if self.open {
+                    self.options_window(context, view, &mut requests);
+                }
+                if self.help_open {
+                    help_window(context);
+                }
             });
-            self.renderer.render(&mut pass.forget_lifetime(), &jobs, &screen);
+            self.state.handle_platform_output(window, output.platform_output);
+            let pixels_per_point = output.pixels_per_point;
+            let jobs = self.context.tessellate(output.shapes, pixels_per_point);
+            let screen = egui_wgpu::ScreenDescriptor { size_in_pixels: [size.0, size.1], pixels_per_point };
+            // New and changed textures before painting, freed ones after.
+            for (id, deltas) in output.textures_delta.set.drain() {
+                for delta in deltas {
+                    self.layer.painter.update_texture(device, queue, id, &delta);
+                }
+            }
+            self.layer.paint(device, queue, encoder, jobs, screen);
+            for id in output.textures_delta.free.drain() {
+                self.layer.painter.free_texture(&id);
+            }
+            // egui's own animations (a hover fading in) ask for sooner.
+            let asked =
+                output.viewport_output.get(&egui::ViewportId::ROOT).map_or(REFRESH, |viewport| viewport.repaint_delay);
+            self.redraw_at = Some(now + asked.min(REFRESH));
+            // What the panel asked for may change what it shows.
+            self.drawn_state = if requests.is_empty() { state } else { String::new() };
         }
-        for id in output.textures_delta.free.drain() {
-            self.renderer.free_texture(&id);
-        }
+        self.layer.lay_over(encoder, frame.texture, frame.view, size, frame.accepts_copies);
         requests
     }
 

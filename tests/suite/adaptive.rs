@@ -85,6 +85,45 @@ fn highlights_and_deep_reflections_match_the_grid() {
     }
 }
 
+/// `SAMPLE_GRID`'s n × n samples adapted against the same grid in every
+/// pixel, within the seed's bounds, at instants and mouse positions of
+/// their own, in both forms: the probe's cone widened to the grid's
+/// outermost samples, the curvature weighed for the grid's spacing, the
+/// full path tracing every sample (the centre too where n is even).
+#[test]
+fn every_sample_grid_adapts_within_the_bounds_of_the_seeds() {
+    let gpu = gpu();
+    for (n, depth) in [(2, 3), (3, 3), (4, 3), (4, 8), (8, 3)] {
+        let mut worst = (0u8, 0.0f64, 0.0f32);
+        for step in 0..6 {
+            let time = 0.61 * f64::from(step) + 0.15;
+            let mouse_x = (step * 97 % 640) as f32;
+            for pass in [TracePass::Fragment, TracePass::Compute] {
+                let grid = Options { sample_grid: n, depth, pass, ..Options::default() };
+                let difference = {
+                    let grid_frame = render(&gpu, &grid, (160, 90), time, mouse_x);
+                    compare::compare(&grid_frame, &render(&gpu, &adaptive(grid), (160, 90), time, mouse_x), 2)
+                };
+                assert!(
+                    within_adaptive_bounds(&difference),
+                    "SAMPLE_GRID {n}, DEPTH {depth}, {pass:?}, time {time}: {difference}"
+                );
+                worst = (
+                    worst.0.max(difference.max_level_difference),
+                    worst.1.max(difference.differing_fraction),
+                    worst.2.max(difference.flip_mean),
+                );
+            }
+        }
+        eprintln!(
+            "SAMPLE_GRID {n}, DEPTH {depth}: at most {} levels, {:.4} % off by more than 2, FLIP at most {:.6}",
+            worst.0,
+            worst.1 * 100.0,
+            worst.2
+        );
+    }
+}
+
 #[test]
 fn adaptive_frames_have_no_nan() {
     let gpu = gpu();

@@ -94,3 +94,13 @@ fn the_original_textbook_intersection() {
 fn walls_of_radius_1e7() {
     golden("t1_noaa_depth3_radius1e7");
 }
+
+/// The 4 × 4 grid, whose golden is also held to the f64 reference's frame
+/// of the same grid (the other goldens' are in reference_match.rs).
+#[test]
+fn a_four_by_four_grid() {
+    golden("t1_grid4_depth3");
+    let case = cases().into_iter().find(|case| case.name == "t1_grid4_depth3").expect("a golden case");
+    let frame = render(&gpu(), &case.options, GOLDEN_SIZE, case.time, case.mouse_x);
+    crate::reference_match::check_against_reference(&frame, &case.options, case.time, case.mouse_x, "the 4 × 4 grid");
+}

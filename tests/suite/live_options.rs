@@ -72,10 +72,13 @@ fn the_plan_says_why_it_chose_its_tracer() {
     let (tracer, why) = plan_of(adaptive);
     assert!(matches!(tracer, Tracing::Adaptive(_)));
     assert!(why.contains("ANTIALIASING_MODE = \"adaptive\"") && why.contains("full path shared by"), "{why}");
-    // SAMPLE_GRID takes its own grid, which adaptive antialiasing does not adapt.
+    // SAMPLE_GRID's own grid adapts from 2 × 2; one sample has nothing to adapt.
     let (tracer, why) = plan_of(Options { sample_grid: 4, ..adaptive });
+    assert!(matches!(tracer, Tracing::Adaptive(_)));
+    assert!(why.contains("4 × 4 samples where they can change the pixel: SAMPLE_GRID = 4"), "{why}");
+    let (tracer, why) = plan_of(Options { sample_grid: 1, ..adaptive });
     assert_eq!(tracer, Tracing::Fragment);
-    assert!(why.contains("SAMPLE_GRID = 4"), "{why}");
+    assert!(why.contains("1 × 1 samples a pixel: SAMPLE_GRID = 1"), "{why}");
     let (tracer, why) =
         plan_of(Options { pass: TracePass::Compute, antialiasing_enabled: false, ..Options::default() });
     assert_eq!(tracer, Tracing::Compute);

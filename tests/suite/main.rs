@@ -24,5 +24,7 @@ mod shader_validation;
 mod shadertoy_host;
 mod soak;
 mod web_chromium;
+mod window_budget;
 mod window_wayland;
 mod window_xvfb;
+mod xvfb;

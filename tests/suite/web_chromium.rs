@@ -281,6 +281,9 @@ fn the_page_draws_the_native_golden_frames() {
         // Adaptive antialiasing's two passes draw the grid's frame.
         ("t1_aa_depth3", "time=1&ANTIALIASING_MODE=adaptive"),
         ("t3.9_m0_aa_depth3", "time=3.9&ANTIALIASING_MODE=adaptive"),
+        // …and at every grid, here the 4 × 4.
+        ("t1_grid4_depth3", "time=1&SAMPLE_GRID=4"),
+        ("t1_grid4_depth3", "time=1&SAMPLE_GRID=4&ANTIALIASING_MODE=adaptive"),
     ] {
         let url = format!("{}?{query}", page_url());
         let title = browser.open(&url);

@@ -105,6 +105,25 @@ fn window_pixels(desktop: &image::RgbImage, shot: &image::RgbImage, later: &imag
     (covered, moving)
 }
 
+/// The area of the box around the pixels that changed between two
+/// screenshots: the animating frame's size, whatever else of the desktop
+/// changed since it was captured (a busy machine can capture it before the
+/// shell has drawn all of it).
+fn moving_box(shot: &image::RgbImage, later: &image::RgbImage) -> usize {
+    let (mut low, mut high) = ((u32::MAX, u32::MAX), (0, 0));
+    for ((x, y, a), b) in shot.enumerate_pixels().zip(later.pixels()) {
+        if a != b {
+            low = (low.0.min(x), low.1.min(y));
+            high = (high.0.max(x), high.1.max(y));
+        }
+    }
+    if low.0 > high.0 {
+        0
+    } else {
+        ((high.0 - low.0 + 1) * (high.1 - low.1 + 1)) as usize
+    }
+}
+
 #[test]
 fn on_wayland_the_window_presents_and_survives_the_compositor_resizing_it() {
     let weston = Weston::start();
@@ -112,11 +131,13 @@ fn on_wayland_the_window_presents_and_survives_the_compositor_resizing_it() {
     let dir = scratch.path();
     let config = dir.join("window.toml");
     std::fs::write(&config, "ANTIALIASING_ENABLED = false\n").unwrap();
-    // The empty desktop, once the shell has drawn it (two screenshots alike).
+    // The empty desktop, once the shell has drawn it: two screenshots alike,
+    // and not of one colour (before the shell draws, the output is blank).
     let mut desktop = weston.screenshot(dir);
     wait_until(Duration::from_secs(20), "the desktop to be drawn", || {
         let again = weston.screenshot(dir);
-        std::mem::replace(&mut desktop, again) == desktop
+        let drawn = again.pixels().any(|pixel| pixel != again.get_pixel(0, 0));
+        std::mem::replace(&mut desktop, again) == desktop && drawn
     });
     let mut app = weston
         .command(env!("CARGO_BIN_EXE_spheres"))
@@ -135,9 +156,9 @@ fn on_wayland_the_window_presents_and_survives_the_compositor_resizing_it() {
         let (covered, moving) = window_pixels(&desktop, &shots.0, &shots.1);
         covered > 160 * 90 && moving > 100
     });
-    let (windowed, _) = window_pixels(&desktop, &shots.0, &shots.1);
+    let windowed = moving_box(&shots.0, &shots.1);
     let output = (OUTPUT.0 * OUTPUT.1) as usize;
-    assert!(windowed < output / 4, "{windowed} pixels covered by a 160×90 window");
+    assert!(windowed < output / 4, "a 160×90 window's frame animates over {windowed} pixels");
 
     // FULLSCREEN saved: the compositor resizes the window to the output.
     std::fs::write(&config, "ANTIALIASING_ENABLED = false\nFULLSCREEN = true\n").unwrap();
@@ -152,8 +173,8 @@ fn on_wayland_the_window_presents_and_survives_the_compositor_resizing_it() {
     wait_until(Duration::from_secs(30), "the window to shrink back", || {
         assert!(alive(&mut app), "spheres exited when it left fullscreen");
         shots = (weston.screenshot(dir), weston.screenshot(dir));
-        let (covered, moving) = window_pixels(&desktop, &shots.0, &shots.1);
-        covered < output / 4 && moving > 100
+        let (_, moving) = window_pixels(&desktop, &shots.0, &shots.1);
+        moving_box(&shots.0, &shots.1) < output / 4 && moving > 100
     });
 
     let _ = app.kill();

@@ -51,10 +51,12 @@ pub struct RenderPlan {
 /// antialiasing (the page gets the decision for each of their values).
 pub const ADAPTS_BY: [&str; 3] = ["ANTIALIASING_ENABLED", "ANTIALIASING_MODE", "SAMPLE_GRID"];
 
-/// Whether `options` ask for adaptive antialiasing: the seed's grid
-/// (antialiasing on, no `SAMPLE_GRID`) in adaptive mode.
+/// Whether `options` ask for adaptive antialiasing: adaptive mode with
+/// samples to adapt, the seed's nine (antialiasing on, no `SAMPLE_GRID`)
+/// or a `SAMPLE_GRID` of 2 × 2 or more.
 pub fn adapts(options: &Options) -> bool {
-    options.antialiasing_enabled && options.sample_grid == 0 && options.antialiasing_mode == AntialiasingMode::Adaptive
+    let samples = options.sample_grid >= 2 || (options.sample_grid == 0 && options.antialiasing_enabled);
+    options.antialiasing_mode == AntialiasingMode::Adaptive && samples
 }
 
 /// Whether `options` trace a frame of their own at a `RENDER_SCALE` other
@@ -113,6 +115,11 @@ impl RenderPlan {
         let options = drawn.options();
         let samples = if !options.antialiasing_enabled && options.sample_grid == 0 {
             "one sample a pixel: ANTIALIASING_ENABLED = false".to_string()
+        } else if options.sample_grid > 0 && adapts(options) {
+            format!(
+                "{0} × {0} samples where they can change the pixel: SAMPLE_GRID = {0}, ANTIALIASING_MODE = \"adaptive\"",
+                options.sample_grid
+            )
         } else if options.sample_grid > 0 {
             format!("{0} × {0} samples a pixel: SAMPLE_GRID = {0}", options.sample_grid)
         } else if adapts(options) {

@@ -31,8 +31,8 @@ macro_rules! raytracer_parts {
 
 /// The raytracer's parts in the order they are concatenated: its interface
 /// (options, uniforms), what the scene is made of, how a ray is traced, the
-/// grid's entry points, then adaptive antialiasing's probe, exchanges and
-/// passes. WGSL resolves names across the whole module, so the order is the
+/// grid's entry points, then adaptive antialiasing's samples, probe,
+/// exchanges and passes. WGSL resolves names across the whole module, so the order is the
 /// reader's: the tracing in `shading` calls the cone tests of `cone`, which
 /// follows it because only adaptive antialiasing asks for them.
 pub const RAYTRACER_PARTS: &[ShaderPart] = raytracer_parts![
@@ -44,6 +44,7 @@ pub const RAYTRACER_PARTS: &[ShaderPart] = raytracer_parts![
     "shading",
     "cone",
     "entries",
+    "adaptive_samples",
     "adaptive_probes",
     "quad_exchange",
     "adaptive_resolve",

@@ -1,0 +1,141 @@
+//! The frame budget and the options panel in the real window, under Xvfb
+//! with lavapipe at 1000×563: the budget holds its frames near the budget
+//! and T switches it; the panel costs the cheapest frame little; after the
+//! panel was open for a while the budget comes back to the point it held.
+//!
+//! Timed, so each needs the machine to itself: beside the other tests on
+//! two cores the title swung from 34 to 78 ms. `scripts/test.sh` runs them
+//! alone after the rest (`cargo test --test suite -- --ignored`).
+
+use crate::common::scratch_dir;
+use crate::xvfb::*;
+use std::time::{Duration, Instant};
+
+const SIZE: &str = "1000x563";
+
+/// The title's median frame times, read every half second for `seconds`.
+fn title_times(xvfb: &Xvfb, window: &str, seconds: u64) -> Vec<f64> {
+    let end = Instant::now() + Duration::from_secs(seconds);
+    let mut times = Vec::new();
+    while Instant::now() < end {
+        std::thread::sleep(Duration::from_millis(500));
+        times.extend(title_frame_ms(xvfb, window));
+    }
+    times
+}
+
+/// The table's error of the budget's point, as the title shows it (`budget
+/// 33 ms: 1 spp, DEPTH 12 at scale 1.00, FLIP 0.0148`).
+fn title_error(xvfb: &Xvfb, window: &str) -> Option<f64> {
+    let title = xvfb.xdotool(&["getwindowname", window]);
+    let (_, after) = title.split_once(", FLIP ")?;
+    after.split(' ').next()?.parse().ok()
+}
+
+/// Waits until the budget of `budget_ms` runs on measured costs: its
+/// title names a point, not the measuring.
+fn wait_for_budget(xvfb: &Xvfb, window: &str, budget_ms: u32) {
+    let running = format!("budget {budget_ms} ms: ");
+    wait_until(Duration::from_secs(120), "the budget to measure this adapter's costs", || {
+        let title = xvfb.xdotool(&["getwindowname", window]);
+        title.contains(&running) && !title.contains("measuring")
+    });
+}
+
+/// At 1000×563 under a 20 ms budget the title's median after ten seconds
+/// of settling lies within −20 % and +15 % of it; T switches the budget
+/// off (the seed's frame again) and on. (60 ms, the bar, depends
+/// on this VM's speed of the moment: docs/tradeoff.md.)
+#[test]
+#[ignore = "timed: needs the machine to itself; scripts/test.sh runs it alone after the rest"]
+fn the_window_holds_a_frame_budget_and_t_switches_it() {
+    let xvfb = Xvfb::start();
+    let scratch = scratch_dir("window-budget");
+    let log = [("RUST_LOG", "spheres=info")];
+    let mut demo = Demo::launch(&xvfb, &["--size", SIZE, "--set", "FRAME_BUDGET_MS=20"], scratch.path(), &log);
+    let window = demo.window.clone();
+    wait_for_budget(&xvfb, &window, 20);
+    std::thread::sleep(Duration::from_secs(10));
+    let titles = title_times(&xvfb, &window, 6);
+    let held = median_of(titles.clone());
+    eprintln!("under a 20 ms budget the title's median: {held:.1} ms ({titles:?})");
+    assert!((16.0..=23.0).contains(&held), "{held:.1} ms against a 20 ms budget: {titles:?}");
+    demo.press(&xvfb, "t");
+    wait_until(Duration::from_secs(20), "the budget to go", || {
+        !xvfb.xdotool(&["getwindowname", &window]).contains("budget 20 ms")
+    });
+    assert!(xvfb.xdotool(&["getwindowname", &window]).contains("AA on · DEPTH 3 ·"), "the seed's frame again");
+    demo.press(&xvfb, "t");
+    wait_for_budget(&xvfb, &window, 20);
+    let stderr = demo.quit(&xvfb);
+    assert!(stderr.contains("frame budget 20 ms: "), "the controller's moves are logged: {stderr}");
+    assert!(
+        stderr.contains("frame budget: measuring what frames cost on llvmpipe")
+            && stderr.contains("configurations in")
+            && stderr.contains("kept in"),
+        "the log says when it measures, how long it took and where it kept the costs: {stderr}"
+    );
+    // T started the budget again: its costs came from the kept file.
+    assert!(stderr.contains("read from"), "{stderr}");
+}
+
+/// The cheapest frame (one sample a pixel, DEPTH 1, scale 0.25) with the
+/// panel open and with the help overlay open takes at most 5 ms more (the
+/// title's median), in phases taken in turns so that a machine whose speed
+/// drifts weighs on both alike.
+#[test]
+#[ignore = "timed: needs the machine to itself; scripts/test.sh runs it alone after the rest"]
+fn the_panel_and_the_help_cost_the_cheapest_frame_little() {
+    let xvfb = Xvfb::start();
+    let scratch = scratch_dir("window-panel-cost");
+    let cheapest =
+        ["--size", SIZE, "--set", "ANTIALIASING_ENABLED=false", "--set", "DEPTH=1", "--set", "RENDER_SCALE=0.25"];
+    let mut demo = Demo::launch(&xvfb, &cheapest, scratch.path(), &[]);
+    let window = demo.window.clone();
+    let (mut closed, mut panel, mut help) = (Vec::new(), Vec::new(), Vec::new());
+    for _ in 0..2 {
+        // The title's median covers the last frames: a second to forget
+        // the phase before.
+        std::thread::sleep(Duration::from_secs(1));
+        closed.extend(title_times(&xvfb, &window, 3));
+        for (key, times) in [("p", &mut panel), ("h", &mut help)] {
+            demo.press(&xvfb, key);
+            std::thread::sleep(Duration::from_secs(1));
+            times.extend(title_times(&xvfb, &window, 3));
+            demo.press(&xvfb, key);
+        }
+    }
+    demo.quit(&xvfb);
+    let (closed, panel, help) = (median_of(closed), median_of(panel), median_of(help));
+    eprintln!("the cheapest frame: {closed:.1} ms, with the panel {panel:.1} ms, with the help {help:.1} ms");
+    assert!(panel <= closed + 5.0, "the panel adds {:.1} ms to {closed:.1}", panel - closed);
+    assert!(help <= closed + 5.0, "the help adds {:.1} ms to {closed:.1}", help - closed);
+}
+
+/// Under a 33 ms budget, the panel open for ten seconds (the budget steps
+/// down while it costs more) and closed again: twenty seconds later the
+/// point's error is at most 1.15× the one held before, and the title's
+/// median within −20 % / +15 % of the budget.
+#[test]
+#[ignore = "timed: needs the machine to itself; scripts/test.sh runs it alone after the rest"]
+fn after_the_panel_closes_the_budget_comes_back() {
+    let xvfb = Xvfb::start();
+    let scratch = scratch_dir("window-budget-panel");
+    let mut demo = Demo::launch(&xvfb, &["--size", SIZE, "--set", "FRAME_BUDGET_MS=33"], scratch.path(), &[]);
+    let window = demo.window.clone();
+    wait_for_budget(&xvfb, &window, 33);
+    std::thread::sleep(Duration::from_secs(10));
+    let before = title_error(&xvfb, &window).expect("the title names the point's error");
+    let held_before = median_of(title_times(&xvfb, &window, 5));
+    demo.press(&xvfb, "p");
+    std::thread::sleep(Duration::from_secs(10));
+    demo.press(&xvfb, "p");
+    std::thread::sleep(Duration::from_secs(20));
+    let times = title_times(&xvfb, &window, 5);
+    let after = title_error(&xvfb, &window).expect("the title names the point's error");
+    demo.quit(&xvfb);
+    let held = median_of(times.clone());
+    eprintln!("before the panel: FLIP {before} at {held_before:.1} ms; 20 s after it: FLIP {after} at {held:.1} ms");
+    assert!(after <= 1.15 * before, "FLIP {after} after the panel against {before} before it");
+    assert!((0.8 * 33.0..=1.15 * 33.0).contains(&held), "{held:.1} ms against a 33 ms budget: {times:?}");
+}
