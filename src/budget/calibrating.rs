@@ -268,29 +268,40 @@ impl Calibrating {
                     frame_ms(config, smallest, 1.0 / UNCERTAINTY) <= self.budget_ms
                 }
             })
-            .filter_map(|&config| {
-                // Where the budget would draw it, so that the prediction is
-                // best where it matters (an adaptive frame's cost grows
-                // slower than its pixels: fewer of them lie on edges).
+            .flat_map(|&config| {
+                // At scale 1 where it fits the cap: a frame there pays no
+                // filter, so its cost is measured, not what is left after
+                // the filter's estimate (an error that grows as 1/scale²
+                // from a smaller scale). And where the budget would draw
+                // it, where that is far from 1, so that the prediction is
+                // best where it matters (an adaptive frame's pixels cost
+                // less at larger scales: fewer of them lie on edges).
                 let error = |scale: f64| self.table.error(config, scale).unwrap_or(f64::INFINITY);
                 let chosen = self
                     .table
                     .scales(config)
                     .filter(|&scale| frame_ms(config, scale, 1.0) <= self.budget_ms)
                     .min_by(|&a, &b| error(a).total_cmp(&error(b)).then(b.total_cmp(&a)));
+                let measured = known.per_megapixel.contains_key(&config);
                 let full_ms = frame_ms(config, UNSCALED, 1.0) - known.fixed_ms;
-                let scale = match chosen {
-                    Some(scale) => scale,
-                    // Measured already, and out of this budget's reach.
-                    None if known.per_megapixel.contains_key(&config) => return None,
-                    None if known.fixed_ms + full_ms <= cap => UNSCALED,
-                    None => {
-                        let scale = ((cap - overheads).max(0.0) / full_ms).sqrt();
-                        ((scale * 100.0).floor() / 100.0).clamp(smallest, 0.99)
-                    }
+                let base = if known.fixed_ms + full_ms <= cap {
+                    Some(UNSCALED)
+                } else if chosen.is_some() || measured {
+                    chosen
+                } else {
+                    let scale = ((cap - overheads).max(0.0) / full_ms).sqrt();
+                    Some(((scale * 100.0).floor() / 100.0).clamp(smallest, 0.99))
                 };
-                let far = |measured: f64| (scale / measured).max(measured / scale) > FAR_SCALE;
-                known.measured_scales(config).all(far).then_some(Point { config, scale })
+                // Measured already and out of this budget's reach: nothing.
+                let base = base.filter(|_| chosen.is_some() || !measured);
+                let mut scales: Vec<f64> = base.into_iter().collect();
+                let far = |a: f64, b: f64| (a / b).max(b / a) > FAR_SCALE;
+                scales.extend(chosen.filter(|&scale| scales.iter().all(|&other| far(scale, other))));
+                scales
+                    .into_iter()
+                    .filter(|&scale| known.measured_scales(config).all(|measured| far(scale, measured)))
+                    .map(|scale| Point { config, scale })
+                    .collect::<Vec<_>>()
             })
             .collect()
     }
@@ -345,9 +356,10 @@ mod tests {
         assert_eq!(measured, [one, grid], "the 8×8 grid is out of reach");
         let grid_ms = calibration.frame_ms(grid, 0.6, (100, 100)).unwrap();
         assert!((grid_ms - machine(Point { config: grid, scale: 0.6 })).abs() < 1e-9);
-        // The grid where the budget would draw it: the table says 11 ms at
-        // 1, over the budget, and 5.25 at 0.5.
-        assert_eq!(drawn[3..], [Point { config: grid, scale: 0.5 }], "{drawn:?}");
+        // The grid at 1 (within the cap of 1.5 budgets) and where the budget
+        // would draw it: the table says 11 ms at 1, over the budget, and
+        // 5.25 at 0.5.
+        assert_eq!(drawn[3..], [Point { config: grid, scale: 1.0 }, Point { config: grid, scale: 0.5 }], "{drawn:?}");
     }
 
     /// A configuration that could not be chosen (less exact than one sure
@@ -375,8 +387,9 @@ mod tests {
         let (_, small) = run(Calibrating::new(&table(), (100, 100), 10.0, None).unwrap(), machine);
         assert!(Calibrating::new(&table(), (100, 100), 10.0, Some(small.clone())).is_none());
         let larger = Calibrating::new(&table(), (100, 100), 1000.0, Some(small.clone())).unwrap();
-        assert_eq!(larger.progress(), (0, 1), "only the 8×8 grid is new");
-        let (_, extended) = run(larger, machine);
+        let (drawn, extended) = run(larger, machine);
+        let even8 = Config { samples: Samples::Even(8), depth: 3 };
+        assert!(drawn.iter().all(|point| point.config == even8), "only the 8×8 grid is new: {drawn:?}");
         assert_eq!(extended.per_megapixel.len(), 3);
         assert_eq!(extended.fixed_ms, small.fixed_ms);
     }

@@ -29,3 +29,4 @@ pub use cost_model::CostModel;
 pub use errors::{csv_row, ErrorTable, TableRow, HEADER, INSTANTS};
 pub use kept_costs::{CostKey, KeptCosts};
 pub use point::{Config, Point, Samples};
+pub use policy::AIM;

@@ -44,6 +44,12 @@ const SWITCH_COOLDOWN: usize = 12;
 /// A smaller scale is taken for its error only below this share of the
 /// error at the scale in force.
 const SCALE_GAIN: f64 = 0.98;
+/// A point that went over the budget is not moved up to again for this
+/// many evaluations, twice as many each time it goes over again (up to
+/// [`MOST_OVER_HOLD`]): where the costs measured say it fits and it does
+/// not, the scale would otherwise jump to it and away every evaluation.
+const OVER_HOLD: u32 = 15;
+const MOST_OVER_HOLD: u32 = 240;
 /// Scale changes smaller than this fraction are not made.
 const SCALE_DEAD_BAND: f64 = 0.02;
 
@@ -54,6 +60,9 @@ pub struct Policy {
     /// The configuration proposed last, and how many evaluations in a row.
     proposal: Option<(Config, u32)>,
     frames_since_switch: usize,
+    /// The last point that went over the budget: evaluations left of its
+    /// hold, and the hold's length.
+    went_over: Option<(Point, u32, u32)>,
 }
 
 /// The best scale of one configuration: where, its predicted time,
@@ -68,7 +77,7 @@ struct Best {
 
 impl Policy {
     pub fn new(budget_ms: f64) -> Self {
-        Self { budget_ms, proposal: None, frames_since_switch: SWITCH_COOLDOWN }
+        Self { budget_ms, proposal: None, frames_since_switch: SWITCH_COOLDOWN, went_over: None }
     }
 
     pub fn budget_ms(&self) -> f64 {
@@ -145,6 +154,7 @@ impl Policy {
         // the scale up and down.
         let smoothed_ms = model.predicted_ms(current, point.scale);
         let over = smoothed_ms > OVER * self.budget_ms;
+        self.note_over(point, over);
         // Where the budget is left unspent and the configuration in force
         // cannot grow into it, one that does (it takes more of the
         // budget) and is more exact at all is worth the change; one that
@@ -208,6 +218,33 @@ impl Policy {
             scale
         };
         let wanted = ((wanted * 100.0).round() / 100.0).clamp(SCALE_LIMITS.0, SCALE_LIMITS.1);
+        let wanted = match self.went_over {
+            Some((over, left, _))
+                if left > 0 && over.config == point.config && wanted >= over.scale && wanted > scale =>
+            {
+                // Up only as the amortised steps go, and short of the point
+                // that went over.
+                let below = ((over.scale * (1.0 - SCALE_DEAD_BAND)) * 100.0).floor() / 100.0;
+                let step = if smoothed_ms < UNDER * self.budget_ms { scale * MAX_GROWTH.sqrt() } else { scale };
+                (((step.min(below)) * 100.0).floor() / 100.0).max(scale)
+            }
+            _ => wanted,
+        };
         ((wanted - scale).abs() > SCALE_DEAD_BAND * scale).then_some(Point { config: point.config, scale: wanted })
+    }
+
+    /// Counts down the hold of the point that went over, and starts one
+    /// (longer if it is the same point again) when `point` did.
+    fn note_over(&mut self, point: Point, over: bool) {
+        if let Some((_, left, _)) = self.went_over.as_mut() {
+            *left = left.saturating_sub(1);
+        }
+        if over {
+            let hold = match self.went_over {
+                Some((last, _, hold)) if last == point => (hold * 2).min(MOST_OVER_HOLD),
+                _ => OVER_HOLD,
+            };
+            self.went_over = Some((point, hold, hold));
+        }
     }
 }

@@ -155,3 +155,38 @@ fn no_fifth_of_the_budget_is_left_while_a_more_exact_point_fits() {
         }
     }
 }
+
+/// Where the measured costs say a frame at scale 1 is cheaper than it is
+/// (here every traced pixel measured at half its cost and the scaled
+/// frame's filter dearer by what that leaves out at scale 0.6: what a
+/// filter's cost misjudged from three short frames does, as it did once in
+/// the window on lavapipe), the point that went over is not taken again
+/// and again: without the hold the scale jumped between 1 and a small one
+/// every evaluation.
+#[test]
+fn a_scale_that_went_over_is_not_taken_again_and_again() {
+    use super::calibration::Calibration;
+    let mut measuring = BudgetController::new(20.0, ErrorTable::shipped(), start(), SIZE, None);
+    while measuring.calibrating().is_some() {
+        measuring.frame(lavapipe_like(measuring.point(), SIZE));
+    }
+    let honest = measuring.model().expect("measured").calibration().clone();
+    let one_8 = Config { samples: Samples::One, depth: 8 };
+    let full_ms = honest.frame_ms(one_8, 1.0, SIZE).unwrap() - honest.fixed_ms;
+    let mut misjudged = Calibration { scaled_ms: honest.scaled_ms + 0.5 * 0.36 * full_ms, ..honest.clone() };
+    for costs in misjudged.per_megapixel.values_mut() {
+        costs.iter_mut().for_each(|(_, cost)| *cost *= 0.5);
+    }
+    let mut controller = BudgetController::new(20.0, ErrorTable::shipped(), start(), SIZE, Some(misjudged));
+    let mut noise = scatter(0.05);
+    let mut points = Vec::new();
+    for _ in 0..900 {
+        let point = controller.point();
+        points.push(point);
+        controller.frame(lavapipe_like(point, SIZE) * noise());
+    }
+    let tail = &points[600..];
+    let over = tail.iter().filter(|point| lavapipe_like(**point, SIZE) > 1.05 * 20.0).count();
+    let moves = tail.windows(2).filter(|pair| pair[0] != pair[1]).count();
+    assert!(over <= 15 && moves <= 6, "{over} frames over, {moves} moves in the last 300: {tail:?}");
+}

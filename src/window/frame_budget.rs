@@ -73,7 +73,11 @@ impl WindowBudget {
         budget.controller.set_size(size);
         let point = budget.frame(frame_ms)?;
         if budget.controller.calibrating().is_none() {
-            log::info!("frame budget {} ms: {}", budget.controller.budget_ms(), point.describe());
+            // With what a larger budget would buy, so that a budget left
+            // unspent says why in the log too.
+            let next = self.next_text().map_or_else(String::new, |next| format!("; {next}"));
+            let budget_ms = self.controller.as_ref().map_or(0.0, |budget| budget.controller.budget_ms());
+            log::info!("frame budget {budget_ms} ms: {}{next}", point.describe());
         }
         Some(point)
     }

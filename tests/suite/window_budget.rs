@@ -42,10 +42,22 @@ fn wait_for_budget(xvfb: &Xvfb, window: &str, budget_ms: u32) {
     });
 }
 
+/// What the log's last move before `until` says a larger budget would buy
+/// next: its predicted ms (`None` where nothing is more exact).
+fn logged_next_ms(stderr: &str, budget_ms: u32, until: &str) -> Option<f64> {
+    let before = stderr.split(until).next().unwrap_or(stderr);
+    let last = before.lines().rfind(|line| line.contains(&format!("frame budget {budget_ms} ms: ")))?;
+    let (_, next) = last.split_once("next more exact: ")?;
+    next.rsplit_once(" at about ")?.1.trim_end_matches(" ms").parse().ok()
+}
+
 /// At 1000×563 under a 20 ms budget the title's median after ten seconds
-/// of settling lies within −20 % and +15 % of it; T switches the budget
-/// off (the seed's frame again) and on. (60 ms, the issue's bar, depends
-/// on this VM's speed of the moment: docs/tradeoff.md.)
+/// of settling lies within +15 % of it and within −20 %, or, where it holds
+/// more than a fifth unspent, the log's next more exact point is predicted
+/// not to fit (a hole in the front: on lavapipe at this size one sample a
+/// pixel at scale 1 takes 13 to 27 ms depending on the machine's speed, and
+/// the next scale up pays the scaled frame's filter, about 8 ms). T
+/// switches the budget off (the seed's frame again) and on.
 #[test]
 #[ignore = "timed: needs the machine to itself; scripts/test.sh runs it alone after the rest"]
 fn the_window_holds_a_frame_budget_and_t_switches_it() {
@@ -59,7 +71,6 @@ fn the_window_holds_a_frame_budget_and_t_switches_it() {
     let titles = title_times(&xvfb, &window, 6);
     let held = median_of(titles.clone());
     eprintln!("under a 20 ms budget the title's median: {held:.1} ms ({titles:?})");
-    assert!((16.0..=23.0).contains(&held), "{held:.1} ms against a 20 ms budget: {titles:?}");
     demo.press(&xvfb, "t");
     wait_until(Duration::from_secs(20), "the budget to go", || {
         !xvfb.xdotool(&["getwindowname", &window]).contains("budget 20 ms")
@@ -68,6 +79,7 @@ fn the_window_holds_a_frame_budget_and_t_switches_it() {
     demo.press(&xvfb, "t");
     wait_for_budget(&xvfb, &window, 20);
     let stderr = demo.quit(&xvfb);
+    assert!(held <= 23.0, "{held:.1} ms against a 20 ms budget: {titles:?}; the log: {stderr}");
     assert!(stderr.contains("frame budget 20 ms: "), "the controller's moves are logged: {stderr}");
     assert!(
         stderr.contains("frame budget: measuring what frames cost on llvmpipe")
@@ -77,6 +89,14 @@ fn the_window_holds_a_frame_budget_and_t_switches_it() {
     );
     // T started the budget again: its costs came from the kept file.
     assert!(stderr.contains("read from"), "{stderr}");
+    if held < 16.0 {
+        let next = logged_next_ms(&stderr, 20, "read from");
+        eprintln!("{held:.1} ms held; the next more exact point predicted at {next:?} ms");
+        assert!(
+            next.is_none_or(|ms| ms > spheres::budget::AIM * 20.0),
+            "{held:.1} ms held under 20 ms while a more exact point was predicted at {next:?} ms: {stderr}"
+        );
+    }
 }
 
 /// The cheapest frame (one sample a pixel, DEPTH 1, scale 0.25) with the
@@ -115,13 +135,17 @@ fn the_panel_and_the_help_cost_the_cheapest_frame_little() {
 /// Under a 33 ms budget, the panel open for ten seconds (the budget steps
 /// down while it costs more) and closed again: twenty seconds later the
 /// point's error is at most 1.15× the one held before, and the title's
-/// median within −20 % / +15 % of the budget.
+/// median within +15 % of the budget and within −20 %, or, where more than
+/// a fifth is left, the log's next more exact point is predicted not to fit
+/// (on lavapipe one sample at scale 1 takes 26 to 28 ms here, and the next
+/// more exact point pays the scaled frame's filter).
 #[test]
 #[ignore = "timed: needs the machine to itself; scripts/test.sh runs it alone after the rest"]
 fn after_the_panel_closes_the_budget_comes_back() {
     let xvfb = Xvfb::start();
     let scratch = scratch_dir("window-budget-panel");
-    let mut demo = Demo::launch(&xvfb, &["--size", SIZE, "--set", "FRAME_BUDGET_MS=33"], scratch.path(), &[]);
+    let log = [("RUST_LOG", "spheres=info")];
+    let mut demo = Demo::launch(&xvfb, &["--size", SIZE, "--set", "FRAME_BUDGET_MS=33"], scratch.path(), &log);
     let window = demo.window.clone();
     wait_for_budget(&xvfb, &window, 33);
     std::thread::sleep(Duration::from_secs(10));
@@ -133,9 +157,17 @@ fn after_the_panel_closes_the_budget_comes_back() {
     std::thread::sleep(Duration::from_secs(20));
     let times = title_times(&xvfb, &window, 5);
     let after = title_error(&xvfb, &window).expect("the title names the point's error");
-    demo.quit(&xvfb);
+    let stderr = demo.quit(&xvfb);
     let held = median_of(times.clone());
-    eprintln!("before the panel: FLIP {before} at {held_before:.1} ms; 20 s after it: FLIP {after} at {held:.1} ms");
+    let next = logged_next_ms(&stderr, 33, "\u{0}");
+    eprintln!(
+        "before the panel: FLIP {before} at {held_before:.1} ms; 20 s after it: FLIP {after} at {held:.1} ms \
+         (next more exact predicted at {next:?} ms)"
+    );
     assert!(after <= 1.15 * before, "FLIP {after} after the panel against {before} before it");
-    assert!((0.8 * 33.0..=1.15 * 33.0).contains(&held), "{held:.1} ms against a 33 ms budget: {times:?}");
+    assert!(held <= 1.15 * 33.0, "{held:.1} ms against a 33 ms budget: {times:?}");
+    assert!(
+        held >= 0.8 * 33.0 || next.is_none_or(|ms| ms > spheres::budget::AIM * 33.0),
+        "{held:.1} ms held under 33 ms while a more exact point was predicted at {next:?} ms: {stderr}"
+    );
 }
