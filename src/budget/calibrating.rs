@@ -88,11 +88,7 @@ impl Calibrating {
         let prior: BTreeMap<Config, f64> =
             table.configs().map(|config| (config, table.relative_cost(config))).collect();
         let reference = *prior.iter().min_by(|a, b| a.1.total_cmp(b.1)).map(|(config, _)| config)?;
-        let known = known.filter(|known| known.per_megapixel.contains_key(&reference)).map(|known| Calibration {
-            size,
-            scaled_ms: known.scaled_ms_at(size),
-            ..known
-        });
+        let known = known.filter(|known| known.per_megapixel.contains_key(&reference)).map(|known| known.at_size(size));
         let mut calibrating = Self {
             size,
             budget_ms,
@@ -140,9 +136,7 @@ impl Calibrating {
         self.frames.clear();
         self.settle = Settling::after_resize();
         match self.known.as_mut() {
-            Some(known) => {
-                *known = Calibration { size, scaled_ms: known.scaled_ms_at(size), ..known.clone() };
-            }
+            Some(known) => *known = known.at_size(size),
             None => {
                 self.total += self.overhead_medians.len();
                 self.overhead_medians.clear();
@@ -153,12 +147,10 @@ impl Calibrating {
         self.size = size;
     }
 
-    /// Takes the time of a frame drawn at [`Self::point`].
+    /// Takes the time of a frame drawn at [`Self::point`] (a time the
+    /// controller found finite and positive).
     pub fn frame(&mut self, frame_ms: f64) -> Step {
         if self.settle.settling(frame_ms) {
-            return Step::Same;
-        }
-        if !frame_ms.is_finite() || frame_ms <= 0.0 {
             return Step::Same;
         }
         self.frames.push(frame_ms);
@@ -185,8 +177,7 @@ impl Calibrating {
             return Step::Done(self.known.clone().expect("the overheads are measured first"));
         }
         let next = self.queue.remove(0);
-        self.settle =
-            if next.config == self.drawing.config { Settling::after_resize() } else { Settling::after_build() };
+        self.settle = Settling::after_move(self.drawing, next);
         self.drawing = next;
         Step::Next(self.drawing)
     }
@@ -196,7 +187,7 @@ impl Calibrating {
             self.overhead_medians.push((point.scale, median_ms));
             return;
         };
-        let overhead = known.fixed_ms + if point.scale == UNSCALED { 0.0 } else { known.scaled_ms };
+        let overhead = known.overhead_ms(point.scale, self.size);
         // A frame that took less than its overheads measured: its pixels
         // are cheap, not free.
         let traced_ms = (median_ms - overhead).max(0.05 * median_ms);
@@ -241,8 +232,8 @@ impl Calibrating {
         // against the reference's, `pessimism` times more for its pixels.
         let frame_ms = |config: Config, scale: f64, pessimism: f64| {
             known.frame_ms(config, scale, self.size).unwrap_or_else(|| {
-                let overhead = known.fixed_ms + if scale == UNSCALED { 0.0 } else { known.scaled_ms };
-                overhead + pessimism * unit * self.prior[&config] / reference_cost * scale * scale
+                known.overhead_ms(scale, self.size)
+                    + pessimism * unit * self.prior[&config] / reference_cost * scale * scale
             })
         };
         let best_error = |config: Config, pessimism: f64| {
@@ -282,21 +273,22 @@ impl Calibrating {
                     .scales(config)
                     .filter(|&scale| frame_ms(config, scale, 1.0) <= self.budget_ms)
                     .min_by(|&a, &b| error(a).total_cmp(&error(b)).then(b.total_cmp(&a)));
-                let measured = known.per_megapixel.contains_key(&config);
-                let full_ms = frame_ms(config, UNSCALED, 1.0) - known.fixed_ms;
-                let base = if known.fixed_ms + full_ms <= cap {
-                    Some(UNSCALED)
-                } else if chosen.is_some() || measured {
-                    chosen
-                } else {
-                    let scale = ((cap - overheads).max(0.0) / full_ms).sqrt();
-                    Some(((scale * 100.0).floor() / 100.0).clamp(smallest, 0.99))
-                };
                 // Measured already and out of this budget's reach: nothing.
-                let base = base.filter(|_| chosen.is_some() || !measured);
-                let mut scales: Vec<f64> = base.into_iter().collect();
+                if chosen.is_none() && known.per_megapixel.contains_key(&config) {
+                    return Vec::new();
+                }
+                let full_frame_ms = frame_ms(config, UNSCALED, 1.0);
+                let base = match chosen {
+                    _ if full_frame_ms <= cap => UNSCALED,
+                    Some(scale) => scale,
+                    None => {
+                        let scale = ((cap - overheads).max(0.0) / (full_frame_ms - known.fixed_ms)).sqrt();
+                        ((scale * 100.0).floor() / 100.0).clamp(smallest, 0.99)
+                    }
+                };
                 let far = |a: f64, b: f64| (a / b).max(b / a) > FAR_SCALE;
-                scales.extend(chosen.filter(|&scale| scales.iter().all(|&other| far(scale, other))));
+                let mut scales = vec![base];
+                scales.extend(chosen.filter(|&scale| far(scale, base)));
                 scales
                     .into_iter()
                     .filter(|&scale| known.measured_scales(config).all(|measured| far(scale, measured)))

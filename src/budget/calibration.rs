@@ -52,6 +52,18 @@ impl Calibration {
         self.scaled_ms * pixels(size) / pixels(self.size).max(1.0)
     }
 
+    /// The same costs for frames of `size` (what a traced pixel costs
+    /// holds; the scaled frame's extra grows with the target).
+    pub fn at_size(&self, size: (u32, u32)) -> Calibration {
+        Calibration { size, scaled_ms: self.scaled_ms_at(size), ..self.clone() }
+    }
+
+    /// What a frame of `size` traced at `scale` costs beyond its pixels:
+    /// the fixed cost, and the filter's extra where the scale is not 1.
+    pub fn overhead_ms(&self, scale: f64, size: (u32, u32)) -> f64 {
+        self.fixed_ms + if scale == UNSCALED { 0.0 } else { self.scaled_ms_at(size) }
+    }
+
     /// Records that a traced megapixel of `config` cost `cost_ms` at
     /// `scale`, replacing a measurement at the same scale.
     pub fn measure(&mut self, config: Config, scale: f64, cost_ms: f64) {
@@ -88,8 +100,7 @@ impl Calibration {
     /// where `config` was measured.
     pub fn frame_ms(&self, config: Config, scale: f64, size: (u32, u32)) -> Option<f64> {
         let per_pixel = self.per_megapixel_at(config, scale)? / 1.0e6;
-        let overhead = self.fixed_ms + if scale == UNSCALED { 0.0 } else { self.scaled_ms_at(size) };
-        Some(overhead + per_pixel * pixels(size) * scale * scale)
+        Some(self.overhead_ms(scale, size) + per_pixel * pixels(size) * scale * scale)
     }
 
     /// The rows of the text, without the header.

@@ -114,7 +114,7 @@ impl BudgetController {
     /// counted here).
     pub fn next_more_exact(&self) -> Option<(Point, f64, f64)> {
         let error = self.error()?;
-        let model = self.model.as_ref().filter(|model| model.learned())?;
+        let model = self.model.as_ref().filter(|_| self.evaluated())?;
         self.table
             .rows()
             .filter(|row| row.flip_mean < SWITCH_GAIN * error)
@@ -174,6 +174,9 @@ impl BudgetController {
     /// the point to draw from now on when it changes.
     pub fn frame(&mut self, frame_ms: f64) -> Option<Point> {
         self.policy.frame_drawn();
+        if !frame_ms.is_finite() || frame_ms <= 0.0 {
+            return None;
+        }
         if let Some(calibrating) = self.calibrating.as_mut() {
             return match calibrating.frame(frame_ms) {
                 Step::Same => None,
@@ -198,9 +201,6 @@ impl BudgetController {
         if self.settle.settling(frame_ms) {
             return None;
         }
-        if !frame_ms.is_finite() || frame_ms <= 0.0 {
-            return None;
-        }
         self.times.push(frame_ms);
         if self.times.len() < EVALUATION_FRAMES {
             return None;
@@ -210,12 +210,10 @@ impl BudgetController {
         let model = self.model.as_mut()?;
         model.learn(self.point, median);
         let next = self.policy.decide(model, &self.table, self.point)?;
-        let settle = if next.config != self.point.config {
+        if next.config != self.point.config {
             model.switching(next.config);
-            Settling::after_build()
-        } else {
-            Settling::after_resize()
-        };
+        }
+        let settle = Settling::after_move(self.point, next);
         self.point = next;
         self.changes += 1;
         self.restart_evaluation(settle);

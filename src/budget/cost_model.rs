@@ -196,7 +196,7 @@ impl CostModel {
     /// What a frame costs beyond its traced pixels at `scale`, on a quiet
     /// machine.
     pub fn overhead_ms(&self, scale: f64) -> f64 {
-        self.calibration.fixed_ms + if scale == UNSCALED { 0.0 } else { self.calibration.scaled_ms_at(self.size) }
+        self.calibration.overhead_ms(scale, self.size)
     }
 
     /// What a frame traced at a scale other than 1 costs beyond its

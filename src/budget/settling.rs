@@ -7,6 +7,8 @@
 //! measured costs came out up to twice the drawn ones with 60 ms of
 //! settling (docs/speed.md, "Figures behind the code").
 
+use super::point::Point;
+
 /// Milliseconds of frames not counted after a new configuration, at least.
 pub const SETTLE_MS: f64 = 250.0;
 
@@ -26,6 +28,16 @@ impl Settling {
     /// Settling after a new scale (a texture made).
     pub fn after_resize() -> Self {
         Self { first: true, left_ms: 0.0 }
+    }
+
+    /// Settling after a move from `from` to `to`: a build where the
+    /// configuration changes, else a new scale.
+    pub fn after_move(from: Point, to: Point) -> Self {
+        if to.config == from.config {
+            Self::after_resize()
+        } else {
+            Self::after_build()
+        }
     }
 
     /// Takes a frame's time; whether the frame is still settling (not to

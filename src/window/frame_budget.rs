@@ -3,7 +3,7 @@
 //! set), the frames it is handed, and its state in words for the title and
 //! the panel.
 
-use crate::budget::{AdapterBudget, CostKey, ErrorTable, KeptCosts, Point};
+use crate::budget::{AdapterBudget, BudgetController, CostKey, ErrorTable, KeptCosts, Point};
 use crate::config::{Options, PresentMode};
 
 /// The budget T switches on when none was set: a 60 Hz display's frame.
@@ -72,12 +72,12 @@ impl WindowBudget {
         let budget = self.controller.as_mut()?;
         budget.controller.set_size(size);
         let point = budget.frame(frame_ms)?;
-        if budget.controller.calibrating().is_none() {
+        let controller = &budget.controller;
+        if controller.calibrating().is_none() {
             // With what a larger budget would buy, so that a budget left
             // unspent says why in the log too.
-            let next = self.next_text().map_or_else(String::new, |next| format!("; {next}"));
-            let budget_ms = self.controller.as_ref().map_or(0.0, |budget| budget.controller.budget_ms());
-            log::info!("frame budget {budget_ms} ms: {}{next}", point.describe());
+            let next = next_more_exact(controller).map_or_else(String::new, |next| format!("; {next}"));
+            log::info!("frame budget {} ms: {}{next}", controller.budget_ms(), point.describe());
         }
         Some(point)
     }
@@ -98,9 +98,14 @@ impl WindowBudget {
     /// What a larger budget would buy next, in words: why a budget may be
     /// left unspent.
     pub fn next_text(&self) -> Option<String> {
-        let (point, error, predicted_ms) = self.controller.as_ref()?.controller.next_more_exact()?;
-        Some(format!("next more exact: {} (FLIP {error:.4}) at about {predicted_ms:.1} ms", point.describe()))
+        next_more_exact(&self.controller.as_ref()?.controller)
     }
+}
+
+/// `controller`'s next more exact point in words.
+fn next_more_exact(controller: &BudgetController) -> Option<String> {
+    let (point, error, predicted_ms) = controller.next_more_exact()?;
+    Some(format!("next more exact: {} (FLIP {error:.4}) at about {predicted_ms:.1} ms", point.describe()))
 }
 
 /// Why the frame interval cannot show a budget's cost, if it cannot: under

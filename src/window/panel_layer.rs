@@ -17,6 +17,8 @@
 use egui::epaint::{ClippedPrimitive, Primitive};
 use egui::Rect;
 
+use crate::render::passes::texture::create_frame_texture;
+
 /// The kept layer and what lays it over the frame.
 pub struct PanelLayer {
     /// egui's renderer: the panel's own textures (the font atlas) live here.
@@ -73,16 +75,8 @@ impl PanelLayer {
     }
 
     fn make_layer(&self, device: &wgpu::Device, size: (u32, u32)) -> (wgpu::Texture, wgpu::TextureView) {
-        let texture = device.create_texture(&wgpu::TextureDescriptor {
-            label: Some("options panel layer"),
-            size: wgpu::Extent3d { width: size.0, height: size.1, depth_or_array_layers: 1 },
-            mip_level_count: 1,
-            sample_count: 1,
-            dimension: wgpu::TextureDimension::D2,
-            format: self.format,
-            usage: wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::COPY_SRC,
-            view_formats: &[],
-        });
+        let usage = wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::COPY_SRC;
+        let texture = create_frame_texture(device, "options panel layer", size, self.format, usage);
         let view = texture.create_view(&wgpu::TextureViewDescriptor::default());
         (texture, view)
     }

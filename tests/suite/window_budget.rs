@@ -42,13 +42,30 @@ fn wait_for_budget(xvfb: &Xvfb, window: &str, budget_ms: u32) {
     });
 }
 
-/// What the log's last move before `until` says a larger budget would buy
-/// next: its predicted ms (`None` where nothing is more exact).
-fn logged_next_ms(stderr: &str, budget_ms: u32, until: &str) -> Option<f64> {
-    let before = stderr.split(until).next().unwrap_or(stderr);
+/// What the log's last move (before `until`, where given) says a larger
+/// budget would buy next: its predicted ms (`None` where nothing is more
+/// exact).
+fn logged_next_ms(stderr: &str, budget_ms: u32, until: Option<&str>) -> Option<f64> {
+    let before = until.and_then(|until| stderr.split(until).next()).unwrap_or(stderr);
     let last = before.lines().rfind(|line| line.contains(&format!("frame budget {budget_ms} ms: ")))?;
     let (_, next) = last.split_once("next more exact: ")?;
     next.rsplit_once(" at about ")?.1.trim_end_matches(" ms").parse().ok()
+}
+
+/// A budget held: the title's median `held` at most 15 % over the budget,
+/// and at most 20 % under it unless the log's next more exact point (by
+/// `logged_next_ms`) is predicted not to fit.
+fn assert_held(held: f64, budget_ms: u32, times: &[f64], stderr: &str, until: Option<&str>) {
+    let budget = f64::from(budget_ms);
+    assert!(held <= 1.15 * budget, "{held:.1} ms against a {budget_ms} ms budget: {times:?}; the log: {stderr}");
+    if held < 0.8 * budget {
+        let next = logged_next_ms(stderr, budget_ms, until);
+        eprintln!("{held:.1} ms held; the next more exact point predicted at {next:?} ms");
+        assert!(
+            next.is_none_or(|ms| ms > spheres::budget::AIM * budget),
+            "{held:.1} ms held under {budget_ms} ms while a more exact point was predicted at {next:?} ms: {stderr}"
+        );
+    }
 }
 
 /// At 1000×563 under a 20 ms budget the title's median after ten seconds
@@ -79,7 +96,8 @@ fn the_window_holds_a_frame_budget_and_t_switches_it() {
     demo.press(&xvfb, "t");
     wait_for_budget(&xvfb, &window, 20);
     let stderr = demo.quit(&xvfb);
-    assert!(held <= 23.0, "{held:.1} ms against a 20 ms budget: {titles:?}; the log: {stderr}");
+    // The moves up to T's restart.
+    assert_held(held, 20, &titles, &stderr, Some("read from"));
     assert!(stderr.contains("frame budget 20 ms: "), "the controller's moves are logged: {stderr}");
     assert!(
         stderr.contains("frame budget: measuring what frames cost on llvmpipe")
@@ -89,14 +107,6 @@ fn the_window_holds_a_frame_budget_and_t_switches_it() {
     );
     // T started the budget again: its costs came from the kept file.
     assert!(stderr.contains("read from"), "{stderr}");
-    if held < 16.0 {
-        let next = logged_next_ms(&stderr, 20, "read from");
-        eprintln!("{held:.1} ms held; the next more exact point predicted at {next:?} ms");
-        assert!(
-            next.is_none_or(|ms| ms > spheres::budget::AIM * 20.0),
-            "{held:.1} ms held under 20 ms while a more exact point was predicted at {next:?} ms: {stderr}"
-        );
-    }
 }
 
 /// The cheapest frame (one sample a pixel, DEPTH 1, scale 0.25) with the
@@ -159,15 +169,11 @@ fn after_the_panel_closes_the_budget_comes_back() {
     let after = title_error(&xvfb, &window).expect("the title names the point's error");
     let stderr = demo.quit(&xvfb);
     let held = median_of(times.clone());
-    let next = logged_next_ms(&stderr, 33, "\u{0}");
+    let next = logged_next_ms(&stderr, 33, None);
     eprintln!(
         "before the panel: FLIP {before} at {held_before:.1} ms; 20 s after it: FLIP {after} at {held:.1} ms \
          (next more exact predicted at {next:?} ms)"
     );
     assert!(after <= 1.15 * before, "FLIP {after} after the panel against {before} before it");
-    assert!(held <= 1.15 * 33.0, "{held:.1} ms against a 33 ms budget: {times:?}");
-    assert!(
-        held >= 0.8 * 33.0 || next.is_none_or(|ms| ms > spheres::budget::AIM * 33.0),
-        "{held:.1} ms held under 33 ms while a more exact point was predicted at {next:?} ms: {stderr}"
-    );
+    assert_held(held, 33, &times, &stderr, None);
 }
