@@ -40,6 +40,7 @@ use winit::window::WindowId;
 
 pub use keys::key_help;
 pub use mouse::ShadertoyMouse;
+pub use panel::REFRESH as PANEL_REFRESH;
 
 use crate::config::watch::{ConfigChange, ConfigWatcher, FileWatcher, POLL_INTERVAL};
 use crate::config::Options;

@@ -11,7 +11,10 @@
 //! egui lays the panel out and draws it only when it changes: an input it
 //! answers, an animation of its own, an option or the budget's point
 //! changed, or [`REFRESH`] since the last time (the clock and the graph);
-//! in between, the frame gets the kept layer (`panel_layer`).
+//! in between, the frame gets the kept layer (`panel_layer`). The clock
+//! (while running) and the graph change only at those refreshes, so the
+//! passes egui asks for after an input tessellate to the triangles already
+//! drawn where nothing else moved, and the layer is not drawn again.
 
 use std::collections::VecDeque;
 use std::path::Path;
@@ -56,6 +59,13 @@ pub struct PanelView<'a> {
     pub budget_next: Option<&'a str>,
 }
 
+/// The panel's parts that change by themselves, as last shown.
+struct LiveValues {
+    at: Instant,
+    time: f64,
+    frame_times: Vec<f32>,
+}
+
 pub struct Panel {
     context: egui::Context,
     state: egui_winit::State,
@@ -65,6 +75,8 @@ pub struct Panel {
     /// Why the last edit was refused, until the next one.
     refusal: Option<String>,
     frame_times: VecDeque<f32>,
+    /// What the clock and the graph show until the next [`REFRESH`].
+    live: Option<LiveValues>,
     /// When egui lays out and draws the panel again at the latest (an
     /// input or an animation brings it forward); `None`: at once.
     redraw_at: Option<Instant>,
@@ -88,8 +100,11 @@ impl Panel {
         }
         context.set_fonts(fonts);
         // Square windows without shadows: each an opaque rectangle, which
-        // the layer copies over the frame (`panel_layer`).
+        // the layer copies over the frame (`panel_layer`). No animations:
+        // a hover fading in would draw the layer again on every frame of
+        // the fade, on a CPU adapter each drawing dearer than the frame.
         context.all_styles_mut(|style| {
+            style.animation_time = 0.0;
             let visuals = &mut style.visuals;
             visuals.window_shadow = egui::Shadow::NONE;
             visuals.popup_shadow = egui::Shadow::NONE;
@@ -113,6 +128,7 @@ impl Panel {
             help_open: false,
             refusal: None,
             frame_times: VecDeque::new(),
+            live: None,
             redraw_at: None,
             drawn_state: String::new(),
         })
@@ -167,6 +183,10 @@ impl Panel {
         let due = self.redraw_at.is_none_or(|at| now >= at) || state != self.drawn_state;
         let mut requests = Vec::new();
         if due {
+            if self.live.as_ref().is_none_or(|live| now - live.at >= REFRESH) {
+                let frame_times = self.frame_times.iter().copied().collect();
+                self.live = Some(LiveValues { at: now, time: view.time, frame_times });
+            }
             let input = self.state.take_egui_input(window);
             let context = self.context.clone();
             let mut output = context.run_pass(input, |context| {
@@ -182,12 +202,15 @@ impl Panel {
             let jobs = self.context.tessellate(output.shapes, pixels_per_point);
             let screen = egui_wgpu::ScreenDescriptor { size_in_pixels: [size.0, size.1], pixels_per_point };
             // New and changed textures before painting, freed ones after.
+            let textures_changed = !output.textures_delta.set.is_empty();
             for (id, deltas) in output.textures_delta.set.drain() {
                 for delta in deltas {
                     self.layer.painter.update_texture(device, queue, id, &delta);
                 }
             }
-            self.layer.paint(device, queue, encoder, jobs, screen);
+            if textures_changed || !self.layer.shows(&jobs, &screen) {
+                self.layer.paint(device, queue, encoder, jobs, screen);
+            }
             for id in output.textures_delta.free.drain() {
                 self.layer.painter.free_texture(&id);
             }
@@ -263,9 +286,11 @@ impl Panel {
     }
 
     fn time_controls(&self, ui: &mut egui::Ui, view: &PanelView<'_>, requests: &mut Vec<PanelRequest>) {
+        // Paused, the clock moves only by a step or a seek: shown at once.
+        let live_time = self.live.as_ref().map_or(view.time, |live| live.time);
         ui.label(format!(
             "time {:.3} s · speed ×{} · {}",
-            view.time,
+            if view.paused { view.time } else { live_time },
             view.speed,
             if view.paused { "paused" } else { "running" }
         ));
@@ -289,7 +314,8 @@ impl Panel {
 
     /// The last frames' times as a line, with their median.
     fn frame_time_graph(&self, ui: &mut egui::Ui) {
-        let mut sorted: Vec<f64> = self.frame_times.iter().map(|&ms| f64::from(ms)).collect();
+        let frame_times = self.live.as_ref().map_or(&[][..], |live| &live.frame_times);
+        let mut sorted: Vec<f64> = frame_times.iter().map(|&ms| f64::from(ms)).collect();
         sorted.sort_by(f64::total_cmp);
         let median = if sorted.is_empty() { 0.0 } else { crate::statistics::median(&sorted) };
         let highest = sorted.last().copied().unwrap_or(1.0).max(1.0) as f32;
@@ -301,8 +327,7 @@ impl Panel {
             ui.allocate_painter(egui::vec2(ui.available_width().max(240.0), 48.0), egui::Sense::hover());
         let rect = response.rect;
         painter.rect_filled(rect, 2.0, egui::Color32::from_gray(30));
-        let points: Vec<egui::Pos2> = self
-            .frame_times
+        let points: Vec<egui::Pos2> = frame_times
             .iter()
             .enumerate()
             .map(|(index, time)| {

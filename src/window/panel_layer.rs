@@ -51,6 +51,19 @@ impl PanelLayer {
         }
     }
 
+    /// Whether the layer already holds the drawing of `jobs` on `screen`.
+    /// egui asks for one or two more passes after each change (a slider
+    /// dragged: the pass that moves it, the one that shows the options
+    /// applied, the one that settles), and most of them tessellate to the
+    /// same triangles: on a CPU adapter, where drawing the panel costs more
+    /// than the frame, those are not drawn again.
+    pub fn shows(&self, jobs: &[ClippedPrimitive], screen: &egui_wgpu::ScreenDescriptor) -> bool {
+        let same_screen = self.screen.is_some_and(|kept| {
+            kept.size_in_pixels == screen.size_in_pixels && kept.pixels_per_point == screen.pixels_per_point
+        });
+        self.layer.is_some() && same_screen && same_drawing(&self.jobs, jobs)
+    }
+
     /// Draws `jobs` (the panel, tessellated) into the layer, cleared first.
     pub fn paint(
         &mut self,
@@ -60,6 +73,7 @@ impl PanelLayer {
         jobs: Vec<ClippedPrimitive>,
         screen: egui_wgpu::ScreenDescriptor,
     ) {
+        log::debug!("panel layer drawn");
         let size = (screen.size_in_pixels[0].max(1), screen.size_in_pixels[1].max(1));
         let fits = self.layer.as_ref().is_some_and(|(texture, _)| (texture.width(), texture.height()) == size);
         if !fits {
@@ -140,6 +154,20 @@ impl PanelLayer {
     }
 }
 
+/// Whether two tessellations draw the same: the same meshes in the same
+/// clip rectangles, in the same order (a callback is never the same).
+fn same_drawing(kept: &[ClippedPrimitive], jobs: &[ClippedPrimitive]) -> bool {
+    let same_job = |kept: &ClippedPrimitive, job: &ClippedPrimitive| {
+        kept.clip_rect == job.clip_rect
+            && match (&kept.primitive, &job.primitive) {
+                (Primitive::Mesh(kept), Primitive::Mesh(mesh)) => kept == mesh,
+                (Primitive::Clear(kept), Primitive::Clear(rect)) => kept == rect,
+                _ => false,
+            }
+    };
+    kept.len() == jobs.len() && kept.iter().zip(jobs).all(|(kept, job)| same_job(kept, job))
+}
+
 /// The pixels each of `jobs` draws into (each an egui layer: a window, a
 /// popup, a tooltip), as rectangles of whole pixels within the screen.
 fn covered_pixels(jobs: &[ClippedPrimitive], screen: &egui_wgpu::ScreenDescriptor) -> Vec<[u32; 4]> {
@@ -168,6 +196,18 @@ mod tests {
         let mut mesh = egui::epaint::Mesh::default();
         mesh.add_colored_rect(Rect::from_min_max(min.into(), max.into()), egui::Color32::WHITE);
         ClippedPrimitive { clip_rect: Rect::EVERYTHING, primitive: Primitive::Mesh(mesh) }
+    }
+
+    #[test]
+    fn a_drawing_is_the_same_only_with_the_same_meshes_in_the_same_clips() {
+        let drawing = [job((10.0, 10.0), (100.0, 100.0)), job((150.0, 120.0), (250.0, 200.0))];
+        assert!(same_drawing(&drawing, &drawing.clone()));
+        let moved = [job((10.0, 10.0), (100.0, 100.0)), job((151.0, 120.0), (250.0, 200.0))];
+        assert!(!same_drawing(&drawing, &moved));
+        assert!(!same_drawing(&drawing, &drawing[..1]));
+        let mut clipped = drawing.clone();
+        clipped[0].clip_rect = Rect::from_min_max((0.0, 0.0).into(), (50.0, 50.0).into());
+        assert!(!same_drawing(&drawing, &clipped));
     }
 
     #[test]

@@ -1,22 +1,28 @@
 //! The title bar: the median frame time, the size, the settings in force
 //! and one line of status (an error, a message, or what the keys do).
 
+use std::collections::VecDeque;
 use std::time::{Duration, Instant};
 
 use crate::config::Options;
 
-/// How often the title bar's frame time is refreshed.
+/// How often the title bar's frame time is refreshed, and the span of
+/// frames its median covers.
 pub const TITLE_REFRESH: Duration = Duration::from_millis(500);
 
 /// How long a message (a saved screenshot, an error) stays in the title bar.
 pub const MESSAGE_TIME: Duration = Duration::from_secs(4);
 
-/// The title's state: frame times since the last refresh, the message of
-/// the moment and the errors that stay until fixed.
+/// The title's state: the last [`TITLE_REFRESH`] of frame times, the
+/// message of the moment and the errors that stay until fixed.
 pub struct TitleBar {
     last_frame: Option<Instant>,
     last_refresh: Instant,
-    milliseconds: Vec<f64>,
+    /// When each recent frame was presented, and its time in ms. A
+    /// refresh keeps them: one soon after a change (a slider dragged
+    /// ten times a second) would otherwise take the median of the two or
+    /// three frames since the last, the slowest of a change among them.
+    recent: VecDeque<(Instant, f64)>,
     message: Option<(String, Instant)>,
     /// Why the config file's last edit was refused, until it is fixed.
     pub config_error: Option<String>,
@@ -39,7 +45,7 @@ impl TitleBar {
         Self {
             last_frame: None,
             last_refresh: now,
-            milliseconds: Vec::new(),
+            recent: VecDeque::new(),
             message: None,
             config_error: None,
             shader_error: None,
@@ -78,13 +84,16 @@ impl TitleBar {
         key_help: &str,
     ) -> Option<String> {
         if let Some(last) = self.last_frame.replace(now) {
-            self.milliseconds.push((now - last).as_secs_f64() * 1000.0);
+            self.recent.push_back((now, (now - last).as_secs_f64() * 1000.0));
         }
-        if now - self.last_refresh < TITLE_REFRESH || self.milliseconds.is_empty() {
+        while self.recent.front().is_some_and(|&(at, _)| now - at > TITLE_REFRESH) && self.recent.len() > 1 {
+            self.recent.pop_front();
+        }
+        if now - self.last_refresh < TITLE_REFRESH || self.recent.is_empty() {
             return None;
         }
-        let median = crate::statistics::median_of(&self.milliseconds);
-        self.milliseconds.clear();
+        let times: Vec<f64> = self.recent.iter().map(|&(_, ms)| ms).collect();
+        let median = crate::statistics::median_of(&times);
         self.last_refresh = now;
         let status = match (&self.shader_error, &self.config_error, &self.message) {
             (Some(error), _, _) => format!("shader error, last good kept: {error}"),
@@ -138,5 +147,36 @@ mod tests {
         let later = at(10) + MESSAGE_TIME + TITLE_REFRESH;
         let shown = title.frame_presented(later, (4, 3), (2.5, 1.0), &options, Activity::Paused, "keys").unwrap();
         assert!(shown.ends_with("· paused"), "{shown}");
+    }
+
+    #[test]
+    fn a_refresh_soon_after_a_change_still_takes_the_median_of_the_last_half_second() {
+        let start = Instant::now();
+        let mut title = TitleBar::new(start);
+        let options = Options::default();
+        let frame = |title: &mut TitleBar, ms: u64| {
+            title.frame_presented(
+                start + Duration::from_millis(ms),
+                (4, 3),
+                (0.0, 1.0),
+                &options,
+                Activity::Running,
+                "",
+            )
+        };
+        // 10 ms frames for a second, then a change and one slow frame.
+        for ms in (0..=1000).step_by(10) {
+            frame(&mut title, ms);
+        }
+        title.refresh_soon(start + Duration::from_millis(1000));
+        let shown = frame(&mut title, 1040).expect("refreshed soon after the change");
+        assert!(shown.contains("· 10.0 ms (100 fps)"), "{shown}");
+        // Half a second of slow frames later the median is theirs.
+        for ms in (1080..=1600).step_by(40) {
+            frame(&mut title, ms);
+        }
+        title.refresh_soon(start + Duration::from_millis(1600));
+        let shown = frame(&mut title, 1640).expect("refreshed");
+        assert!(shown.contains("· 40.0 ms (25 fps)"), "{shown}");
     }
 }

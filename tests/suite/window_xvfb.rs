@@ -10,7 +10,7 @@
 use crate::common::scratch_dir;
 use crate::xvfb::*;
 use std::process::{Command, Stdio};
-use std::time::Duration;
+use std::time::{Duration, Instant};
 
 #[test]
 fn the_keys_pause_steer_toggle_and_save_a_screenshot_that_reproduces() {
@@ -480,48 +480,74 @@ fn the_panel_changes_an_option_live_and_stays_out_of_screenshots() {
 }
 
 #[test]
+#[ignore = "timed: needs the machine to itself; scripts/test.sh runs it alone after the rest"]
 fn dragging_a_continuous_slider_in_the_panel_keeps_the_frame_rate() {
     let xvfb = Xvfb::start();
     let scratch = scratch_dir("window-slider");
     let dir = scratch.path();
     let (width, height) = (400, 300);
-    let log = [("RUST_LOG", "spheres=info")];
+    let log = [("RUST_LOG", "spheres=info,spheres::window::panel_layer=debug")];
     let mut demo = Demo::launch(&xvfb, &["--size", "400x300", "--set", "ANTIALIASING_ENABLED=false"], dir, &log);
     let window = demo.window.clone();
+    let opened = Instant::now();
     let without = window_area(&xvfb.screenshot(), width, height);
     demo.press(&xvfb, "p");
     wait_until(Duration::from_secs(20), "the panel to show", || {
         window_area(&xvfb.screenshot(), width, height) != without
     });
     // START_FOV's slider handle is at this place of a 400×300 window
-    // (DejaVu Sans, egui 0.38), under the frame-time graph. Steady phases
-    // and drags alternate, so that a busy machine weighs on both alike.
+    // (DejaVu Sans, egui 0.38), under the frame-time graph. The mouse moves
+    // over it alike with the button up (hovering, where egui lays the
+    // panel out on every move) and down (dragging, where each move sets
+    // START_FOV); steady phases, hovering and dragging alternate, so that
+    // a busy moment of the machine weighs on all three alike.
     let (handle_x, handle_y) = (246, 271);
-    let (mut steady, mut dragging) = (Vec::new(), Vec::new());
-    for _ in 0..3 {
-        for _ in 0..4 {
-            std::thread::sleep(Duration::from_millis(300));
-            steady.extend(title_frame_ms(&xvfb, &window));
-        }
-        xvfb.xdotool(&["mousemove", &handle_x.to_string(), &handle_y.to_string(), "mousedown", "1"]);
+    let sweep = |times: &mut Vec<f64>| {
         for step in 0..12 {
             let x = handle_x - 24 + (step * 8) % 48;
             xvfb.xdotool(&["mousemove", &x.to_string(), &handle_y.to_string()]);
             std::thread::sleep(Duration::from_millis(100));
             if step % 3 == 2 {
-                dragging.extend(title_frame_ms(&xvfb, &window));
+                times.extend(title_frame_ms(&xvfb, &window));
             }
         }
+    };
+    let (mut steady, mut hovering, mut dragging) = (Vec::new(), Vec::new(), Vec::new());
+    let rounds = 3;
+    for _ in 0..rounds {
+        for _ in 0..4 {
+            std::thread::sleep(Duration::from_millis(300));
+            steady.extend(title_frame_ms(&xvfb, &window));
+        }
+        sweep(&mut hovering);
+        xvfb.xdotool(&["mousemove", &handle_x.to_string(), &handle_y.to_string(), "mousedown", "1"]);
+        sweep(&mut dragging);
         xvfb.xdotool(&["mouseup", "1"]);
     }
     let stderr = demo.quit(&xvfb);
+    let open_for = opened.elapsed();
     let fov_changes = stderr.lines().filter(|line| line.contains("options changed: START_FOV")).count();
     assert!(fov_changes >= 12, "the drags moved START_FOV ({fov_changes} changes): {stderr}");
+    // The layer is drawn once a change and once a refresh (the clock and
+    // the graph), not again for the passes egui asks for after each; and
+    // besides those for the panel opening and, each round, the mouse
+    // entering the slider, pressing it and letting it go.
+    let drawn = stderr.lines().filter(|line| line.contains("panel layer drawn")).count();
+    let refreshes = (open_for.as_secs_f64() / spheres::window::PANEL_REFRESH.as_secs_f64()).ceil() as usize;
+    eprintln!("the panel's layer drawn {drawn} times for {fov_changes} changes and {refreshes} refreshes");
+    assert!(
+        drawn <= fov_changes + refreshes + 1 + 3 * rounds,
+        "{drawn} drawings for {fov_changes} changes and {refreshes} refreshes"
+    );
     let builds = stderr.lines().filter(|line| line.contains("built tracer")).count();
     assert_eq!(builds, 1, "only the first frame's build, none while dragging: {stderr}");
-    assert!(steady.len() >= 6 && dragging.len() >= 6, "titles read: {steady:?} {dragging:?}");
-    let (steady, dragging) = (median_of(steady), median_of(dragging));
-    eprintln!("median frame time: steady {steady:.1} ms, while dragging START_FOV {dragging:.1} ms");
+    let read = [&steady, &hovering, &dragging];
+    assert!(read.iter().all(|times| times.len() >= 6), "titles read: {read:?}");
+    let (steady, hovering, dragging) = (median_of(steady), median_of(hovering), median_of(dragging));
+    eprintln!(
+        "median frame time: steady {steady:.1} ms, hovering {hovering:.1} ms, dragging START_FOV {dragging:.1} ms"
+    );
+    assert!(hovering <= 1.3 * steady, "hovering over the panel {hovering:.1} ms against steady {steady:.1} ms");
     assert!(dragging <= 1.3 * steady, "dragging {dragging:.1} ms against steady {steady:.1} ms");
 }
 
