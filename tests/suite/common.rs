@@ -1,10 +1,10 @@
-//! Helpers shared by the integration tests: one GPU for the whole test
-//! binary, and golden-image checks with FLIP.
+//! Helpers shared by the integration tests: GPU devices lent to one test at
+//! a time, and golden-image checks with FLIP.
 
 #![allow(dead_code)] // Each test binary uses its own subset of these helpers.
 
 use std::path::{Path, PathBuf};
-use std::sync::{Mutex, MutexGuard, OnceLock};
+use std::sync::Mutex;
 
 use spheres::config::Options;
 use spheres::gpu::Gpu;
@@ -29,19 +29,42 @@ pub fn within_adaptive_bounds(difference: &Difference) -> bool {
 /// The environment variable that re-blesses golden images.
 pub const BLESS_VARIABLE: &str = "SPHERES_BLESS";
 
-/// One device per test binary, used by one test at a time, so that a
-/// validation error is reported by the test that caused it.
-pub fn gpu() -> MutexGuard<'static, Gpu> {
-    static GPU: OnceLock<Mutex<Gpu>> = OnceLock::new();
-    GPU.get_or_init(|| {
-        std::env::set_var("XDG_RUNTIME_DIR", std::env::var("XDG_RUNTIME_DIR").unwrap_or_else(|_| "/tmp".into()));
+/// Devices not lent at the moment, each made by a test that found none.
+static IDLE_DEVICES: Mutex<Vec<Gpu>> = Mutex::new(Vec::new());
+
+/// A device lent to one test until it is dropped: no other test uses it
+/// meanwhile, so that a validation error is reported by the test that
+/// caused it. Tests on two threads each get one and trace side by side
+/// (one device behind a lock made every test wait for the one holding it,
+/// its CPU work too: the suite took about a third longer).
+pub struct LentGpu(Option<Gpu>);
+
+impl std::ops::Deref for LentGpu {
+    type Target = Gpu;
+    fn deref(&self) -> &Gpu {
+        self.0.as_ref().expect("lent until dropped")
+    }
+}
+
+impl Drop for LentGpu {
+    /// Back to the idle ones, unless the test failed while holding it:
+    /// then its errors might reach the next test, and it is dropped.
+    fn drop(&mut self) {
+        if let Some(gpu) = self.0.take().filter(|_| !std::thread::panicking()) {
+            IDLE_DEVICES.lock().unwrap_or_else(|poisoned| poisoned.into_inner()).push(gpu);
+        }
+    }
+}
+
+/// A device for the calling test: an idle one, or a new one.
+pub fn gpu() -> LentGpu {
+    let idle = IDLE_DEVICES.lock().unwrap_or_else(|poisoned| poisoned.into_inner()).pop();
+    LentGpu(Some(idle.unwrap_or_else(|| {
         let gpu =
             Gpu::new().unwrap_or_else(|error| panic!("the tests need a Vulkan adapter (lavapipe will do): {error}"));
         eprintln!("testing on {}", gpu.adapter_description());
-        Mutex::new(gpu)
-    })
-    .lock()
-    .unwrap_or_else(|poisoned| poisoned.into_inner())
+        gpu
+    })))
 }
 
 /// Renders one frame and fails the test on any wgpu error.
