@@ -59,6 +59,11 @@ impl AdapterBudget {
     }
 
     /// A new budget: what it newly reaches is measured.
+    /// The adapter and build whose costs this budget measures and keeps.
+    pub fn key(&self) -> &CostKey {
+        &self.key
+    }
+
     pub fn set_budget(&mut self, budget_ms: f64) {
         self.controller.set_budget(budget_ms);
         self.note_measuring();

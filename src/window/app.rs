@@ -181,7 +181,8 @@ impl DemoApp {
     }
 
     /// A saved shader: build it, or keep the last good one and say why.
-    pub fn reload_shader(&mut self, path: &str, contents: Option<String>) {
+    /// The frame budget goes on with the costs of the shader now drawn.
+    pub fn reload_shader(&mut self, host: &Host, path: &str, contents: Option<String>) {
         let now = Instant::now();
         let result = match contents {
             Some(code) => WgslSource::from_code(path, code).and_then(|source| self.renderer.set_shader(&source)),
@@ -194,6 +195,7 @@ impl DemoApp {
             Ok(()) => {
                 self.title.shader_error = None;
                 self.title.show(format!("reloaded {path}"), now);
+                self.update_budget(host, false);
             }
             Err(error) => {
                 let diagnostic = error.to_string();

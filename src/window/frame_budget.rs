@@ -33,7 +33,11 @@ impl WindowBudget {
     /// `FRAME_BUDGET_MS` of `asked` for frames of `size`: starts, retunes or
     /// ends the controller. A point the user set while it runs (DEPTH,
     /// antialiasing, the scale), `point_changed`, is where it starts again
-    /// from. `key` names the adapter and shader whose costs it uses.
+    /// from. `key` names the adapter and shader whose costs it uses: where
+    /// it differs from the running controller's (a reloaded shader file),
+    /// the budget starts again on the costs kept for it, or measures them,
+    /// so that the old shader's costs neither steer the new one nor are
+    /// kept under the old one's name with the new one's frames in them.
     /// Returns whether a new controller started.
     pub fn update(&mut self, asked: &Options, point_changed: bool, size: (u32, u32), key: CostKey) -> bool {
         let budget_ms = asked.frame_budget_ms;
@@ -43,7 +47,7 @@ impl WindowBudget {
         }
         self.to_restore = budget_ms;
         match self.controller.as_mut() {
-            Some(budget) if !point_changed => {
+            Some(budget) if !point_changed && *budget.key() == key => {
                 budget.set_budget(budget_ms);
                 false
             }
@@ -123,4 +127,24 @@ pub fn budget_note(asked: &Options, refresh_ms: Option<f64>) -> Option<String> {
              or a budget of at least {floor_ms:.1}"
         )
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_new_shader_starts_the_budget_again_and_the_same_one_retunes_it() {
+        let asked = Options { frame_budget_ms: 20.0, ..Options::default() };
+        let (size, old, new) =
+            ((320, 180), CostKey::new("an adapter", "old shader"), CostKey::new("an adapter", "new"));
+        let mut budget = WindowBudget::new();
+        assert!(budget.update(&asked, false, size, old.clone()), "the first update starts it");
+        let retuned = Options { frame_budget_ms: 25.0, ..asked };
+        assert!(!budget.update(&retuned, false, size, old), "a new budget for the same shader retunes it");
+        assert!(budget.update(&retuned, false, size, new.clone()), "a reloaded shader starts it again");
+        assert_eq!(budget.controller.as_ref().map(|budget| budget.key()), Some(&new));
+        assert!(!budget.update(&Options { frame_budget_ms: 0.0, ..asked }, false, size, new), "0 ends it");
+        assert!(budget.controller.is_none());
+    }
 }

@@ -156,10 +156,10 @@ impl ApplicationHandler for EventLoop {
                 None => {}
             }
         }
-        if let (Some((_, app)), Some(watch)) = (self.open.as_mut(), self.shader_watch.as_mut()) {
+        if let (Some((host, app)), Some(watch)) = (self.open.as_mut(), self.shader_watch.as_mut()) {
             if let Some(contents) = watch.poll(Instant::now()) {
                 let path = watch.path().display().to_string();
-                app.reload_shader(&path, contents);
+                app.reload_shader(host, &path, contents);
             }
         }
         // Animate while visible; otherwise sleep until an event arrives, or
