@@ -31,9 +31,10 @@ use crate::config::{describe_kind, ConfigBuilder, Options, ValueKind, OPTION_SPE
 const GRAPH_FRAMES: usize = 120;
 
 /// How often the panel is drawn again for what changes by itself (the
-/// time, the frame-time graph) when nothing else changed.
-/// On lavapipe a drawing takes about 16 ms at 1000×563: twice a second
-/// keeps the clock readable and costs a frame that much twice a second.
+/// time, the frame-time graph) when nothing else changed: twice a second
+/// keeps the clock readable, and on a CPU adapter, where a drawing costs
+/// more than the cheapest frame (docs/window.md, "What the panel costs"),
+/// costs one frame in so many that the title's median does not see it.
 pub const REFRESH: Duration = Duration::from_millis(500);
 
 /// What the panel asks the window to do after a frame.
