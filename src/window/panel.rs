@@ -171,15 +171,19 @@ impl Panel {
     ) -> Vec<PanelRequest> {
         let (window, device, queue, size) = (frame.window, &frame.gpu.device, &frame.gpu.queue, frame.size);
         let now = Instant::now();
+        // Paused, the clock moves only by a step or a seek, and a key's
+        // step is shown at once, as is a key's change of speed.
+        let paused_time = view.paused.then(|| format!("{:.3}", view.time));
         let state = format!(
-            "{size:?} {} {} {:?} {:?} {:?} {:?} {:?}",
+            "{size:?} {} {} {:?} {:?} {:?} {:?} {:?} {} {paused_time:?}",
             self.open,
             self.help_open,
             view.options.key_values(),
             view.budget,
             view.budget_next,
             view.paused,
-            self.refusal
+            self.refusal,
+            view.speed
         );
         let due = self.redraw_at.is_none_or(|at| now >= at) || state != self.drawn_state;
         let mut requests = Vec::new();
@@ -287,7 +291,7 @@ impl Panel {
     }
 
     fn time_controls(&self, ui: &mut egui::Ui, view: &PanelView<'_>, requests: &mut Vec<PanelRequest>) {
-        // Paused, the clock moves only by a step or a seek: shown at once.
+        // Paused, the time as it is (its changes bring a pass: `draw`).
         let live_time = self.live.as_ref().map_or(view.time, |live| live.time);
         ui.label(format!(
             "time {:.3} s · speed ×{} · {}",
