@@ -42,6 +42,18 @@ fn wait_for_budget(xvfb: &Xvfb, window: &str, budget_ms: u32) {
     });
 }
 
+/// The window at [`SIZE`] under a budget of `budget_ms`, logging its
+/// moves, once it runs on the costs it measured and has had ten seconds
+/// to settle.
+fn settled_under_budget(xvfb: &Xvfb, dir: &std::path::Path, budget_ms: u32) -> Demo {
+    let log = [("RUST_LOG", "spheres=info")];
+    let budget = format!("FRAME_BUDGET_MS={budget_ms}");
+    let demo = Demo::launch(xvfb, &["--size", SIZE, "--set", &budget], dir, &log);
+    wait_for_budget(xvfb, &demo.window, budget_ms);
+    std::thread::sleep(Duration::from_secs(10));
+    demo
+}
+
 /// What the log's last move (before `until`, where given) says a larger
 /// budget would buy next: its predicted ms (`None` where nothing is more
 /// exact).
@@ -80,11 +92,8 @@ fn assert_held(held: f64, budget_ms: u32, times: &[f64], stderr: &str, until: Op
 fn the_window_holds_a_frame_budget_and_t_switches_it() {
     let xvfb = Xvfb::start();
     let scratch = scratch_dir("window-budget");
-    let log = [("RUST_LOG", "spheres=info")];
-    let mut demo = Demo::launch(&xvfb, &["--size", SIZE, "--set", "FRAME_BUDGET_MS=20"], scratch.path(), &log);
+    let mut demo = settled_under_budget(&xvfb, scratch.path(), 20);
     let window = demo.window.clone();
-    wait_for_budget(&xvfb, &window, 20);
-    std::thread::sleep(Duration::from_secs(10));
     let titles = title_times(&xvfb, &window, 6);
     let held = median_of(titles.clone());
     eprintln!("under a 20 ms budget the title's median: {held:.1} ms ({titles:?})");
@@ -154,11 +163,8 @@ fn the_panel_and_the_help_cost_the_cheapest_frame_little() {
 fn after_the_panel_closes_the_budget_comes_back() {
     let xvfb = Xvfb::start();
     let scratch = scratch_dir("window-budget-panel");
-    let log = [("RUST_LOG", "spheres=info")];
-    let mut demo = Demo::launch(&xvfb, &["--size", SIZE, "--set", "FRAME_BUDGET_MS=33"], scratch.path(), &log);
+    let mut demo = settled_under_budget(&xvfb, scratch.path(), 33);
     let window = demo.window.clone();
-    wait_for_budget(&xvfb, &window, 33);
-    std::thread::sleep(Duration::from_secs(10));
     let before = title_error(&xvfb, &window).expect("the title names the point's error");
     let held_before = median_of(title_times(&xvfb, &window, 5));
     demo.press(&xvfb, "p");
